@@ -1,0 +1,11 @@
+# core/: Qt-free geometry, I/O and the paper's solvers over Eigen. One algorithm per file pair.
+file(GLOB FACEGRAPH_CORE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+add_library(facegraph_core STATIC ${FACEGRAPH_CORE_SOURCES})
+target_include_directories(facegraph_core PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(facegraph_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE TBB::tbb tinyobjloader::tinyobjloader_double TinyGLTF::TinyGLTF assimp::assimp
+          nlohmann_json::nlohmann_json OpenSubdiv::osdCPU facegraph_warnings)
+# tiny_obj_loader.h must see the same real type as Debian's libtinyobjloader_double.so.
+set_source_files_properties(${FACEGRAPH_CORE_SOURCES} PROPERTIES
+  COMPILE_DEFINITIONS TINYOBJLOADER_USE_DOUBLE)

@@ -1,0 +1,31 @@
+// A source animation: F frames of full mesh positions, or of marker positions only (mocap).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/mesh.hpp"
+
+namespace fg {
+
+struct Animation {
+  enum class Kind { FullMesh, MarkersOnly };
+
+  Kind kind = Kind::FullMesh;
+  double fps = 30.0;
+  std::vector<int> frame_numbers;   // #F, increasing (as in the file names / the time column)
+  std::vector<Positions> frames;    // #F, each #V×3 (FullMesh) or #M×3 (MarkersOnly)
+  std::vector<std::string> marker_names;  // MarkersOnly: #M names, the row order of each frame
+
+  int num_frames() const { return static_cast<int>(frames.size()); }
+  // Rows per frame (0 when there are no frames).
+  int points_per_frame() const { return frames.empty() ? 0 : static_cast<int>(frames[0].rows()); }
+  // Row of marker `name` in a MarkersOnly frame, or -1.
+  int find_marker(const std::string& name) const;
+
+  // Throws InputError naming `context` if there are no frames, frame counts disagree, frames have
+  // different row counts, frame numbers are not increasing, fps ≤ 0, or a value is NaN/inf.
+  void validate(const std::string& context) const;
+};
+
+}  // namespace fg

@@ -1,0 +1,27 @@
+# tests/ mirrors the source folders. Every <folder>/<name>_test.cpp is its own executable
+# <folder>_<name>_test linked against that folder's library. A test file that needs labels other
+# than "fast" sets <folder>_<name>_test_LABELS in the folder's labels.cmake.
+
+function(facegraph_add_test_folder folder)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  file(GLOB _tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp")
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/labels.cmake")
+    include("${CMAKE_CURRENT_SOURCE_DIR}/${folder}/labels.cmake")
+  endif()
+  foreach(_src IN LISTS _tests)
+    get_filename_component(_stem "${_src}" NAME_WE)
+    set(_name "${folder}_${_stem}")
+    facegraph_add_test(${_name} SOURCES "${_src}" LIBS ${ARG_LIBS} LABELS ${${_name}_LABELS})
+  endforeach()
+endfunction()
+
+facegraph_add_test_folder(core LIBS facegraph_core TBB::tbb nlohmann_json::nlohmann_json)
+if(TARGET facegraph_graph)
+  facegraph_add_test_folder(graph LIBS facegraph_graph nlohmann_json::nlohmann_json)
+endif()
+if(TARGET facegraph_samples)
+  facegraph_add_test_folder(samples LIBS facegraph_samples nlohmann_json::nlohmann_json)
+endif()
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt")
+  add_subdirectory(cli)
+endif()
