@@ -1,0 +1,35 @@
+// A retargeting case on disk (../shared/DESIGN.md, "Files of a retargeting case"):
+//   case/source/neutral.obj           source rest pose (absent for marker-only mocap)
+//   case/source/frames/frame_0001.obj source animation as an OBJ sequence
+//                                     (or source/animation.glb, or source/markers.csv / .trc)
+//   case/target/neutral.obj           target rest pose
+//   case/target/shapes/NAME.obj       one full mesh per blendshape (delta = shape − neutral)
+//   case/regions.json                 per-vertex regions of the target (optional)
+//   case/markers.json                 source ↔ target correspondences with regions
+//   case/truth/frame_0001.obj         ground-truth target frames, when known
+#pragma once
+
+#include <filesystem>
+#include <optional>
+
+#include "core/animation.hpp"
+#include "core/markers.hpp"
+#include "core/rig.hpp"
+
+namespace fg {
+
+struct RetargetCase {
+  std::optional<Mesh> source_neutral;  // absent for marker-only sources
+  Animation source;                    // FullMesh frames (#V_src×3) or MarkersOnly (#M×3)
+  Rig target;                          // neutral + shapes; target.regions from regions.json
+  MarkerSet markers;
+  std::optional<Animation> truth;      // FullMesh frames of the target (#V_tgt×3), if known
+};
+
+// Reads a case folder laid out as above. Throws InputError naming the offending file.
+RetargetCase read_case(const std::filesystem::path& dir);
+
+// Writes a case folder laid out as above (OBJ sequence for the animation), every file atomically.
+void write_case(const std::filesystem::path& dir, const RetargetCase& c);
+
+}  // namespace fg
