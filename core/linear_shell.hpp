@@ -31,7 +31,9 @@
 namespace fg {
 
 struct ShellOptions {
-  double ks = 0.1;           // stretch (membrane) stiffness, ≥ 0
+  // Stretch (membrane) stiffness, ≥ 0. Small against kb: a membrane alone peaks sharply at
+  // point constraints; ks/kb = 0.01 lets the bending falloff reach ~10 vertex spacings.
+  double ks = 0.01;
   double kb = 1.0;           // bend stiffness, ≥ 0; ks + kb > 0
   int inner_zero_rings = 0;  // rings of region vertices next to its border also held at zero
   CotangentOptions cotangent;
