@@ -1,0 +1,130 @@
+// The whole method of Kim et al. 2011 on core types, as one plain function:
+//   1. TPS fit of the target neutral's markers onto the source neutral's, warp of the target rig
+//      (the deformed target);
+//   2. per region, PCA comparison of the expression spaces → problematic frames;
+//   3. base bounded least squares per frame (the paper's NNLS; each shape only acts on the
+//      markers of the regions it belongs to: one block solve over all regions);
+//   4. supplemental shapes: residuals of chosen (frame, region) pairs, at the markers or on the
+//      whole region (dense), brought back by the inverse warp and spread by the linear shell into
+//      new named shapes on the target rig (with their warped twins on the deformed rig);
+//   5. all frames solved again on the augmented rig; per-frame errors before and after.
+// Marker-only sources (mocap): the neutral markers come from a chosen frame or a separate capture,
+// and rigid head motion is removed first by a Kabsch fit of chosen stable markers.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/expression_space.hpp"
+#include "core/linear_shell.hpp"
+#include "core/retarget_case.hpp"
+#include "core/supplemental.hpp"
+#include "core/tps.hpp"
+#include "core/weights.hpp"
+
+namespace fg {
+
+// Where the residual a new shape is built from is measured.
+enum class ResidualMode {
+  Markers,  // the paper: at the region's markers only, spread by the shell
+  Dense,    // every region vertex (full-mesh sources only), the shell only fades the border
+};
+
+// Which (frame, region) pairs get a new shape.
+enum class SupplementalStrategy {
+  None,       // base solve only
+  PerFrame,   // the paper: one shape per problematic frame and region
+  Greedy,     // repeatedly the frame and region with the largest marker residual, re-solving
+              // after each shape, until max_new_shapes or residual_threshold
+  Clustered,  // per region: problematic frames (and frames above residual_threshold) grouped by
+              // residual direction into at most max_new_shapes clusters, one shape per cluster
+};
+
+// Parse / print the CLI spellings: "markers" | "dense"; "none" | "per_frame" | "greedy" |
+// "clustered". Parsing throws InputError naming `parameter` on anything else.
+ResidualMode parse_residual_mode(const std::string& text, const std::string& parameter);
+SupplementalStrategy parse_strategy(const std::string& text, const std::string& parameter);
+std::string to_string(ResidualMode mode);
+std::string to_string(SupplementalStrategy strategy);
+
+struct RetargetOptions {
+  TpsOptions tps;               // the proportion-matching warp (λ = 0: interpolating)
+  double variance_kept = 0.95;  // PCA compare: fraction of target variance kept
+  // A shape belongs to every region holding ≥ this fraction of its largest per-region marker
+  // energy (assign_shapes_to_regions): 1 = one region each, 0 = every region it moves.
+  double shared_region_fraction = 0.25;
+  // Bounded solve: λ and μ relative to the mean diagonal of BᵀB (so they do not depend on units).
+  // A small λ makes the rank-deficient region blocks well posed.
+  double l2 = 1e-6;
+  double temporal = 0.0;
+  ResidualMode residuals = ResidualMode::Markers;
+  SupplementalStrategy strategy = SupplementalStrategy::PerFrame;
+  int max_new_shapes = 8;  // greedy: in all; clustered: per region; per_frame: ignored
+  // Marker RMS (source units) under which a frame needs no shape: greedy stops there, clustered
+  // adds frames above it to the problematic ones, per_frame skips problematic frames under it.
+  double residual_threshold = 0.0;
+  ShellOptions shell;
+  // Dense mode: region vertices within this many rings of the region's border are left to the
+  // shell (a smooth fade to the still part of the face) instead of taking the residual.
+  int dense_border_rings = 2;
+  std::string shape_prefix = "supp";  // new shapes are named <prefix>_<region>_f<frame number>
+
+  // Marker-only sources.
+  int neutral_frame = 0;                     // frame index taken as the neutral capture ...
+  std::optional<Positions> neutral_markers;  // ... unless a separate capture is given (#M×3)
+  std::vector<std::string>
+      stable_markers;  // names for the rigid fit; empty: no head motion removal
+};
+
+struct AddedShape {
+  std::string name;
+  std::string region;
+  int frame = -1;  // frame index the shape was made from
+  int frame_number = 0;
+  double residual_rms = 0;  // marker RMS of that frame in that region when the shape was made
+};
+
+struct FrameReport {
+  int frame_number = 0;
+  ErrorStats marker_base, marker_final;  // at all markers, deformed-target space (source units)
+  std::optional<ErrorStats> surface_base, surface_final;  // all target vertices vs truth
+  std::vector<std::string> problematic_regions;           // regions that flagged this frame
+};
+
+struct RetargetResult {
+  TpsWarp warp;     // target neutral → source neutral
+  Rig target;       // the target rig with the supplemental shapes appended
+  Rig deformed;     // its warped twin (same shape order)
+  Regions regions;  // per-vertex regions of the target used for sculpting
+  std::vector<std::vector<int>> shape_regions;  // #K (augmented) region indices per shape
+  std::vector<RegionExpressionSpace> spaces;    // per region, from the base rig
+  Weights base_weights;                         // #F×#K_base on the original target
+  Weights weights;                              // #F×#K_augmented
+  std::vector<AddedShape> added;
+  std::vector<FrameReport> frames;  // #F
+  bool has_truth = false;
+  std::vector<std::pair<std::string, double>> timings_ms;  // stage name → wall milliseconds
+
+  // The retargeted target frame f (#V×3) with the final (or base) weights.
+  Positions target_frame(int f, bool final_weights = true) const;
+};
+
+// Runs the method on `c`. Throws InputError naming the option or case part on bad input (e.g.
+// dense residuals without a full-mesh source, stable markers that do not exist), SolveError on a
+// numerical failure.
+RetargetResult retarget(const RetargetCase& c, const RetargetOptions& options = {});
+
+// Mean and worst over frames of a per-frame figure, for summaries.
+struct ErrorSummary {
+  double mean = 0;
+  double worst = 0;
+  int worst_frame_number = 0;
+};
+enum class ErrorKind { MarkerBase, MarkerFinal, SurfaceBase, SurfaceFinal };
+// Over `frames` (indices; all when empty) of the per-frame RMS. Surface kinds need truth.
+ErrorSummary summarize(const RetargetResult& result, ErrorKind kind,
+                       const std::vector<int>& frames = {});
+
+}  // namespace fg
