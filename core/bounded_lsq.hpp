@@ -59,9 +59,10 @@ class BoundedLsqState {
   // The weights of the last solved frame (#K; empty before the first solve).
   const Eigen::VectorXd& weights() const;
 
+  struct Impl;  // defined in bounded_lsq.cpp
+
  private:
   friend class BoundedLsqSolver;
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 
@@ -103,8 +104,12 @@ class BoundedLsqSolver {
                    const Eigen::VectorXd* previous = nullptr) const;
 
  private:
-  Eigen::MatrixXd B_;  // #rows×#K
-  Eigen::MatrixXd H_;  // #K×#K
+  BoundedLsqResult run(const Eigen::VectorXd& bt_d, double d_squared_norm, BoundedLsqState& state,
+                       const Eigen::VectorXd* prior, const Eigen::VectorXd* previous) const;
+
+  Eigen::MatrixXd B_;              // #rows×#K
+  Eigen::MatrixXd H_;              // #K×#K  BᵀB + (λ+μ)I
+  Eigen::MatrixXd H_no_temporal_;  // #K×#K  BᵀB + λI (frames without a previous one)
   Eigen::VectorXd lo_, hi_;
   BoundedLsqOptions options_;
 };

@@ -1,0 +1,516 @@
+#include "core/bounded_lsq.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "core/error.hpp"
+
+namespace fg {
+
+// Status of a variable in the active set.
+enum : signed char { kAtLower = -1, kFree = 0, kAtUpper = 1 };
+
+struct BoundedLsqState::Impl {
+  Eigen::VectorXd w;                  // #K current weights
+  std::vector<signed char> status;    // #K kAtLower / kFree / kAtUpper
+  std::vector<int> free;              // #F free variables, in the factor's row order
+  Eigen::MatrixXd L;                  // #K×#K storage; top-left #F×#F: H_FF = L Lᵀ
+  bool factor_with_temporal = false;  // which Gram matrix L factors
+  bool factor_valid = true;           // false: rebuild L for `free` before use
+};
+
+BoundedLsqState::BoundedLsqState() = default;
+BoundedLsqState::~BoundedLsqState() = default;
+BoundedLsqState::BoundedLsqState(const BoundedLsqState& other)
+    : impl_(other.impl_ ? std::make_unique<Impl>(*other.impl_) : nullptr) {}
+BoundedLsqState& BoundedLsqState::operator=(const BoundedLsqState& other) {
+  if (this != &other) impl_ = other.impl_ ? std::make_unique<Impl>(*other.impl_) : nullptr;
+  return *this;
+}
+BoundedLsqState::BoundedLsqState(BoundedLsqState&&) noexcept = default;
+BoundedLsqState& BoundedLsqState::operator=(BoundedLsqState&&) noexcept = default;
+bool BoundedLsqState::empty() const {
+  return impl_ == nullptr;
+}
+const Eigen::VectorXd& BoundedLsqState::weights() const {
+  static const Eigen::VectorXd none;
+  return impl_ ? impl_->w : none;
+}
+
+namespace {
+
+// The active-set iteration for min ½wᵀHw − gᵀw, lo ≤ w ≤ hi, on one state.
+class ActiveSet {
+ public:
+  ActiveSet(const Eigen::MatrixXd& H, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+            double dependency_tolerance, BoundedLsqState::Impl& s)
+      : H_(H), lo_(lo), hi_(hi), dependency_tolerance_(dependency_tolerance), s_(s) {}
+
+  // Builds the free block's factor from scratch for the state's current status (after a change
+  // of Gram matrix or a warm start from bare weights). Dependent free variables snap to the
+  // nearer bound.
+  void refactor() {
+    std::vector<int> wanted;
+    wanted.swap(s_.free);
+    for (int k : wanted) {
+      if (!append(k, /*force=*/false)) snap_to_nearer_bound(k);
+    }
+  }
+
+  // Runs to a KKT point. Returns the number of active-set changes; `converged` is set when the
+  // KKT conditions hold.
+  int run(const Eigen::VectorXd& g, int max_iterations, bool& converged) {
+    const int K = static_cast<int>(H_.rows());
+    const double gradient_tolerance =
+        1e-13 * std::max({g.lpNorm<Eigen::Infinity>(),
+                          H_.diagonal().maxCoeff() * std::max(lo_.lpNorm<Eigen::Infinity>(),
+                                                              hi_.lpNorm<Eigen::Infinity>()),
+                          std::numeric_limits<double>::min()});
+    std::vector<char> taboo(static_cast<size_t>(K), 0);
+    converged = false;
+    int iterations = 0;
+    Eigen::VectorXd target(K);
+    while (iterations < max_iterations) {
+      solve_free(g, target);
+      // Step towards the free subproblem's minimiser, stopped by the first bound it meets.
+      double step = 1.0;
+      int blocker = -1;
+      for (int k : s_.free) {
+        const double from = s_.w[k], to = target[k];
+        if (to < lo_[k] && to < from) {
+          const double t = (lo_[k] - from) / (to - from);
+          if (t < step) step = t, blocker = k;
+        } else if (to > hi_[k] && to > from) {
+          const double t = (hi_[k] - from) / (to - from);
+          if (t < step) step = t, blocker = k;
+        }
+      }
+      step = std::max(step, 0.0);
+      for (int k : s_.free) s_.w[k] += step * (target[k] - s_.w[k]);
+      if (blocker >= 0) {
+        ++iterations;
+        if (step > 0.0) std::fill(taboo.begin(), taboo.end(), 0);
+        bind(blocker, target[blocker] < lo_[blocker] ? kAtLower : kAtUpper);
+        // A variable released and blocked again without moving is at the tolerance floor.
+        if (step == 0.0) taboo[static_cast<size_t>(blocker)] = 1;
+        continue;
+      }
+      // Subproblem optimum reached: look for the bound variable whose multiplier is wrong.
+      const Eigen::VectorXd gradient = H_ * s_.w - g;
+      int release = -1;
+      double worst = gradient_tolerance;
+      for (int k = 0; k < K; ++k) {
+        if (taboo[static_cast<size_t>(k)]) continue;
+        const signed char st = s_.status[static_cast<size_t>(k)];
+        const double violation = st == kAtLower ? -gradient[k] : st == kAtUpper ? gradient[k] : 0;
+        if (violation > worst) worst = violation, release = k;
+      }
+      if (release < 0) {
+        converged = true;
+        break;
+      }
+      ++iterations;
+      if (!append(release, /*force=*/false)) push_along_null_direction(release, gradient);
+    }
+    if (converged) refine(g);
+    return iterations;
+  }
+
+ private:
+  int num_free() const { return static_cast<int>(s_.free.size()); }
+
+  // w_F ← H_FF⁻¹ (g_F − H_FB w_B) written into `target` (free entries only).
+  void solve_free(const Eigen::VectorXd& g, Eigen::VectorXd& target) {
+    const int n = num_free();
+    if (n == 0) return;
+    bound_part_.setZero(H_.rows());  // H_:B w_B, column by column (bound weights are often 0)
+    for (Eigen::Index b = 0; b < H_.rows(); ++b)
+      if (s_.status[static_cast<size_t>(b)] != kFree && s_.w[b] != 0.0)
+        bound_part_ += H_.col(b) * s_.w[b];
+    rhs_.resize(n);
+    for (int i = 0; i < n; ++i) {
+      const int k = s_.free[static_cast<size_t>(i)];
+      rhs_[i] = g[k] - bound_part_[k];
+    }
+    const auto L = s_.L.topLeftCorner(n, n).triangularView<Eigen::Lower>();
+    L.solveInPlace(rhs_);
+    L.transpose().solveInPlace(rhs_);
+    for (int i = 0; i < n; ++i) target[s_.free[static_cast<size_t>(i)]] = rhs_[i];
+  }
+
+  // One iterative-refinement step on the free set (the incrementally updated factor has
+  // accumulated rounding), kept only if it stays inside the box.
+  void refine(const Eigen::VectorXd& g) {
+    const int n = num_free();
+    if (n == 0) return;
+    const Eigen::VectorXd gradient = H_ * s_.w - g;
+    rhs_.resize(n);
+    for (int i = 0; i < n; ++i) rhs_[i] = -gradient[s_.free[static_cast<size_t>(i)]];
+    const auto L = s_.L.topLeftCorner(n, n).triangularView<Eigen::Lower>();
+    L.solveInPlace(rhs_);
+    L.transpose().solveInPlace(rhs_);
+    for (int i = 0; i < n; ++i) {
+      const int k = s_.free[static_cast<size_t>(i)];
+      const double value = s_.w[k] + rhs_[i];
+      if (value < lo_[k] || value > hi_[k]) return;
+    }
+    for (int i = 0; i < n; ++i) s_.w[s_.free[static_cast<size_t>(i)]] += rhs_[i];
+  }
+
+  // Appends variable k to the factor: L ← [L 0; lᵀ √δ] with l = L⁻¹ H_Fk, δ = H_kk − ‖l‖².
+  // Returns false (and changes nothing) when k is linearly dependent on the free set, unless
+  // `force` and δ > 0.
+  bool append(int k, bool force) {
+    const int n = num_free();
+    column_.resize(n);
+    for (int i = 0; i < n; ++i) column_[i] = H_(s_.free[static_cast<size_t>(i)], k);
+    if (n > 0) s_.L.topLeftCorner(n, n).triangularView<Eigen::Lower>().solveInPlace(column_);
+    const double pivot2 = H_(k, k) - column_.squaredNorm();
+    if (!(pivot2 > dependency_tolerance_ * H_(k, k)) && !(force && pivot2 > 0.0)) return false;
+    s_.L.row(n).head(n) = column_.transpose();
+    s_.L(n, n) = std::sqrt(pivot2);
+    s_.free.push_back(k);
+    s_.status[static_cast<size_t>(k)] = kFree;
+    return true;
+  }
+
+  // Removes free variable k from the factor and fixes it at a bound. Deleting row/column p of
+  // L leaves the trailing block needing L₂₂' L₂₂'ᵀ = L₂₂ L₂₂ᵀ + x xᵀ (x = L(p+1:, p)): a rank-one
+  // Cholesky update, O(#F²).
+  void bind(int k, signed char at) {
+    const int n = num_free();
+    const int p = static_cast<int>(std::find(s_.free.begin(), s_.free.end(), k) - s_.free.begin());
+    const int m = n - p - 1;
+    if (m > 0) {
+      x_ = s_.L.col(p).segment(p + 1, m);
+      auto L22 = s_.L.block(p + 1, p + 1, m, m);
+      for (int i = 0; i < m; ++i) {
+        const double r = std::hypot(L22(i, i), x_[i]);
+        const double c = r / L22(i, i), sn = x_[i] / L22(i, i);
+        L22(i, i) = r;
+        for (int j = i + 1; j < m; ++j) {
+          L22(j, i) = (L22(j, i) + sn * x_[j]) / c;
+          x_[j] = c * x_[j] - sn * L22(j, i);
+        }
+      }
+      // Shift the rows below p up and the columns right of p left.
+      for (int i = p; i < n - 1; ++i) s_.L.row(i).head(p) = s_.L.row(i + 1).head(p);
+      for (int i = p; i < n - 1; ++i)
+        for (int j = p; j <= i; ++j) s_.L(i, j) = s_.L(i + 1, j + 1);
+    }
+    s_.free.erase(s_.free.begin() + p);
+    s_.status[static_cast<size_t>(k)] = at;
+    s_.w[k] = at == kAtLower ? lo_[k] : hi_[k];
+  }
+
+  void snap_to_nearer_bound(int k) {
+    const bool lower = s_.w[k] - lo_[k] <= hi_[k] - s_.w[k];
+    s_.status[static_cast<size_t>(k)] = lower ? kAtLower : kAtUpper;
+    s_.w[k] = lower ? lo_[k] : hi_[k];
+  }
+
+  // Variable j violates its multiplier but its column is (numerically) in the span of the free
+  // ones: H_{F∪j} is singular along p = (−s·H_FF⁻¹H_Fj, s), where the objective is linear. Move
+  // along p (downhill) until a bound blocks; if a free variable blocks, bind it — j is then
+  // independent of the rest and joins the factor.
+  void push_along_null_direction(int j, const Eigen::VectorXd& gradient_at_start) {
+    const int K = static_cast<int>(H_.rows());
+    const double sign = s_.status[static_cast<size_t>(j)] == kAtUpper ? -1.0 : 1.0;
+    // Gradient along the direction only changes by δ·t, negligible here; its sign fixes s.
+    const double slope = sign * gradient_at_start[j];
+    for (int guard = 0; guard <= K; ++guard) {
+      const int n = num_free();
+      column_.resize(n);
+      for (int i = 0; i < n; ++i) column_[i] = H_(s_.free[static_cast<size_t>(i)], j);
+      const auto L = s_.L.topLeftCorner(n, n).triangularView<Eigen::Lower>();
+      if (n > 0) L.solveInPlace(column_);
+      const double pivot2 = H_(j, j) - column_.squaredNorm();
+      if (pivot2 > dependency_tolerance_ * H_(j, j)) {
+        append(j, false);
+        return;
+      }
+      if (n > 0) L.transpose().solveInPlace(column_);  // u = H_FF⁻¹ H_Fj
+      // Largest step: j to its other bound, or a free variable to one of its bounds.
+      double t = sign > 0 ? hi_[j] - s_.w[j] : s_.w[j] - lo_[j];
+      int blocker = j;
+      for (int i = 0; i < n; ++i) {
+        const int k = s_.free[static_cast<size_t>(i)];
+        const double p = -sign * column_[i];
+        if (p > 0.0 && (hi_[k] - s_.w[k]) < t * p) t = (hi_[k] - s_.w[k]) / p, blocker = k;
+        if (p < 0.0 && (lo_[k] - s_.w[k]) > t * p) t = (lo_[k] - s_.w[k]) / p, blocker = k;
+      }
+      // With a tiny positive pivot the objective has a minimum along p; stop there if closer.
+      if (pivot2 > 0.0 && slope < 0.0 && -slope / pivot2 < t) {
+        const double t_min = -slope / pivot2;
+        for (int i = 0; i < n; ++i)
+          s_.w[s_.free[static_cast<size_t>(i)]] -= t_min * sign * column_[i];
+        s_.w[j] += t_min * sign;
+        append(j, /*force=*/true);
+        return;
+      }
+      t = std::max(t, 0.0);
+      for (int i = 0; i < n; ++i) s_.w[s_.free[static_cast<size_t>(i)]] -= t * sign * column_[i];
+      s_.w[j] = std::clamp(s_.w[j] + t * sign, lo_[j], hi_[j]);
+      if (blocker == j) {
+        s_.status[static_cast<size_t>(j)] = sign > 0 ? kAtUpper : kAtLower;
+        s_.w[j] = sign > 0 ? hi_[j] : lo_[j];
+        return;
+      }
+      const double p =
+          -sign * column_[static_cast<size_t>(std::find(s_.free.begin(), s_.free.end(), blocker) -
+                                              s_.free.begin())];
+      bind(blocker, p > 0.0 ? kAtUpper : kAtLower);
+    }
+    // Unreachable in exact arithmetic (each pass binds one free variable); leave j on a bound.
+    snap_to_nearer_bound(j);
+  }
+
+  const Eigen::MatrixXd& H_;
+  const Eigen::VectorXd& lo_;
+  const Eigen::VectorXd& hi_;
+  double dependency_tolerance_;
+  BoundedLsqState::Impl& s_;
+  Eigen::VectorXd rhs_, column_, x_, bound_part_;
+};
+
+void require_size(const Eigen::VectorXd* v, Eigen::Index n, const char* what) {
+  if (v == nullptr) return;
+  if (v->size() != n) {
+    throw InputError(std::string("BoundedLsqSolver: ") + what + " has " +
+                     std::to_string(v->size()) + " entries, expected " + std::to_string(n));
+  }
+  if (!v->allFinite())
+    throw InputError(std::string("BoundedLsqSolver: ") + what + " has a non-finite entry");
+}
+
+void require_nonnegative(double value, const char* name) {
+  if (!(value >= 0.0) || !std::isfinite(value)) {
+    std::ostringstream msg;
+    msg << "BoundedLsqSolver: " << name << " must be finite and >= 0, got " << value;
+    throw InputError(msg.str());
+  }
+}
+
+}  // namespace
+
+BoundedLsqSolver::BoundedLsqSolver(const Eigen::MatrixXd& B, BoundedLsqOptions options)
+    : B_(B), options_(std::move(options)) {
+  const Eigen::Index K = B_.cols();
+  if (B_.rows() == 0 || K == 0) {
+    throw InputError("BoundedLsqSolver: the matrix is empty (" + std::to_string(B_.rows()) + "×" +
+                     std::to_string(K) + ")");
+  }
+  if (!B_.allFinite()) throw InputError("BoundedLsqSolver: the matrix has a non-finite entry");
+  require_nonnegative(options_.l2, "l2 (λ)");
+  require_nonnegative(options_.temporal, "temporal (μ)");
+  require_nonnegative(options_.l1, "l1 (α)");
+  lo_ = options_.lower_bounds.size() ? options_.lower_bounds
+                                     : Eigen::VectorXd::Constant(K, options_.lower);
+  hi_ = options_.upper_bounds.size() ? options_.upper_bounds
+                                     : Eigen::VectorXd::Constant(K, options_.upper);
+  if (lo_.size() != K || hi_.size() != K) {
+    throw InputError("BoundedLsqSolver: " + std::to_string(lo_.size()) + " lower and " +
+                     std::to_string(hi_.size()) + " upper bounds for " + std::to_string(K) +
+                     " variables");
+  }
+  for (Eigen::Index k = 0; k < K; ++k) {
+    if (!std::isfinite(lo_[k]) || !std::isfinite(hi_[k]) || lo_[k] > hi_[k]) {
+      std::ostringstream msg;
+      msg << "BoundedLsqSolver: variable " << k << " has bounds [" << lo_[k] << ", " << hi_[k]
+          << "]; bounds must be finite with lower <= upper";
+      throw InputError(msg.str());
+    }
+    if (options_.l1 > 0.0 && lo_[k] < 0.0) {
+      throw InputError("BoundedLsqSolver: the l1 term needs lower bounds >= 0 (variable " +
+                       std::to_string(k) + " has a negative lower bound)");
+    }
+  }
+  H_no_temporal_ = B_.transpose() * B_;
+  H_no_temporal_.diagonal().array() += options_.l2;
+  H_ = H_no_temporal_;
+  H_.diagonal().array() += options_.temporal;
+  for (Eigen::Index k = 0; k < K; ++k) {
+    if (!(H_(k, k) > 0.0) && options_.l1 == 0.0) {
+      throw InputError("BoundedLsqSolver: column " + std::to_string(k) +
+                       " is zero, so its weight is undetermined; use l2 > 0 or drop the shape");
+    }
+  }
+  if (options_.max_iterations <= 0) options_.max_iterations = 10 * static_cast<int>(K) + 50;
+}
+
+BoundedLsqResult BoundedLsqSolver::run(const Eigen::VectorXd& bt_d, double d_squared_norm,
+                                       BoundedLsqState& state, const Eigen::VectorXd* prior,
+                                       const Eigen::VectorXd* previous) const {
+  const Eigen::Index K = num_variables();
+  const bool temporal = options_.temporal > 0.0 && previous != nullptr;
+  const Eigen::MatrixXd& H = temporal ? H_ : H_no_temporal_;
+
+  // Linear term: f(w) = ½wᵀHw − gᵀw + constant.
+  Eigen::VectorXd g = bt_d;
+  double constant = 0.5 * d_squared_norm;
+  if (prior != nullptr && options_.l2 > 0.0) {
+    g += options_.l2 * *prior;
+    constant += 0.5 * options_.l2 * prior->squaredNorm();
+  }
+  if (temporal) {
+    g += options_.temporal * *previous;
+    constant += 0.5 * options_.temporal * previous->squaredNorm();
+  }
+  if (options_.l1 > 0.0) g.array() -= options_.l1;
+
+  if (!state.impl_) state.impl_ = std::make_unique<BoundedLsqState::Impl>();
+  BoundedLsqState::Impl& s = *state.impl_;
+  const bool fresh = s.w.size() != K;
+  if (fresh) {
+    s.w = lo_;
+    s.status.assign(static_cast<size_t>(K), kAtLower);
+    s.free.clear();
+  }
+  if (s.L.rows() != K) s.L.setZero(K, K);
+  ActiveSet active(H, lo_, hi_, options_.dependency_tolerance, s);
+  if (!s.factor_valid || s.factor_with_temporal != temporal) active.refactor();
+  s.factor_valid = true;
+  s.factor_with_temporal = temporal;
+
+  BoundedLsqResult result;
+  result.iterations = active.run(g, options_.max_iterations, result.converged);
+  result.w = s.w;
+  const Eigen::VectorXd gradient = H * s.w - g;
+  double pg = 0.0;
+  for (Eigen::Index k = 0; k < K; ++k) {
+    double component = gradient[k];
+    if (s.w[k] <= lo_[k]) component = std::min(component, 0.0);
+    if (s.w[k] >= hi_[k]) component = std::max(component, 0.0);
+    pg = std::max(pg, std::abs(component));
+  }
+  result.projected_gradient = pg;
+  result.objective = 0.5 * s.w.dot(H * s.w) - g.dot(s.w) + constant;
+  return result;
+}
+
+BoundedLsqResult BoundedLsqSolver::solve(const Eigen::VectorXd& d, const Eigen::VectorXd* warm,
+                                         const Eigen::VectorXd* prior,
+                                         const Eigen::VectorXd* previous) const {
+  const Eigen::Index K = num_variables();
+  require_size(&d, num_rows(), "d");
+  require_size(warm, K, "warm start");
+  require_size(prior, K, "prior");
+  require_size(previous, K, "previous frame");
+  BoundedLsqState state;
+  if (warm != nullptr) {
+    state.impl_ = std::make_unique<BoundedLsqState::Impl>();
+    BoundedLsqState::Impl& s = *state.impl_;
+    s.w = warm->cwiseMax(lo_).cwiseMin(hi_);
+    s.status.assign(static_cast<size_t>(K), kFree);
+    s.L.setZero(K, K);
+    for (Eigen::Index k = 0; k < K; ++k) {
+      if (s.w[k] <= lo_[k]) {
+        s.status[static_cast<size_t>(k)] = kAtLower;
+      } else if (s.w[k] >= hi_[k]) {
+        s.status[static_cast<size_t>(k)] = kAtUpper;
+      } else {
+        s.free.push_back(static_cast<int>(k));
+      }
+    }
+    s.factor_valid = false;  // run() factors the free set
+  }
+  BoundedLsqResult result = run(B_.transpose() * d, d.squaredNorm(), state, prior, previous);
+  result.objective = objective(result.w, d, prior, previous);
+  return result;
+}
+
+BoundedLsqResult BoundedLsqSolver::solve(const Eigen::VectorXd& d, BoundedLsqState& state,
+                                         const Eigen::VectorXd* prior) const {
+  require_size(&d, num_rows(), "d");
+  BoundedLsqResult result = solve_projected(B_.transpose() * d, d.squaredNorm(), state, prior);
+  return result;
+}
+
+BoundedLsqResult BoundedLsqSolver::solve_projected(const Eigen::VectorXd& bt_d,
+                                                   double d_squared_norm, BoundedLsqState& state,
+                                                   const Eigen::VectorXd* prior) const {
+  const Eigen::Index K = num_variables();
+  require_size(&bt_d, K, "Bᵀd");
+  require_size(prior, K, "prior");
+  if (state.impl_ && state.impl_->w.size() != K) {
+    throw InputError("BoundedLsqSolver: the warm-start state holds " +
+                     std::to_string(state.impl_->w.size()) + " weights, expected " +
+                     std::to_string(K));
+  }
+  const bool has_previous = !state.empty();
+  const Eigen::VectorXd previous = has_previous ? state.impl_->w : Eigen::VectorXd();
+  return run(bt_d, d_squared_norm, state, prior, has_previous ? &previous : nullptr);
+}
+
+double BoundedLsqSolver::objective(const Eigen::VectorXd& w, const Eigen::VectorXd& d,
+                                   const Eigen::VectorXd* prior,
+                                   const Eigen::VectorXd* previous) const {
+  double value = 0.5 * (B_ * w - d).squaredNorm();
+  if (options_.l2 > 0.0) {
+    value += 0.5 * options_.l2 * (prior ? (w - *prior).squaredNorm() : w.squaredNorm());
+  }
+  if (options_.temporal > 0.0 && previous != nullptr)
+    value += 0.5 * options_.temporal * (w - *previous).squaredNorm();
+  if (options_.l1 > 0.0) value += options_.l1 * w.sum();
+  return value;
+}
+
+BoundedLsqBatchResult solve_bounded_lsq_batch(const BoundedLsqSolver& solver,
+                                              const Eigen::MatrixXd& D,
+                                              const BoundedLsqBatchOptions& options) {
+  const Eigen::Index F = D.cols();
+  const Eigen::Index K = solver.num_variables();
+  if (D.rows() != solver.num_rows()) {
+    throw InputError("solve_bounded_lsq_batch: frames have " + std::to_string(D.rows()) +
+                     " rows, the matrix has " + std::to_string(solver.num_rows()));
+  }
+  if (!D.allFinite()) throw InputError("solve_bounded_lsq_batch: a frame has a non-finite entry");
+  if (options.priors != nullptr && (options.priors->rows() != K || options.priors->cols() != F)) {
+    throw InputError("solve_bounded_lsq_batch: priors are " +
+                     std::to_string(options.priors->rows()) + "×" +
+                     std::to_string(options.priors->cols()) + ", expected " + std::to_string(K) +
+                     "×" + std::to_string(F));
+  }
+  if (options.chunk_frames <= 0) {
+    throw InputError("solve_bounded_lsq_batch: chunk_frames must be > 0, got " +
+                     std::to_string(options.chunk_frames));
+  }
+  BoundedLsqBatchResult out;
+  out.W.resize(F, K);
+  out.objective.resize(F);
+  out.iterations.resize(F);
+  // A temporal term chains every frame to the one before: one causal sequence.
+  const Eigen::Index chunk =
+      solver.options().temporal > 0.0 ? std::max<Eigen::Index>(F, 1) : options.chunk_frames;
+  const Eigen::Index chunks = (F + chunk - 1) / chunk;
+  std::vector<int> unconverged(static_cast<size_t>(chunks), 0);
+  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, chunks, 1), [&](const auto& range) {
+    for (Eigen::Index c = range.begin(); c != range.end(); ++c) {
+      const Eigen::Index first = c * chunk;
+      const Eigen::Index n = std::min(chunk, F - first);
+      const Eigen::MatrixXd BtD = solver.matrix().transpose() * D.middleCols(first, n);
+      BoundedLsqState state;
+      Eigen::VectorXd prior;
+      for (Eigen::Index f = 0; f < n; ++f) {
+        if (options.priors != nullptr) prior = options.priors->col(first + f);
+        const BoundedLsqResult r =
+            solver.solve_projected(BtD.col(f), D.col(first + f).squaredNorm(), state,
+                                   options.priors != nullptr ? &prior : nullptr);
+        out.W.row(first + f) = r.w.transpose();
+        out.objective[first + f] = r.objective;
+        out.iterations[first + f] = r.iterations;
+        if (!r.converged) ++unconverged[static_cast<size_t>(c)];
+      }
+    }
+  });
+  for (int u : unconverged) out.unconverged_frames += u;
+  return out;
+}
+
+}  // namespace fg
