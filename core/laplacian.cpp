@@ -1,5 +1,7 @@
 #include "core/laplacian.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
