@@ -1,19 +1,26 @@
-// Wavefront OBJ: read through tinyobjloader (double precision), write exactly (max_digits10).
+// Wavefront OBJ: read through tinyobjloader (double precision), write exactly.
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include "core/mesh.hpp"
 
 namespace fg {
 
-// Reads positions and polygon faces (quads kept, no triangulation). Throws InputError naming the
-// file (and the line, where tinyobjloader reports it) on a missing or unparsable file, an empty
-// mesh, a face index out of range or a NaN/inf coordinate.
+// Reads positions and polygon faces (quads kept, no triangulation; groups are merged in file
+// order; normals, UVs and materials are ignored). Coordinates are parsed correctly rounded, so a
+// file written by write_obj reads back bit-exact. Throws InputError naming the file (and the line
+// where there is one) on a missing or unparsable file, an empty mesh, a face index out of range
+// or a NaN/inf coordinate.
 Mesh read_obj(const std::filesystem::path& path);
 
-// Writes positions with max_digits10 significant digits (round trips exactly) and polygon faces,
-// atomically (write_file_atomically).
+// The OBJ text of `mesh`: every coordinate in the shortest form that reads back exactly (at most
+// max_digits10 significant digits), faces 1-based.
+std::string obj_text(const Mesh& mesh);
+
+// Validates `mesh` (InputError naming `path`) and writes obj_text atomically
+// (write_file_atomically).
 void write_obj(const std::filesystem::path& path, const Mesh& mesh);
 
 }  // namespace fg

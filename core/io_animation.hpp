@@ -1,0 +1,27 @@
+// Full-mesh animations as OBJ sequences: one OBJ per frame, the frame number in the file name.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "core/animation.hpp"
+
+namespace fg {
+
+// One file per frame, found either from a printf-style pattern with one integer conversion
+// ("frames/frame_%04d.obj", "shot_%d.obj") or from a folder (every *.obj whose name ends in a
+// number, e.g. frame_0001.obj). Frames come out ordered by frame number. Throws InputError
+// naming the pattern or folder when nothing matches or two files carry the same number, and
+// naming the file when it is unreadable or its vertex count differs from the first frame's.
+Animation read_obj_sequence(const std::filesystem::path& pattern_or_folder, double fps = 30.0);
+
+// Writes every frame of a FullMesh `animation` as folder/<prefix><NNNN>.obj (frame number
+// zero-padded to 4 digits) with the faces of `topology`, atomically. Throws InputError naming
+// `folder` if the animation is not FullMesh or a frame's vertex count differs from `topology`'s.
+void write_obj_sequence(const std::filesystem::path& folder, const Mesh& topology,
+                        const Animation& animation, const std::string& prefix = "frame_");
+
+// The file name write_obj_sequence uses for `frame` ("frame_0001.obj").
+std::string sequence_file_name(const std::string& prefix, int frame);
+
+}  // namespace fg
