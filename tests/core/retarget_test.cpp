@@ -1,0 +1,235 @@
+// The end-to-end pipeline on a synthetic case with a known answer (synthetic_retarget_case.hpp):
+// the source has two expressions the target lacks, each peaking at one known frame.
+#include "core/retarget.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/rigid_fit.hpp"
+#include "synthetic_retarget_case.hpp"
+#include "temp_folder.hpp"
+
+namespace fg {
+namespace {
+
+std::vector<int> flagged_frames(const RetargetResult& r) {
+  std::vector<int> out;
+  for (size_t f = 0; f < r.frames.size(); ++f)
+    if (!r.frames[f].problematic_regions.empty()) out.push_back(static_cast<int>(f));
+  return out;
+}
+
+void expect_no_frame_worse(const RetargetResult& r, bool surface) {
+  for (const FrameReport& fr : r.frames) {
+    EXPECT_LE(fr.marker_final.rms, 1.05 * fr.marker_base.rms + 1e-9)
+        << "marker RMS of frame " << fr.frame_number;
+    if (surface) {
+      EXPECT_LE(fr.surface_final->rms, 1.05 * fr.surface_base->rms + 1e-9)
+          << "surface RMS of frame " << fr.frame_number;
+    }
+  }
+}
+
+class RetargetSynthetic : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    sample_ = new testing::SyntheticRetargetCase(testing::synthetic_retarget_case());
+  }
+  static void TearDownTestSuite() { delete sample_; }
+  static testing::SyntheticRetargetCase* sample_;
+};
+testing::SyntheticRetargetCase* RetargetSynthetic::sample_ = nullptr;
+
+TEST_F(RetargetSynthetic, PerFrameFlagsTheMissingPeaksAndHalvesTheirMarkerError) {
+  const RetargetResult r = retarget(sample_->c);
+  const std::vector<int> flagged = flagged_frames(r);
+  for (size_t j = 0; j < sample_->missing_peak_frames.size(); ++j) {
+    const int f = sample_->missing_peak_frames[j];
+    // The peak itself or a direct neighbour (the peak is 2 frames wide) holds the extreme.
+    const bool hit =
+        std::any_of(flagged.begin(), flagged.end(), [&](int g) { return std::abs(g - f) <= 1; });
+    EXPECT_TRUE(hit) << "missing expression peaking at frame " << f << " was not flagged";
+  }
+  ASSERT_FALSE(r.added.empty());
+  EXPECT_EQ(r.target.num_shapes(),
+            sample_->c.target.num_shapes() + static_cast<int>(r.added.size()));
+  EXPECT_EQ(r.deformed.num_shapes(), r.target.num_shapes());
+  EXPECT_EQ(r.weights.num_shapes(), r.target.num_shapes());
+  EXPECT_EQ(r.added[0].name.rfind("supp_", 0), 0u);
+  const ErrorSummary before = summarize(r, ErrorKind::MarkerBase, flagged);
+  const ErrorSummary after = summarize(r, ErrorKind::MarkerFinal, flagged);
+  EXPECT_LE(after.mean, 0.5 * before.mean)
+      << "flagged frames: base " << before.mean << " → " << after.mean;
+  expect_no_frame_worse(r, false);
+}
+
+TEST_F(RetargetSynthetic, DenseResidualsCutSurfaceErrorAgainstTruth) {
+  RetargetOptions o;
+  o.residuals = ResidualMode::Dense;
+  const RetargetResult r = retarget(sample_->c, o);
+  ASSERT_TRUE(r.has_truth);
+  const std::vector<int> flagged = flagged_frames(r);
+  ASSERT_FALSE(flagged.empty());
+  const ErrorSummary before = summarize(r, ErrorKind::SurfaceBase, flagged);
+  const ErrorSummary after = summarize(r, ErrorKind::SurfaceFinal, flagged);
+  EXPECT_LE(after.mean, 0.7 * before.mean)
+      << "surface RMS on flagged frames " << before.mean << " → " << after.mean;
+  EXPECT_LE(summarize(r, ErrorKind::MarkerFinal, flagged).mean,
+            0.5 * summarize(r, ErrorKind::MarkerBase, flagged).mean);
+  expect_no_frame_worse(r, true);
+}
+
+TEST_F(RetargetSynthetic, NewShapesStayInTheirRegion) {
+  const RetargetResult r = retarget(sample_->c);
+  for (size_t i = 0; i < r.added.size(); ++i) {
+    const int k = sample_->c.target.num_shapes() + static_cast<int>(i);
+    const int region = r.regions.find(r.added[i].region);
+    ASSERT_GE(region, 0);
+    // Vertices of the other region far from the border (|y| > 0.3) do not move.
+    const Positions& d = r.target.deltas[static_cast<size_t>(k)];
+    for (int v = 0; v < r.target.num_vertices(); ++v) {
+      if (r.regions.vertex_region[static_cast<size_t>(v)] != region &&
+          std::abs(r.target.neutral.V(v, 1)) > 0.3) {
+        EXPECT_EQ(d.row(v).squaredNorm(), 0.0) << r.added[i].name << " moves vertex " << v;
+      }
+    }
+    EXPECT_GT(d.rowwise().norm().maxCoeff(), 0.0);
+  }
+}
+
+TEST_F(RetargetSynthetic, StrategyNoneKeepsTheBaseSolve) {
+  RetargetOptions o;
+  o.strategy = SupplementalStrategy::None;
+  const RetargetResult r = retarget(sample_->c, o);
+  EXPECT_TRUE(r.added.empty());
+  EXPECT_EQ(r.weights.W, r.base_weights.W);
+  for (const FrameReport& fr : r.frames) EXPECT_EQ(fr.marker_final.rms, fr.marker_base.rms);
+  for (int k = 0; k < r.weights.num_shapes(); ++k) {
+    EXPECT_GE(r.weights.W.col(k).minCoeff(), 0.0);
+    EXPECT_LE(r.weights.W.col(k).maxCoeff(), 1.0);
+  }
+}
+
+TEST_F(RetargetSynthetic, GreedyStaysWithinBudgetAndLowersTheWorstFrame) {
+  RetargetOptions o;
+  o.strategy = SupplementalStrategy::Greedy;
+  o.max_new_shapes = 3;
+  const RetargetResult r = retarget(sample_->c, o);
+  EXPECT_EQ(r.added.size(), 3u);
+  EXPECT_LT(summarize(r, ErrorKind::MarkerFinal).worst,
+            0.5 * summarize(r, ErrorKind::MarkerBase).worst);
+  // Each pick was the worst (frame, region) at its time: residuals of later picks do not grow.
+  for (size_t i = 1; i < r.added.size(); ++i)
+    EXPECT_LE(r.added[i].residual_rms, r.added[i - 1].residual_rms + 1e-12);
+  expect_no_frame_worse(r, false);
+}
+
+TEST_F(RetargetSynthetic, ClusteredRespectsTheBudgetPerRegion) {
+  RetargetOptions o;
+  o.strategy = SupplementalStrategy::Clustered;
+  o.max_new_shapes = 1;
+  const RetargetResult r = retarget(sample_->c, o);
+  ASSERT_EQ(r.added.size(), 2u);
+  EXPECT_NE(r.added[0].region, r.added[1].region);
+  EXPECT_LT(summarize(r, ErrorKind::MarkerFinal).mean, summarize(r, ErrorKind::MarkerBase).mean);
+  expect_no_frame_worse(r, false);
+}
+
+TEST_F(RetargetSynthetic, DifferentSourceTopologyUsesClosestPoints) {
+  testing::SyntheticRetargetOptions so;
+  so.triangulated_source = true;
+  const testing::SyntheticRetargetCase tri = testing::synthetic_retarget_case(so);
+  RetargetOptions o;
+  o.residuals = ResidualMode::Dense;
+  const RetargetResult a = retarget(sample_->c, o);
+  const RetargetResult b = retarget(tri.c, o);
+  ASSERT_EQ(a.added.size(), b.added.size());
+  // Same surface, other faces: the closest points differ from the identity only by the TPS's
+  // error between markers, so the corrections nearly agree.
+  const double sa = summarize(a, ErrorKind::SurfaceFinal).mean,
+               sb = summarize(b, ErrorKind::SurfaceFinal).mean;
+  EXPECT_LT(sb, summarize(b, ErrorKind::SurfaceBase).mean);
+  EXPECT_NEAR(sb, sa, 0.25 * sa);
+}
+
+// The same performance seen by a mocap system: markers only, with rigid head motion.
+TEST_F(RetargetSynthetic, MarkerOnlySourceRemovesHeadMotion) {
+  RetargetCase mocap = sample_->c;
+  mocap.source_neutral.reset();
+  mocap.source.kind = Animation::Kind::MarkersOnly;
+  const std::vector<int> rows = sample_->c.markers.source_vertices();
+  for (const Marker& m : mocap.markers.markers) mocap.source.marker_names.push_back(m.name);
+  for (auto& m : mocap.markers.markers) {
+    m.source_marker = m.name;
+    m.source_vertex = -1;
+  }
+  for (size_t f = 0; f < mocap.source.frames.size(); ++f) {
+    Positions P(static_cast<Eigen::Index>(rows.size()), 3);
+    for (size_t i = 0; i < rows.size(); ++i)
+      P.row(static_cast<Eigen::Index>(i)) = sample_->c.source.frames[f].row(rows[i]);
+    RigidTransform head;
+    head.rotation = Eigen::AngleAxisd(0.2 * std::sin(0.3 * static_cast<double>(f)),
+                                      Eigen::Vector3d(0.3, 1, 0.1).normalized())
+                        .toRotationMatrix();
+    head.translation << 0.1 * static_cast<double>(f) / 40, -0.05,
+        0.02 * std::cos(static_cast<double>(f));
+    mocap.source.frames[f] = head.apply(P);
+  }
+  RetargetOptions o;
+  Positions neutral(static_cast<Eigen::Index>(rows.size()), 3);
+  for (size_t i = 0; i < rows.size(); ++i)
+    neutral.row(static_cast<Eigen::Index>(i)) = sample_->c.source_neutral->V.row(rows[i]);
+  o.neutral_markers = neutral;
+  // The grid's corners barely move in any expression.
+  o.stable_markers = {"m0_0", "m24_0", "m0_24", "m24_24", "m12_0", "m0_12", "m24_12"};
+  const RetargetResult with_mesh = retarget(sample_->c);
+  const RetargetResult r = retarget(mocap, o);
+  EXPECT_NEAR(summarize(r, ErrorKind::MarkerBase).mean,
+              summarize(with_mesh, ErrorKind::MarkerBase).mean,
+              0.1 * summarize(with_mesh, ErrorKind::MarkerBase).mean);
+  EXPECT_LE(summarize(r, ErrorKind::MarkerFinal, flagged_frames(r)).mean,
+            0.5 * summarize(r, ErrorKind::MarkerBase, flagged_frames(r)).mean);
+
+  o.stable_markers.clear();  // without head motion removal the head motion pollutes everything
+  const RetargetResult moving = retarget(mocap, o);
+  EXPECT_GT(summarize(moving, ErrorKind::MarkerBase).mean,
+            2 * summarize(r, ErrorKind::MarkerBase).mean);
+
+  o.residuals = ResidualMode::Dense;
+  EXPECT_INPUT_ERROR(retarget(mocap, o), "dense", "full-mesh");
+  o.residuals = ResidualMode::Markers;
+  o.stable_markers = {"nose_tip"};
+  EXPECT_INPUT_ERROR(retarget(mocap, o), "stable_markers", "nose_tip");
+}
+
+TEST(RetargetOptionsParsing, NamesRoundTripAndBadNamesAreRejected) {
+  for (auto s : {SupplementalStrategy::None, SupplementalStrategy::PerFrame,
+                 SupplementalStrategy::Greedy, SupplementalStrategy::Clustered})
+    EXPECT_EQ(parse_strategy(to_string(s), "--strategy"), s);
+  for (auto m : {ResidualMode::Markers, ResidualMode::Dense})
+    EXPECT_EQ(parse_residual_mode(to_string(m), "--residuals"), m);
+  EXPECT_INPUT_ERROR(parse_strategy("random", "--strategy"), "--strategy", "random");
+  EXPECT_INPUT_ERROR(parse_residual_mode("sparse", "--residuals"), "--residuals", "sparse");
+}
+
+TEST(RetargetInput, BadOptionsNameTheOption) {
+  const testing::SyntheticRetargetCase s = testing::synthetic_retarget_case({8, 6, 2, false});
+  RetargetOptions o;
+  o.max_new_shapes = -1;
+  EXPECT_INPUT_ERROR(retarget(s.c, o), "max_new_shapes");
+  o = {};
+  o.variance_kept = 1.5;
+  EXPECT_INPUT_ERROR(retarget(s.c, o), "variance_kept");
+  RetargetCase wrong_truth = s.c;
+  wrong_truth.truth->frames.pop_back();
+  wrong_truth.truth->frame_numbers.pop_back();
+  EXPECT_INPUT_ERROR(retarget(wrong_truth, {}), "truth");
+}
+
+}  // namespace
+}  // namespace fg
