@@ -10,5 +10,6 @@ class App;
 namespace fg::cli {
 
 void add_sample_command(CLI::App& app);
+void add_retarget_command(CLI::App& app);
 
 }  // namespace fg::cli

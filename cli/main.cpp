@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "facegraph 0.1.0");
   fg::cli::add_sample_command(app);
+  fg::cli::add_retarget_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

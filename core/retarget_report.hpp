@@ -1,0 +1,30 @@
+// What `retarget` produced, on disk and on a terminal: the JSON error report, the output folder
+// (augmented rig, weights, report) and a short before/after table.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "core/retarget.hpp"
+
+namespace fg {
+
+// The error report as JSON text: options, summary (marker RMS and, with truth, surface RMS —
+// mean and worst frame — before and after), per region the PCA figures and problematic frames
+// with the axes that flagged them, the added shapes, per-frame errors and stage timings.
+std::string retarget_report_json(const RetargetResult& result, const RetargetOptions& options);
+
+// Writes into `out` (created if missing), every file atomically:
+//   rig/neutral.obj, rig/shapes/NAME.obj   the augmented target rig, one OBJ per shape
+//   rig.glb                                 the same rig with the final weights as an animation
+//   weights.csv, weights_base.csv           final weights (augmented rig), base weights
+//   report.json                             retarget_report_json
+// `fps` sets the glTF animation's key times.
+void write_retarget_outputs(const std::filesystem::path& out, const RetargetResult& result,
+                            const RetargetOptions& options, double fps);
+
+// A few lines for the terminal: base vs supplemental marker RMS (mean / worst frame), surface RMS
+// against the truth when the case has it, problematic frames and shapes added.
+std::string retarget_summary_table(const RetargetResult& result);
+
+}  // namespace fg
