@@ -1,0 +1,347 @@
+#include "graph/evaluator.hpp"
+
+#include <filesystem>
+#include <unordered_map>
+
+#include "graph/graph_impl.hpp"
+
+namespace fg::graph {
+namespace {
+
+struct Link {
+  int task = -1;
+  int output = 0;
+};
+
+// One node of one evaluation: a snapshot of what the graph said when planning, then results.
+struct Task {
+  NodeId id = kNoNode;
+  std::string name;
+  std::shared_ptr<const Node> node;
+  std::vector<ParamValue> params;
+  bool enabled = true;
+  ValuePtr external;
+  std::vector<std::optional<Link>> links;  // per declared input
+  std::vector<int> dependents;
+  std::atomic<int> pending{0};
+  bool resolved = false;  // answered at planning time (clean and cached, or clean and failed)
+
+  std::vector<ValuePtr> outputs;
+  std::vector<Hash128> keys;  // per output; a node without outputs has one "done" key
+  std::string error, failed_node, cause;
+  bool cancelled = false;
+};
+
+// What a node without outputs caches under its key to say "ran for these inputs".
+const ValuePtr& done_marker() {
+  static const ValuePtr marker = make_value<bool>(true);
+  return marker;
+}
+
+std::string blame(const Task& t, const std::string& port) {
+  return port.empty() ? t.name : t.name + "." + port;
+}
+
+std::string node_blame(const Task& t) {
+  const auto& outs = t.node->outputs();
+  return outs.size() == 1 ? blame(t, outs[0].name) : t.name;
+}
+
+ParamValue resolve_path(const ParamValue& value, const std::string& base_dir) {
+  const auto* text = std::get_if<std::string>(&value);
+  if (!text || text->empty() || base_dir.empty()) return value;
+  const std::filesystem::path p(*text);
+  if (p.is_absolute()) return value;
+  return (std::filesystem::path(base_dir) / p).lexically_normal().string();
+}
+
+}  // namespace
+
+Evaluator::Evaluator(Graph& graph, Cache& cache, Executor& executor)
+    : graph_(graph), cache_(cache), executor_(executor) {}
+
+EvalResult Evaluator::evaluate(const Plug& output, const CancelToken& parent) {
+  return evaluate(std::vector<Plug>{output}, parent).front();
+}
+
+std::vector<EvalResult> Evaluator::evaluate(const std::vector<Plug>& requests,
+                                            const CancelToken& parent) {
+  Graph::Impl& impl = graph_.impl();
+  const CancelToken token = parent.child();
+  {
+    std::lock_guard lock(tokens_mutex_);
+    tokens_.push_back(token);
+  }
+  std::vector<std::unique_ptr<Task>> tasks;
+  std::unordered_map<NodeId, int> index;
+  std::vector<EvalResult> results(requests.size());
+  std::uint64_t generation = 0;
+
+  // --- plan, under the graph lock: snapshot every node the requests need ---
+  {
+    std::lock_guard lock(impl.mutex);
+    impl.running.push_back(token);
+    generation = impl.generation;
+    std::vector<int> to_expand;
+    auto task_for = [&](NodeId id) -> int {
+      if (auto it = index.find(id); it != index.end()) return it->second;
+      const NodeRecord& r = impl.record(id);
+      auto t = std::make_unique<Task>();
+      t->id = id;
+      t->name = r.name;
+      t->node = r.node;
+      t->outputs.resize(r.node->outputs().size());
+      if (r.clean && !r.error.empty()) {
+        t->resolved = true;
+        t->error = r.error;
+        t->failed_node = r.failed_node;
+        t->cause = r.cause;
+      } else if (r.clean) {
+        t->keys = r.output_keys;
+        bool all_cached = true;
+        for (std::size_t o = 0; o < t->outputs.size() && all_cached; ++o) {
+          if (r.output_keys[o].is_zero()) continue;  // output not produced (disabled node)
+          t->outputs[o] = cache_.find(r.output_keys[o]);
+          all_cached = t->outputs[o] != nullptr;
+        }
+        if (t->outputs.empty()) all_cached = cache_.find(r.output_keys.front()) != nullptr;
+        t->resolved = all_cached;
+        if (all_cached) hits_.fetch_add(1, std::memory_order_relaxed);
+      }
+      if (!t->resolved) {
+        t->params = r.params;
+        for (std::size_t p = 0; p < t->params.size(); ++p)
+          if (r.node->params()[p].kind == ParamKind::Path)
+            t->params[p] = resolve_path(t->params[p], impl.base_dir);
+        t->enabled = r.enabled;
+        t->external = r.external;
+        t->links.resize(r.inputs.size());
+        to_expand.push_back(static_cast<int>(tasks.size()));
+      }
+      planned_.fetch_add(1, std::memory_order_relaxed);
+      tasks.push_back(std::move(t));
+      index.emplace(id, static_cast<int>(tasks.size()) - 1);
+      return static_cast<int>(tasks.size()) - 1;
+    };
+    for (std::size_t q = 0; q < requests.size(); ++q) {
+      if (!impl.records.count(requests[q].node)) {
+        results[q].error = "no node with id " + std::to_string(requests[q].node);
+        continue;
+      }
+      task_for(requests[q].node);
+      while (!to_expand.empty()) {
+        const int ti = to_expand.back();
+        to_expand.pop_back();
+        const NodeRecord& r = impl.record(tasks[ti]->id);
+        for (std::size_t i = 0; i < r.inputs.size(); ++i) {
+          if (!r.inputs[i]) continue;
+          const int si = task_for(r.inputs[i]->node);
+          tasks[ti]->links[i] = Link{si, r.inputs[i]->output};
+          if (!tasks[si]->resolved) {
+            tasks[si]->dependents.push_back(ti);
+            tasks[ti]->pending.fetch_add(1, std::memory_order_relaxed);
+          }
+        }
+      }
+    }
+  }
+
+  // --- run: each finished task releases its dependents ---
+  auto notify_state = [&](NodeId id, NodeState s) {
+    impl.notify([&](GraphObserver& o) { o.evaluation_state_changed(id, s); });
+  };
+  auto execute = [&](Task& t) {
+    std::vector<ValuePtr> inputs(t.links.size());
+    for (std::size_t i = 0; i < t.links.size() && t.error.empty() && !t.cancelled; ++i) {
+      if (!t.links[i]) continue;
+      const Task& src = *tasks[t.links[i]->task];
+      const std::string& port = t.node->inputs()[i].name;
+      if (src.cancelled) {
+        t.cancelled = true;
+      } else if (!src.error.empty()) {
+        t.error = blame(t, port) + ": upstream failed: " + src.failed_node;
+        t.failed_node = src.failed_node;
+        t.cause = src.cause.empty() ? src.error : src.cause;
+      } else if (!(inputs[i] = src.outputs[t.links[i]->output])) {
+        t.error = blame(t, port) + ": upstream output '" + src.name + "." +
+                  src.node->outputs()[t.links[i]->output].name + "' was not produced";
+        t.failed_node = t.name;
+      }
+    }
+    if (!t.cancelled && t.error.empty() && token.cancelled()) t.cancelled = true;
+    if (t.cancelled || !t.error.empty()) return;
+
+    const Node& node = *t.node;
+    Hasher h;
+    h.string(node.type_info().name).i64(node.type_info().version).boolean(t.enabled);
+    if (t.enabled) {
+      for (std::size_t p = 0; p < t.params.size(); ++p) {
+        h.string(node.params()[p].name);
+        hash_param(h, t.params[p]);
+      }
+      node.hash_instance(h);
+      if (t.external) h.hash(t.external->hash());
+    }
+    for (const ValuePtr& in : inputs) in ? h.hash(in->hash()) : h.u64(0);
+    const Hash128 node_key = h.finish();
+    t.keys.assign(std::max<std::size_t>(1, t.outputs.size()), Hash128{});
+    for (std::size_t o = 0; o < t.keys.size(); ++o)
+      t.keys[o] = Hasher().hash(node_key).u64(o).finish();
+
+    if (!t.enabled) {  // bypass: forward the pass-through input, produce nothing else
+      const auto [in, out] = *node.pass_through();
+      if (!inputs[in]) {
+        t.error = blame(t, node.inputs()[in].name) +
+                  ": node is disabled and its pass-through input is not connected";
+        t.failed_node = t.name;
+        return;
+      }
+      t.outputs[out] = inputs[in];
+      for (std::size_t o = 0; o < t.outputs.size(); ++o)
+        if (static_cast<int>(o) != out) t.keys[o] = Hash128{};
+      cache_.insert(t.keys[out], t.outputs[out]);
+      return;
+    }
+
+    bool all_cached = true;
+    for (std::size_t o = 0; o < t.outputs.size() && all_cached; ++o)
+      all_cached = (t.outputs[o] = cache_.find(t.keys[o])) != nullptr;
+    if (t.outputs.empty()) all_cached = cache_.find(t.keys[0]) != nullptr;
+    if (all_cached) {
+      hits_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    std::fill(t.outputs.begin(), t.outputs.end(), nullptr);
+
+    notify_state(t.id, NodeState::Computing);
+    computed_.fetch_add(1, std::memory_order_relaxed);
+    ComputeContext::Bindings b;
+    b.node = &node;
+    b.node_name = &t.name;
+    b.inputs = &inputs;
+    b.params = &t.params;
+    b.outputs = &t.outputs;
+    b.external = &t.external;
+    b.cancel = token;
+    b.progress = [&impl, id = t.id](double f) {
+      impl.notify([&](GraphObserver& o) { o.node_progress(id, f); });
+    };
+    b.cache = &cache_;
+    b.executor = &executor_;
+    ComputeContext ctx(std::move(b));
+    try {
+      node.compute(ctx);
+    } catch (const Cancelled&) {
+      t.cancelled = true;
+    } catch (const PortError& e) {
+      t.error = blame(t, e.port()) + ": " + e.what();
+    } catch (const std::exception& e) {
+      t.error = node_blame(t) + ": " + e.what();
+    } catch (...) {
+      t.error = node_blame(t) + ": unknown exception";
+    }
+    for (std::size_t o = 0; o < t.outputs.size() && t.error.empty() && !t.cancelled; ++o) {
+      const PortSpec& spec = node.outputs()[o];
+      if (!t.outputs[o]) {
+        t.error = blame(t, spec.name) + ": compute() did not set this output";
+      } else if (spec.type != kAnyType && t.outputs[o]->type() != spec.type) {
+        t.error = blame(t, spec.name) + ": compute() produced " +
+                  std::string(t.outputs[o]->type()) + ", declared " + spec.type;
+      }
+    }
+    if (!t.error.empty()) {
+      t.failed_node = t.name;
+      std::fill(t.outputs.begin(), t.outputs.end(), nullptr);
+      return;
+    }
+    if (t.cancelled) return;
+    if (t.outputs.empty()) cache_.insert(t.keys[0], done_marker());
+    for (std::size_t o = 0; o < t.outputs.size(); ++o) cache_.insert(t.keys[o], t.outputs[o]);
+  };
+
+  auto commit = [&](Task& t) {
+    NodeState state = NodeState::Dirty;
+    {
+      std::lock_guard lock(impl.mutex);
+      auto it = impl.records.find(t.id);
+      if (t.cancelled || impl.generation != generation || it == impl.records.end()) {
+        if (it == impl.records.end() || it->second.state != NodeState::Computing) return;
+        state = it->second.clean ? NodeState::Clean : NodeState::Dirty;
+        it->second.state = state;
+      } else {
+        NodeRecord& r = it->second;
+        r.clean = true;
+        r.output_keys = t.error.empty() ? t.keys : std::vector<Hash128>{};
+        r.error = t.error;
+        r.failed_node = t.failed_node;
+        r.cause = t.cause;
+        r.state = state = t.error.empty() ? NodeState::Clean : NodeState::Failed;
+      }
+    }
+    notify_state(t.id, state);
+  };
+
+  {
+    std::unique_ptr<TaskGroup> group = executor_.make_group();
+    std::function<void(int)> run = [&](int ti) {
+      Task& t = *tasks[ti];
+      execute(t);
+      commit(t);
+      for (int d : t.dependents)
+        if (tasks[d]->pending.fetch_sub(1, std::memory_order_acq_rel) == 1)
+          group->spawn([&run, d] { run(d); });
+    };
+    for (std::size_t ti = 0; ti < tasks.size(); ++ti)
+      if (!tasks[ti]->resolved && tasks[ti]->pending.load(std::memory_order_relaxed) == 0)
+        group->spawn([&run, ti] { run(static_cast<int>(ti)); });
+    group->wait();
+  }
+
+  {
+    std::lock_guard lock(impl.mutex);
+    std::erase_if(impl.running, [&](const CancelToken& t) { return t.same_as(token); });
+  }
+  {
+    std::lock_guard lock(tokens_mutex_);
+    std::erase_if(tokens_, [&](const CancelToken& t) { return t.same_as(token); });
+  }
+
+  for (std::size_t q = 0; q < requests.size(); ++q) {
+    EvalResult& res = results[q];
+    if (!res.error.empty()) continue;
+    const Task& t = *tasks[index.at(requests[q].node)];
+    if (t.cancelled) {
+      res.cancelled = true;
+    } else if (!t.error.empty()) {
+      res.error = t.error;
+      res.failed_node = t.failed_node;
+      res.cause = t.cause.empty() ? t.error : t.cause;
+    } else if (!requests[q].port.empty()) {
+      const int o = t.node->output_index(requests[q].port);
+      if (o < 0) {
+        res.error = blame(t, requests[q].port) + ": no such output";
+      } else if (!(res.value = t.outputs[o])) {
+        res.error = blame(t, requests[q].port) + ": not produced (the node is disabled)";
+      }
+      if (!res.error.empty()) res.failed_node = res.cause = t.name;
+    }
+  }
+  return results;
+}
+
+void Evaluator::cancel() {
+  std::lock_guard lock(tokens_mutex_);
+  for (const CancelToken& t : tokens_) t.cancel();
+}
+
+EvalCounters Evaluator::counters() const {
+  return {computed_.load(), hits_.load(), planned_.load()};
+}
+
+void Evaluator::reset_counters() {
+  computed_ = 0;
+  hits_ = 0;
+  planned_ = 0;
+}
+
+}  // namespace fg::graph

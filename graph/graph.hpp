@@ -1,0 +1,138 @@
+// The editable graph: nodes, wires, parameter values, exposed parameters and UI positions, with
+// validation on every edit and an observer interface for editors. Thread-safe: an editor thread
+// may edit while a worker evaluates (an edit cancels running evaluations first).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "graph/cancel.hpp"
+#include "graph/node.hpp"
+
+namespace fg::graph {
+
+class Registry;
+
+using NodeId = std::uint64_t;  // stable across renames; never reused within a graph
+inline constexpr NodeId kNoNode = 0;
+
+// One port of one node: an output (wire source) or an input (wire target).
+struct Plug {
+  NodeId node = kNoNode;
+  std::string port;
+  friend bool operator==(const Plug&, const Plug&) = default;
+};
+
+struct Wire {
+  Plug from;  // an output
+  Plug to;    // an input
+  friend bool operator==(const Wire&, const Wire&) = default;
+};
+
+enum class NodeState { Dirty, Computing, Clean, Failed };
+const char* to_string(NodeState state);
+
+struct ExposedParam {
+  std::string name;  // public, stable: what presets, the CLI (--set) and groups use
+  NodeId node = kNoNode;
+  std::string param;
+};
+
+// Callbacks come after the edit is applied and the graph unlocked, so an observer may query the
+// graph. Evaluation callbacks (state, progress) come from worker threads: a UI must hand them
+// to its own thread.
+class GraphObserver {
+ public:
+  virtual ~GraphObserver() = default;
+  virtual void node_added(NodeId) {}
+  virtual void node_removed(NodeId, const std::string& /*name*/) {}
+  virtual void node_renamed(NodeId, const std::string& /*old_name*/) {}
+  virtual void wire_changed(const Wire&, bool /*connected*/) {}
+  virtual void param_changed(NodeId, const std::string& /*param*/) {}
+  virtual void evaluation_state_changed(NodeId, NodeState) {}
+  virtual void node_progress(NodeId, double /*fraction*/) {}
+};
+
+class Graph {
+ public:
+  explicit Graph(const Registry& registry);
+  ~Graph();
+  Graph(const Graph&) = delete;
+  Graph& operator=(const Graph&) = delete;
+
+  const Registry& registry() const { return registry_; }
+
+  // --- editing (each throws EditError naming what is wrong, and then changes nothing) ---
+  // An empty name becomes the type name plus a number ("Blur1"). Names are unique.
+  NodeId add_node(std::string_view type, std::string name = "");
+  // A node built by the caller (e.g. a Group); it must carry a registered type.
+  NodeId add_node(std::unique_ptr<Node> node, std::string name = "");
+  void remove_node(NodeId id);  // and its wires and exposures
+  void rename_node(NodeId id, std::string name);
+  // from must be an output, to an input with no wire yet, types equal (or either "Any"), and the
+  // wire may not close a cycle ("cycle: A -> B -> A").
+  void connect(const Plug& from, const Plug& to);
+  void disconnect(const Plug& to);  // no-op if the input is unwired
+  // Setting a value equal to the current one changes nothing and dirties nothing.
+  void set_param(NodeId id, std::string_view param, const ParamValue& value);
+  void set_enabled(NodeId id, bool enabled);  // disabling needs a declared pass-through
+  // Feeds a value from code into a node (an Input node outputs it). Identical content (same
+  // hash) dirties nothing.
+  void set_external_value(NodeId id, ValuePtr value);
+
+  void expose(std::string public_name, NodeId id, std::string param);
+  void unexpose(std::string_view public_name);
+  void set_exposed(std::string_view public_name, const ParamValue& value);
+
+  void set_position(NodeId id, double x, double y);
+  // Path parameters are resolved against this folder (a preset's folder) when evaluated.
+  void set_base_dir(std::string dir);
+
+  // --- queries ---
+  std::vector<NodeId> nodes() const;         // creation order
+  NodeId find(std::string_view name) const;  // kNoNode if absent
+  NodeId id(std::string_view name) const;    // EditError if absent
+  std::string name(NodeId id) const;
+  std::string type(NodeId id) const;
+  std::shared_ptr<const Node> node(NodeId id) const;
+  ParamValue param(NodeId id, std::string_view param) const;
+  bool enabled(NodeId id) const;
+  ValuePtr external_value(NodeId id) const;
+  std::optional<std::array<double, 2>> position(NodeId id) const;
+  std::string base_dir() const;
+  std::vector<Wire> wires() const;  // by target node creation order, then input order
+  std::optional<Plug> source(const Plug& input) const;
+  std::vector<ExposedParam> exposed() const;
+  ParamValue exposed_value(std::string_view public_name) const;
+  ParamSpec exposed_spec(std::string_view public_name) const;
+  NodeState state(NodeId id) const;
+  std::string error(NodeId id) const;  // last evaluation error, empty if none
+  // Hash of everything that affects evaluation: types, versions, names, parameters, enabled
+  // flags, wires (not positions). Groups use it as their instance hash.
+  Hash128 structure_hash() const;
+
+  // Plug from "Node.port" text; EditError if the node is unknown.
+  Plug plug(std::string_view dotted) const;
+
+  void add_observer(GraphObserver* observer);
+  void remove_observer(GraphObserver* observer);
+
+  // Requests cancellation of every evaluation running on this graph (edits do this first).
+  void cancel_evaluations();
+
+  struct Impl;  // shared with the evaluator (graph_impl.hpp)
+  Impl& impl() const { return *impl_; }
+
+ private:
+  const Registry& registry_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fg::graph

@@ -1,0 +1,54 @@
+// Node parameters: typed knobs with a default, an optional range or enum choices, a doc string
+// and a UI hint. Their values take part in every output's cache key.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "graph/hash.hpp"
+
+namespace fg::graph {
+
+enum class ParamKind { Bool, Int, Double, String, Path, Enum, Doubles };
+
+// Path and Enum values are strings; Doubles is a vector of doubles (e.g. a colour, a vector).
+using ParamValue = std::variant<bool, std::int64_t, double, std::string, std::vector<double>>;
+
+const char* to_string(ParamKind kind);
+
+struct ParamSpec {
+  std::string name;
+  ParamKind kind = ParamKind::Double;
+  ParamValue default_value = 0.0;
+  std::optional<double> min;  // Int/Double (and every Doubles element)
+  std::optional<double> max;
+  std::vector<std::string> choices;  // Enum only
+  std::string doc;
+  std::string ui_hint;  // free-form for the editor: "slider", "file:*.obj", ...
+
+  // Fluent construction: ParamSpec::real("gain", 1.0).range(0, 10).describe("...").
+  static ParamSpec boolean(std::string name, bool value);
+  static ParamSpec integer(std::string name, std::int64_t value);
+  static ParamSpec real(std::string name, double value);
+  static ParamSpec text(std::string name, std::string value);
+  static ParamSpec path(std::string name, std::string value);
+  static ParamSpec choice(std::string name, std::vector<std::string> choices, std::string value);
+  static ParamSpec reals(std::string name, std::vector<double> value);
+  ParamSpec& range(double lo, double hi);
+  ParamSpec& describe(std::string text);
+  ParamSpec& hint(std::string text);
+
+  // Converts `value` to this parameter's representation (an Int given to a Double parameter is
+  // widened, a whole Double given to an Int narrowed) and checks range and choices; throws
+  // EditError with a message starting with `context` (e.g. "node 'Blur1' parameter 'radius'").
+  ParamValue coerce(const ParamValue& value, const std::string& context) const;
+};
+
+void hash_param(Hasher& h, const ParamValue& value);
+// Human-readable value for messages and the CLI: true, 3, 0.5, "text", [1, 2].
+std::string format_param(const ParamValue& value);
+
+}  // namespace fg::graph

@@ -1,0 +1,262 @@
+#include "graph/evaluator.hpp"
+
+#include <gtest/gtest.h>
+
+#include "graph/builtin_nodes.hpp"
+#include "graph/registry.hpp"
+#include "tests/graph/test_nodes.hpp"
+
+namespace fg::graph {
+namespace {
+
+using testing::compute_log;
+
+class GraphEvaluatorTest : public ::testing::Test {
+ protected:
+  GraphEvaluatorTest() : graph(registry), evaluator(graph, cache, *executor) {
+    testing::register_test_nodes(registry);
+    compute_log().clear();
+  }
+
+  NodeId add(const std::string& type, const std::string& name) {
+    return graph.add_node(type, name);
+  }
+  void wire(const std::string& from, const std::string& to) {
+    graph.connect(graph.plug(from), graph.plug(to));
+  }
+  double value(const std::string& plug) {
+    EvalResult r = evaluator.evaluate(graph.plug(plug));
+    EXPECT_TRUE(r.ok()) << r.error;
+    const double* v = r.value ? value_if<double>(*r.value) : nullptr;
+    return v ? *v : -12345;
+  }
+
+  // C = Const(2) -> S = Scale(x3) -> A = Add(S, K), K = Const(10)
+  void build_small_graph() {
+    graph.set_param(add("Const", "C"), "value", 2.0);
+    graph.set_param(add("Scale", "S"), "factor", 3.0);
+    graph.set_param(add("Const", "K"), "value", 10.0);
+    add("Add", "A");
+    wire("C.out", "S.in");
+    wire("S.out", "A.a");
+    wire("K.out", "A.b");
+  }
+
+  Registry registry;
+  Cache cache;
+  std::unique_ptr<Executor> executor = make_serial_executor();
+  Graph graph;
+  Evaluator evaluator;
+};
+
+TEST_F(GraphEvaluatorTest, EvaluatingTwiceComputesOnce) {
+  build_small_graph();
+  EXPECT_EQ(value("A.out"), 16.0);
+  EXPECT_EQ(compute_log().total(), 4);
+  EXPECT_EQ(value("A.out"), 16.0);
+  EXPECT_EQ(compute_log().total(), 4);
+}
+
+TEST_F(GraphEvaluatorTest, PullComputesOnlyWhatTheOutputNeeds) {
+  build_small_graph();
+  EXPECT_EQ(value("S.out"), 6.0);
+  EXPECT_EQ(compute_log().names(), (std::vector<std::string>{"C", "S"}));
+}
+
+TEST_F(GraphEvaluatorTest, ChangingOneParameterRecomputesThatNodeAndDownstreamOnly) {
+  build_small_graph();
+  value("A.out");
+  compute_log().clear();
+  graph.set_param(graph.id("S"), "factor", 4.0);
+  EXPECT_EQ(graph.state(graph.id("C")), NodeState::Clean);
+  EXPECT_EQ(graph.state(graph.id("K")), NodeState::Clean);
+  EXPECT_EQ(graph.state(graph.id("S")), NodeState::Dirty);
+  EXPECT_EQ(graph.state(graph.id("A")), NodeState::Dirty);
+  EXPECT_EQ(value("A.out"), 18.0);
+  EXPECT_EQ(compute_log().names(), (std::vector<std::string>{"S", "A"}));
+}
+
+TEST_F(GraphEvaluatorTest, SettingAnEqualParameterValueDirtiesNothing) {
+  build_small_graph();
+  value("A.out");
+  graph.set_param(graph.id("S"), "factor", 3.0);
+  EXPECT_EQ(graph.state(graph.id("S")), NodeState::Clean);
+}
+
+TEST_F(GraphEvaluatorTest, IdenticalUpstreamValueStopsPropagation) {
+  // C(2) -> Clamp(max 100) -> S -> A: raising max keeps Clamp's output 2, so S and A hit.
+  graph.set_param(add("Const", "C"), "value", 2.0);
+  add("Clamp", "M");
+  add("Scale", "S");
+  add("Add", "A");
+  wire("C.out", "M.in");
+  wire("M.out", "S.in");
+  wire("S.out", "A.a");
+  EXPECT_EQ(value("A.out"), 2.0);
+  compute_log().clear();
+  graph.set_param(graph.id("M"), "max", 200.0);
+  EXPECT_EQ(value("A.out"), 2.0);
+  EXPECT_EQ(compute_log().names(), std::vector<std::string>{"M"});
+  EXPECT_EQ(graph.state(graph.id("A")), NodeState::Clean);
+}
+
+TEST_F(GraphEvaluatorTest, ReconnectingAWireThatBringsTheSameValueRecomputesNothing) {
+  build_small_graph();
+  value("A.out");
+  compute_log().clear();
+  graph.disconnect(graph.plug("A.b"));
+  graph.connect(graph.plug("K.out"), graph.plug("A.b"));
+  EXPECT_EQ(value("A.out"), 16.0);
+  EXPECT_EQ(compute_log().total(), 0);
+}
+
+TEST_F(GraphEvaluatorTest, DiamondComputesTheSharedUpstreamOnce) {
+  graph.set_param(add("Const", "C"), "value", 1.0);
+  graph.set_param(add("Scale", "L"), "factor", 2.0);
+  graph.set_param(add("Scale", "R"), "factor", 3.0);
+  add("Add", "A");
+  wire("C.out", "L.in");
+  wire("C.out", "R.in");
+  wire("L.out", "A.a");
+  wire("R.out", "A.b");
+  EXPECT_EQ(value("A.out"), 5.0);
+  EXPECT_EQ(compute_log().count("C"), 1);
+  EXPECT_EQ(compute_log().total(), 4);
+}
+
+TEST_F(GraphEvaluatorTest, TwoNodesWithEqualKeysShareOneCacheEntry) {
+  graph.set_param(add("Const", "C1"), "value", 5.0);
+  graph.set_param(add("Const", "C2"), "value", 5.0);
+  EXPECT_EQ(value("C1.out"), 5.0);
+  EXPECT_EQ(value("C2.out"), 5.0);
+  EXPECT_EQ(compute_log().names(), std::vector<std::string>{"C1"});
+}
+
+TEST_F(GraphEvaluatorTest, CacheLimitEvictsLeastRecentlyUsed) {
+  // Three 8 kB blobs in a cache that holds two.
+  for (const char* n : {"B1", "B2", "B3"}) graph.set_param(add("Blob", n), "value", double(n[1]));
+  const std::size_t blob = make_value(std::vector<double>(1000))->byte_size();
+  cache.set_limit(2 * blob + blob / 2);
+  evaluator.evaluate(graph.plug("B1.out"));
+  evaluator.evaluate(graph.plug("B2.out"));
+  evaluator.evaluate(graph.plug("B1.out"));  // B1 is now the most recently used
+  evaluator.evaluate(graph.plug("B3.out"));  // evicts B2
+  EXPECT_EQ(cache.stats().evictions, 1u);
+  EXPECT_EQ(cache.stats().entries, 2u);
+  EXPECT_LE(cache.stats().bytes, cache.stats().limit);
+  compute_log().clear();
+  evaluator.evaluate(graph.plug("B1.out"));
+  evaluator.evaluate(graph.plug("B3.out"));
+  EXPECT_EQ(compute_log().total(), 0);
+  evaluator.evaluate(graph.plug("B2.out"));
+  EXPECT_EQ(compute_log().names(), std::vector<std::string>{"B2"});
+}
+
+TEST_F(GraphEvaluatorTest, EvictedUpstreamIsRecomputedOnlyWhenNeeded) {
+  build_small_graph();
+  value("A.out");
+  cache.clear();
+  compute_log().clear();
+  EXPECT_EQ(value("A.out"), 16.0);
+  EXPECT_EQ(compute_log().total(), 4);
+}
+
+TEST_F(GraphEvaluatorTest, FailedNodeNamesNodeAndPortAndDownstreamSaysUpstreamFailed) {
+  graph.set_param(add("Const", "C"), "value", 1.0);
+  add("Fail", "F");
+  add("Scale", "S");
+  wire("C.out", "F.in");
+  wire("F.out", "S.in");
+  EvalResult f = evaluator.evaluate(graph.plug("F.out"));
+  EXPECT_EQ(f.error, "F.out: deliberate failure");
+  EXPECT_EQ(f.failed_node, "F");
+  EvalResult s = evaluator.evaluate(graph.plug("S.out"));
+  EXPECT_EQ(s.error, "S.in: upstream failed: F");
+  EXPECT_EQ(s.cause, "F.out: deliberate failure");
+  EXPECT_EQ(graph.state(graph.id("F")), NodeState::Failed);
+  EXPECT_EQ(graph.error(graph.id("S")), "S.in: upstream failed: F");
+  // A failure is remembered until an edit: no second attempt.
+  compute_log().clear();
+  evaluator.evaluate(graph.plug("S.out"));
+  EXPECT_EQ(compute_log().total(), 0);
+  graph.set_param(graph.id("F"), "fail", false);
+  EXPECT_EQ(value("S.out"), 1.0);
+}
+
+TEST_F(GraphEvaluatorTest, UnwiredRequiredInputIsAnErrorNamingThePort) {
+  add("Scale", "S");
+  EXPECT_EQ(evaluator.evaluate(graph.plug("S.out")).error, "S.in: input is not connected");
+}
+
+TEST_F(GraphEvaluatorTest, DisabledNodeForwardsItsPassThroughInput) {
+  build_small_graph();
+  EXPECT_EQ(value("A.out"), 16.0);
+  compute_log().clear();
+  graph.set_enabled(graph.id("S"), false);
+  EXPECT_EQ(value("A.out"), 12.0);
+  EXPECT_EQ(compute_log().names(), std::vector<std::string>{"A"});
+  compute_log().clear();
+  graph.set_enabled(graph.id("S"), true);
+  EXPECT_EQ(value("A.out"), 16.0);  // both served from cache
+  EXPECT_EQ(compute_log().total(), 0);
+  EXPECT_THROW(graph.set_enabled(graph.id("C"), false), EditError);
+}
+
+TEST_F(GraphEvaluatorTest, InputNodeValueIsHashedByContent) {
+  const NodeId in = add(kInputType, "In");
+  add("Scale", "S");
+  wire("In.value", "S.in");
+  EXPECT_EQ(evaluator.evaluate(graph.plug("S.out")).cause,
+            "In.value: no value was set on this input");
+  graph.set_external_value(in, make_value(4.0));
+  EXPECT_EQ(value("S.out"), 4.0);
+  compute_log().clear();
+  graph.set_external_value(in, make_value(4.0));  // another object, same content
+  EXPECT_EQ(value("S.out"), 4.0);
+  EXPECT_EQ(compute_log().total(), 0);
+  graph.set_external_value(in, make_value(5.0));
+  EXPECT_EQ(value("S.out"), 5.0);
+  EXPECT_EQ(compute_log().names(), std::vector<std::string>{"S"});
+  graph.set_param(in, "type", std::string("Int"));
+  EXPECT_EQ(evaluator.evaluate(graph.plug("S.out")).error, "S.in: upstream failed: In");
+}
+
+TEST_F(GraphEvaluatorTest, NodeWithoutOutputsRunsOncePerInputContent) {
+  class Sink : public Node {
+   public:
+    Sink() { add_input("in", "Double"); }
+    void compute(ComputeContext& ctx) const override { compute_log().record(ctx.node_name()); }
+  };
+  registry.register_node<Sink>({"Sink", "Test", 1, ""});
+  graph.set_param(add("Const", "C"), "value", 1.0);
+  add("Sink", "Out");
+  wire("C.out", "Out.in");
+  EXPECT_TRUE(evaluator.evaluate(Plug{graph.id("Out"), ""}).ok());
+  EXPECT_TRUE(evaluator.evaluate(Plug{graph.id("Out"), ""}).ok());
+  EXPECT_EQ(compute_log().count("Out"), 1);
+}
+
+TEST_F(GraphEvaluatorTest, WrongOutputTypeIsReported) {
+  class Liar : public Node {
+   public:
+    Liar() { add_output("out", "Double"); }
+    void compute(ComputeContext& ctx) const override { ctx.output("out", std::string("x")); }
+  };
+  registry.register_node<Liar>({"Liar", "Test", 1, ""});
+  add("Liar", "L");
+  EXPECT_EQ(evaluator.evaluate(graph.plug("L.out")).error,
+            "L.out: compute() produced String, declared Double");
+}
+
+TEST_F(GraphEvaluatorTest, CountersSeparateComputesFromHits) {
+  build_small_graph();
+  value("A.out");
+  EXPECT_EQ(evaluator.counters().computed, 4u);
+  graph.set_param(graph.id("K"), "value", 10.0);  // equal: no change
+  value("A.out");
+  EXPECT_EQ(evaluator.counters().computed, 4u);
+  EXPECT_GE(evaluator.counters().cache_hits, 1u);
+}
+
+}  // namespace
+}  // namespace fg::graph
