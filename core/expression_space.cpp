@@ -76,7 +76,7 @@ RegionExpressionSpace compare_expression_space(const Eigen::MatrixXd& target_dat
   }
   space.variance = all_variance.head(kept);
   space.variance_fraction_kept = space.total_variance > 0 ? cumulative / space.total_variance : 0;
-  space.axes = right.leftCols(kept);
+  space.axes = kept > 0 ? Eigen::MatrixXd(right.leftCols(kept)) : Eigen::MatrixXd(D, 0);
   for (Eigen::Index a = 0; a < kept; ++a) {
     Eigen::Index peak;
     space.axes.col(a).cwiseAbs().maxCoeff(&peak);
