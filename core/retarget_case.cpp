@@ -17,9 +17,9 @@ namespace {
 namespace fs = std::filesystem;
 
 // case.json (optional, written by write_case): {"fps": 30}. The OBJ sequences carry no rate.
-double read_case_fps(const fs::path& dir) {
+std::optional<double> read_case_fps(const fs::path& dir) {
   const fs::path path = dir / "case.json";
-  if (!fs::exists(path)) return 30.0;
+  if (!fs::exists(path)) return std::nullopt;
   nlohmann::json root;
   try {
     root = nlohmann::json::parse(read_file(path));
@@ -32,11 +32,12 @@ double read_case_fps(const fs::path& dir) {
   return root["fps"].get<double>();
 }
 
-Animation read_case_source(const fs::path& source, double fps) {
-  if (fs::is_directory(source / "frames")) return read_obj_sequence(source / "frames", fps);
+Animation read_case_source(const fs::path& source, std::optional<double> fps) {
+  if (fs::is_directory(source / "frames"))
+    return read_obj_sequence(source / "frames", fps.value_or(30.0));
   for (const char* name : {"animation.glb", "animation.gltf"})
     if (fs::exists(source / name)) return read_gltf_animation(source / name, fps);
-  if (fs::exists(source / "markers.csv")) return read_marker_csv(source / "markers.csv");
+  if (fs::exists(source / "markers.csv")) return read_marker_csv(source / "markers.csv", fps);
   if (fs::exists(source / "markers.trc")) return read_marker_trc(source / "markers.trc");
   throw InputError(source.string() +
                    ": no source animation (frames/, animation.glb, markers.csv or markers.trc)");
@@ -65,7 +66,7 @@ void check_source_markers(const MarkerSet& markers, const Animation& source,
 
 RetargetCase read_case(const fs::path& dir) {
   if (!fs::is_directory(dir)) throw InputError(dir.string() + ": no such case folder");
-  const double fps = read_case_fps(dir);
+  const std::optional<double> fps = read_case_fps(dir);
   RetargetCase c;
   const fs::path source_neutral = dir / "source" / "neutral.obj";
   if (fs::exists(source_neutral)) c.source_neutral = read_obj(source_neutral);
@@ -101,7 +102,7 @@ RetargetCase read_case(const fs::path& dir) {
 
   const fs::path truth = dir / "truth";
   if (fs::is_directory(truth)) {
-    c.truth = read_obj_sequence(truth, fps);
+    c.truth = read_obj_sequence(truth, fps.value_or(c.source.fps));
     if (c.truth->points_per_frame() != c.target.num_vertices()) {
       throw InputError(truth.string() + ": the frames have " +
                        std::to_string(c.truth->points_per_frame()) +

@@ -62,3 +62,12 @@ inline std::filesystem::path shared_data(const std::string& name) {
             << "message: " << e.what() << "\nmissing: " << part;                      \
     }                                                                                 \
   } while (0)
+
+namespace fg::testing {
+
+inline std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+}  // namespace fg::testing
