@@ -1,0 +1,344 @@
+#include "graph/preset.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "graph/builtin_nodes.hpp"
+#include "graph/registry.hpp"
+
+namespace fg::graph {
+namespace {
+
+using Json = nlohmann::ordered_json;
+namespace fs = std::filesystem;
+
+// --- saving ----------------------------------------------------------------------------------
+
+Json param_to_json(const ParamValue& value) {
+  return std::visit([](const auto& v) { return Json(v); }, value);
+}
+
+// `overrides` replaces some parameter values ("node.param" -> value): a group saves its inner
+// graph with the group's defaults, not with whatever its last compute set.
+Json graph_to_json(const Graph& graph, const std::map<std::string, ParamValue>& overrides = {}) {
+  Json j;
+  j["format_version"] = kPresetFormatVersion;
+  Json nodes = Json::array();
+  Json positions = Json::object();
+  for (NodeId id : graph.nodes()) {
+    const std::string name = graph.name(id);
+    const auto node = graph.node(id);
+    const NodeTypeInfo& info = node->type_info();
+    Json n;
+    n["name"] = name;
+    n["type"] = info.name;
+    n["type_version"] = info.version;
+    if (!graph.enabled(id)) n["enabled"] = false;
+    if (auto ref = dynamic_cast<const ReferenceNode*>(node.get())) n["reference"] = ref->path();
+    Json params = Json::object();
+    for (const ParamSpec& p : node->params()) {
+      auto o = overrides.find(name + "." + p.name);
+      params[p.name] = param_to_json(o != overrides.end() ? o->second : graph.param(id, p.name));
+    }
+    n["params"] = std::move(params);
+    auto group = dynamic_cast<const GroupNode*>(node.get());
+    if (group && !dynamic_cast<const ReferenceNode*>(node.get())) {
+      std::map<std::string, ParamValue> defaults;
+      for (const ExposedParam& e : group->inner().exposed())
+        defaults[group->inner().name(e.node) + "." + e.param] =
+            node->params()[node->param_index(e.name)].default_value;
+      n["graph"] = graph_to_json(group->inner(), defaults);
+    }
+    nodes.push_back(std::move(n));
+    if (auto pos = graph.position(id)) positions[name] = Json::array({(*pos)[0], (*pos)[1]});
+  }
+  j["nodes"] = std::move(nodes);
+  Json wires = Json::array();
+  for (const Wire& w : graph.wires())
+    wires.push_back(Json{{"from", graph.name(w.from.node) + "." + w.from.port},
+                         {"to", graph.name(w.to.node) + "." + w.to.port}});
+  j["wires"] = std::move(wires);
+  Json exposed = Json::object();
+  for (const ExposedParam& e : graph.exposed())
+    exposed[e.name] = graph.name(e.node) + "." + e.param;
+  j["exposed"] = std::move(exposed);
+  j["ui"] = Json{{"positions", std::move(positions)}};
+  return j;
+}
+
+// --- loading ---------------------------------------------------------------------------------
+
+struct LoadScope {
+  const Registry& registry;
+  std::string source;
+  std::string base_dir;
+  std::vector<std::string> reference_chain;  // absolute paths being loaded, for cycles
+};
+
+[[noreturn]] void fail(const LoadScope& scope, const std::string& message) {
+  throw PresetError(scope.source + ": " + message);
+}
+
+// "file:line:column: malformed JSON: what", with nlohmann's own position prefix removed.
+PresetError parse_failure(const std::string& source, std::string_view text,
+                          const Json::parse_error& e) {
+  // e.byte counts from 1 and points at the offending character.
+  const std::size_t byte = e.byte > 0 ? e.byte - 1 : 0;
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  std::string what = e.what();
+  if (auto cut = what.find(": "); cut != std::string::npos && what.find("column") < cut)
+    what = what.substr(cut + 2);
+  return PresetError(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                     ": malformed JSON: " + what);
+}
+
+ParamValue param_from_json(const LoadScope& scope, const Json& v, const std::string& what) {
+  if (v.is_boolean()) return v.get<bool>();
+  if (v.is_number_integer()) return v.get<std::int64_t>();
+  if (v.is_number_float()) return v.get<double>();
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_array()) {
+    std::vector<double> out;
+    for (const Json& x : v) {
+      if (!x.is_number()) fail(scope, what + ": arrays may hold numbers only");
+      out.push_back(x.get<double>());
+    }
+    return out;
+  }
+  fail(scope, what + ": unsupported value " + v.dump());
+}
+
+const Json& member(const LoadScope& scope, const Json& object, const char* key,
+                   const std::string& where, bool (Json::*is)() const noexcept, const char* kind) {
+  auto it = object.find(key);
+  if (it == object.end()) fail(scope, where + ": missing \"" + key + "\"");
+  if (!((*it).*is)()) fail(scope, where + ": \"" + key + "\" must be " + kind);
+  return *it;
+}
+
+std::unique_ptr<Graph> graph_from_json(LoadScope& scope, const Json& j);
+
+std::unique_ptr<Node> reference_from_file(LoadScope& scope, const std::string& path) {
+  fs::path full = fs::path(path).is_absolute() ? fs::path(path) : fs::path(scope.base_dir) / path;
+  full = full.lexically_normal();
+  const std::string key = fs::weakly_canonical(full).string();
+  for (const auto& seen : scope.reference_chain)
+    if (seen == key) {
+      std::string chain;
+      for (const auto& s : scope.reference_chain) chain += s + " -> ";
+      fail(scope, "reference cycle: " + chain + key);
+    }
+  std::ifstream in(full, std::ios::binary);
+  if (!in) fail(scope, "cannot open referenced preset '" + full.string() + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  Json j;
+  try {
+    j = Json::parse(text.str());
+  } catch (const Json::parse_error& e) {
+    throw parse_failure(full.string(), text.str(), e);
+  }
+  LoadScope inner{scope.registry, full.string(), full.parent_path().string(),
+                  scope.reference_chain};
+  inner.reference_chain.push_back(key);
+  auto node = std::make_unique<ReferenceNode>(graph_from_json(inner, j), path);
+  scope.registry.adopt(*node, kReferenceType);
+  return node;
+}
+
+std::unique_ptr<Graph> graph_from_json(LoadScope& scope, const Json& j) {
+  if (!j.is_object()) fail(scope, "a preset must be a JSON object");
+  const Json& format =
+      member(scope, j, "format_version", "preset", &Json::is_number_integer, "an integer");
+  if (format.get<int>() > kPresetFormatVersion)
+    fail(scope, "format_version " + std::to_string(format.get<int>()) +
+                    " is newer than this build reads (" + std::to_string(kPresetFormatVersion) +
+                    ")");
+  auto graph = std::make_unique<Graph>(scope.registry);
+  graph->set_base_dir(scope.base_dir);
+  std::map<std::string, std::map<std::string, std::string>> renamed_ports;  // node -> old -> new
+
+  const Json& nodes = member(scope, j, "nodes", "preset", &Json::is_array, "an array");
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const Json& n = nodes[i];
+    const std::string where = "node #" + std::to_string(i + 1);
+    if (!n.is_object()) fail(scope, where + ": must be an object");
+    const std::string name = member(scope, n, "name", where, &Json::is_string, "a string");
+    const std::string what = "node '" + name + "'";
+    const std::string type = member(scope, n, "type", what, &Json::is_string, "a string");
+    const int version =
+        member(scope, n, "type_version", what, &Json::is_number_integer, "an integer").get<int>();
+    const NodeTypeEntry* entry = scope.registry.find(type);
+    if (!entry)
+      fail(scope, what + ": unknown node type '" + type +
+                      "' (is a plugin missing from FACEGRAPH_PLUGIN_PATH?)");
+    const int current = entry->info->version;
+    if (version > current)
+      fail(scope, what + ": type '" + type + "' version " + std::to_string(version) +
+                      " is newer than this build's version " + std::to_string(current));
+
+    NodeUpgrade upgrade;
+    if (auto p = n.find("params"); p != n.end()) {
+      if (!p->is_object()) fail(scope, what + ": \"params\" must be an object");
+      for (const auto& [key, value] : p->items())
+        upgrade.params[key] = param_from_json(scope, value, what + " parameter '" + key + "'");
+    }
+    for (int v = version; v < current; ++v) {
+      const Upgrader* up = scope.registry.upgrader(type, v);
+      if (!up)
+        fail(scope, what + ": type '" + type + "' version " + std::to_string(v) +
+                        " has no upgrader to version " + std::to_string(v + 1));
+      std::map<std::string, std::string> before = upgrade.renamed_ports;
+      upgrade.renamed_ports.clear();
+      try {
+        (*up)(upgrade);
+      } catch (const std::exception& e) {
+        fail(scope, what + ": upgrading '" + type + "' from version " + std::to_string(v) +
+                        " failed: " + e.what());
+      }
+      // Compose renames: a port renamed a->b then b->c ends as a->c.
+      for (auto& [old_name, new_name] : before)
+        if (auto it = upgrade.renamed_ports.find(new_name); it != upgrade.renamed_ports.end())
+          new_name = it->second;
+      for (const auto& [old_name, new_name] : upgrade.renamed_ports)
+        before.emplace(old_name, new_name);
+      upgrade.renamed_ports = std::move(before);
+    }
+    renamed_ports[name] = upgrade.renamed_ports;
+
+    std::unique_ptr<Node> node;
+    if (type == kGroupType) {
+      const Json& inner = member(scope, n, "graph", what, &Json::is_object, "an object");
+      LoadScope nested = scope;
+      nested.source = scope.source + " (group '" + name + "')";
+      node = std::make_unique<GroupNode>(graph_from_json(nested, inner));
+      scope.registry.adopt(*node, kGroupType);
+    } else if (type == kReferenceType) {
+      node = reference_from_file(scope,
+                                 member(scope, n, "reference", what, &Json::is_string, "a string"));
+    } else {
+      node = scope.registry.create(type);
+    }
+    NodeId id = kNoNode;
+    try {
+      id = graph->add_node(std::move(node), name);
+      for (const auto& [key, value] : upgrade.params) {
+        if (graph->node(id)->param_index(key) < 0)
+          fail(scope, what + ": type '" + type + "' version " + std::to_string(current) +
+                          " has no parameter '" + key + "'");
+        graph->set_param(id, key, value);
+      }
+      if (auto e = n.find("enabled"); e != n.end()) {
+        if (!e->is_boolean()) fail(scope, what + ": \"enabled\" must be true or false");
+        graph->set_enabled(id, e->get<bool>());
+      }
+    } catch (const EditError& e) {
+      fail(scope, e.what());
+    }
+  }
+
+  auto renamed = [&](const std::string& plug) {
+    const auto dot = plug.find('.');
+    if (dot == std::string::npos) return plug;
+    const std::string node = plug.substr(0, dot), port = plug.substr(dot + 1);
+    auto map = renamed_ports.find(node);
+    if (map == renamed_ports.end()) return plug;
+    auto it = map->second.find(port);
+    return it == map->second.end() ? plug : node + "." + it->second;
+  };
+  if (auto w = j.find("wires"); w != j.end()) {
+    if (!w->is_array()) fail(scope, "\"wires\" must be an array");
+    for (const Json& wire : *w) {
+      if (!wire.is_object()) fail(scope, "each wire must be an object");
+      const std::string from = member(scope, wire, "from", "wire", &Json::is_string, "a string");
+      const std::string to = member(scope, wire, "to", "wire", &Json::is_string, "a string");
+      try {
+        graph->connect(graph->plug(renamed(from)), graph->plug(renamed(to)));
+      } catch (const EditError& e) {
+        fail(scope, "wire " + from + " -> " + to + ": " + e.what());
+      }
+    }
+  }
+  if (auto x = j.find("exposed"); x != j.end()) {
+    if (!x->is_object()) fail(scope, "\"exposed\" must be an object");
+    for (const auto& [public_name, target] : x->items()) {
+      if (!target.is_string()) fail(scope, "exposed '" + public_name + "' must be \"node.param\"");
+      try {
+        const Plug p = graph->plug(target.get<std::string>());
+        graph->expose(public_name, p.node, p.port);
+      } catch (const EditError& e) {
+        fail(scope, "exposed '" + public_name + "': " + e.what());
+      }
+    }
+  }
+  if (auto ui = j.find("ui"); ui != j.end() && ui->is_object()) {
+    if (auto pos = ui->find("positions"); pos != ui->end() && pos->is_object())
+      for (const auto& [name, xy] : pos->items()) {
+        const NodeId id = graph->find(name);
+        if (id != kNoNode && xy.is_array() && xy.size() == 2 && xy[0].is_number() &&
+            xy[1].is_number())
+          graph->set_position(id, xy[0].get<double>(), xy[1].get<double>());
+      }
+  }
+  return graph;
+}
+
+}  // namespace
+
+std::string save_preset(const Graph& graph) {
+  return graph_to_json(graph).dump(2) + "\n";
+}
+
+void save_preset_file(const Graph& graph, const std::string& path) {
+  const std::string text = save_preset(graph);
+  const std::string temp = path + ".tmp";
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) throw PresetError(path + ": cannot write");
+    out << text;
+    if (!out.flush()) throw PresetError(path + ": write failed");
+  }
+  std::error_code ec;
+  fs::rename(temp, path, ec);
+  if (ec) throw PresetError(path + ": cannot rename temporary file: " + ec.message());
+}
+
+std::unique_ptr<Graph> load_preset(const Registry& registry, std::string_view text,
+                                   const std::string& source, const std::string& base_dir) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    throw parse_failure(source, text, e);
+  }
+  LoadScope scope{registry, source, base_dir, {}};
+  return graph_from_json(scope, j);
+}
+
+std::unique_ptr<Graph> load_preset_file(const Registry& registry, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw PresetError(path + ": cannot open");
+  std::stringstream text;
+  text << in.rdbuf();
+  return load_preset(registry, text.str(), path,
+                     fs::absolute(path).parent_path().lexically_normal().string());
+}
+
+std::unique_ptr<Node> make_reference_node(const Registry& registry, const std::string& path,
+                                          const std::string& base_dir) {
+  LoadScope scope{registry, path, base_dir, {}};
+  return reference_from_file(scope, path);
+}
+
+}  // namespace fg::graph
