@@ -1,6 +1,8 @@
 #include "core/io_weights.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -50,6 +52,197 @@ void write_weights_csv(const std::filesystem::path& path, const Weights& weights
     out += '\n';
   }
   write_file_atomically(path, out);
+}
+
+}  // namespace fg
+
+namespace fg {
+namespace {
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+void add_mapping(NameMapping& mapping, const std::string& from, const std::string& to) {
+  auto it = std::find_if(mapping.begin(), mapping.end(),
+                         [&](const auto& entry) { return entry.first == from; });
+  if (it == mapping.end()) {
+    mapping.push_back({from, {}});
+    it = mapping.end() - 1;
+  }
+  if (!to.empty()) it->second.push_back(to);
+}
+
+NameMapping read_json_mapping(const std::filesystem::path& path, const std::string& text) {
+  nlohmann::json root;
+  try {
+    root = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    const size_t byte = std::min(static_cast<size_t>(e.byte), text.size());
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + byte, '\n'));
+    throw InputError(file_line(path, line) + ": malformed JSON (" + e.what() + ")");
+  }
+  NameMapping mapping;
+  const auto add_target = [&](const std::string& from, const nlohmann::json& to,
+                              const std::string& where) {
+    if (to.is_string()) {
+      add_mapping(mapping, from, to.get<std::string>());
+    } else if (to.is_array()) {
+      add_mapping(mapping, from, "");
+      for (const nlohmann::json& t : to) {
+        if (!t.is_string()) throw InputError(where + ": targets must be strings");
+        add_mapping(mapping, from, t.get<std::string>());
+      }
+    } else {
+      throw InputError(where + ": the target must be a name or a list of names");
+    }
+  };
+  if (root.is_object()) {
+    for (const auto& [from, to] : root.items())
+      add_target(from, to, path.string() + ": \"" + from + "\"");
+  } else if (root.is_array()) {
+    for (size_t i = 0; i < root.size(); ++i) {
+      const std::string where = path.string() + ": entry " + std::to_string(i);
+      const nlohmann::json& entry = root[i];
+      if (!entry.is_object() || !entry.contains("from") || !entry["from"].is_string() ||
+          !entry.contains("to"))
+        throw InputError(where + " needs \"from\" (a name) and \"to\"");
+      add_target(entry["from"].get<std::string>(), entry["to"], where);
+    }
+  } else {
+    throw InputError(path.string() + ": a mapping is a JSON object or array");
+  }
+  return mapping;
+}
+
+}  // namespace
+
+Capture read_capture_csv(const std::filesystem::path& path) {
+  const CsvTable table = read_numeric_csv(path);
+  Capture capture;
+  int frame_column = -1;
+  int fps_column = -1;
+  std::vector<int> weight_columns;
+  for (size_t c = 0; c < table.columns.size(); ++c) {
+    const std::string name = lower(table.columns[c]);
+    if (name == "frame" || name == "frame_number") {
+      frame_column = static_cast<int>(c);
+    } else if (name == "fps") {
+      fps_column = static_cast<int>(c);
+    } else if (name != "sub_frame" && name != "timecode" && name != "blendshapecount") {
+      weight_columns.push_back(static_cast<int>(c));
+      capture.weights.shape_names.push_back(table.columns[c]);
+    }
+  }
+  if (frame_column < 0)
+    throw InputError(file_line(path, 1) + ": no 'frame' or 'frame_number' column");
+  capture.weights.frame_numbers = table.integer_column(frame_column, path);
+  for (size_t r = 1; r < capture.weights.frame_numbers.size(); ++r) {
+    if (capture.weights.frame_numbers[r] <= capture.weights.frame_numbers[r - 1])
+      throw InputError(file_line(path, table.lines[r]) + ": frame " +
+                       std::to_string(capture.weights.frame_numbers[r]) +
+                       " does not follow frame " +
+                       std::to_string(capture.weights.frame_numbers[r - 1]));
+  }
+  capture.weights.W.resize(table.values.rows(), static_cast<Eigen::Index>(weight_columns.size()));
+  for (size_t k = 0; k < weight_columns.size(); ++k)
+    capture.weights.W.col(static_cast<Eigen::Index>(k)) = table.values.col(weight_columns[k]);
+  if (fps_column >= 0) {
+    capture.fps = table.values(0, fps_column);
+    if (!(capture.fps > 0.0))
+      throw InputError(file_line(path, table.lines[0]) + ": fps must be positive");
+  }
+  return capture;
+}
+
+std::string arkit_rule_name(const std::string& arkit_name) {
+  std::string name = arkit_name;
+  if (!name.empty()) name[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(name[0])));
+  if (name.ends_with("Left") && name.size() > 4) return name.substr(0, name.size() - 4) + "_L";
+  if (name.ends_with("Right") && name.size() > 5) return name.substr(0, name.size() - 5) + "_R";
+  return name;
+}
+
+NameMapping read_name_mapping(const std::filesystem::path& path) {
+  const std::string text = read_file(path);
+  const size_t first = text.find_first_not_of(" \t\r\n\xEF\xBB\xBF");
+  if (first != std::string::npos && (text[first] == '{' || text[first] == '['))
+    return read_json_mapping(path, text);
+
+  NameMapping mapping;
+  const std::vector<std::string_view> lines = split_lines(text);
+  for (size_t l = 0; l < lines.size(); ++l) {
+    if (is_blank(lines[l]) || lines[l].front() == '#') continue;
+    const std::vector<std::string_view> fields = split_fields(lines[l], ',');
+    if (fields.size() != 2 || fields[0].empty()) {
+      throw InputError(file_line(path, static_cast<int>(l) + 1) + ": expected 'from,to', found " +
+                       std::to_string(fields.size()) + " fields");
+    }
+    if (mapping.empty() && lower(std::string(fields[0])) == "from" &&
+        lower(std::string(fields[1])) == "to")
+      continue;  // header
+    add_mapping(mapping, std::string(fields[0]), std::string(fields[1]));
+  }
+  return mapping;
+}
+
+MappedWeights map_weights_to_rig(const Weights& capture, const std::vector<std::string>& rig_shapes,
+                                 const NameMapping& mapping, const std::string& context) {
+  const auto shape_index = [&](const std::string& name) {
+    const auto it = std::find(rig_shapes.begin(), rig_shapes.end(), name);
+    return it == rig_shapes.end() ? -1 : static_cast<int>(it - rig_shapes.begin());
+  };
+  MappedWeights out;
+  out.weights.shape_names = rig_shapes;
+  out.weights.frame_numbers = capture.frame_numbers;
+  out.weights.W =
+      Eigen::MatrixXd::Zero(capture.W.rows(), static_cast<Eigen::Index>(rig_shapes.size()));
+  std::vector<int> driver(rig_shapes.size(), -1);
+
+  for (int c = 0; c < capture.num_shapes(); ++c) {
+    const std::string& column = capture.shape_names[static_cast<size_t>(c)];
+    std::vector<int> targets;
+    const auto listed = std::find_if(mapping.begin(), mapping.end(),
+                                     [&](const auto& entry) { return entry.first == column; });
+    if (listed != mapping.end()) {
+      if (listed->second.empty()) continue;  // ignored on purpose
+      for (const std::string& name : listed->second)
+        if (const int k = shape_index(name); k >= 0) targets.push_back(k);
+    } else {
+      // "JawLeft" is a direction, not a side: a rig shape "jawLeft" wins over the _L rule.
+      std::string lowered = column;
+      lowered[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(lowered[0])));
+      const std::string rule = arkit_rule_name(column);
+      if (const int direct = shape_index(lowered); direct >= 0) {
+        targets = {direct};
+      } else if (const int k = shape_index(rule); k >= 0) {
+        targets = {k};
+      } else if (shape_index(rule + "_L") >= 0 && shape_index(rule + "_R") >= 0) {
+        targets = {shape_index(rule + "_L"), shape_index(rule + "_R")};
+      } else if (const int own = shape_index(column); own >= 0) {
+        targets = {own};
+      }
+    }
+    if (targets.empty()) {
+      out.unmapped_columns.push_back(column);
+      continue;
+    }
+    for (const int k : targets) {
+      if (driver[static_cast<size_t>(k)] >= 0) {
+        throw InputError(context + ": columns '" +
+                         capture.shape_names[static_cast<size_t>(driver[static_cast<size_t>(k)])] +
+                         "' and '" + column + "' both drive shape '" +
+                         rig_shapes[static_cast<size_t>(k)] + "'");
+      }
+      driver[static_cast<size_t>(k)] = c;
+      out.weights.W.col(k) = capture.W.col(c);
+    }
+  }
+  for (size_t k = 0; k < rig_shapes.size(); ++k)
+    if (driver[k] < 0) out.undriven_shapes.push_back(rig_shapes[k]);
+  return out;
 }
 
 }  // namespace fg

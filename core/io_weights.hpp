@@ -1,9 +1,11 @@
-// Weights CSV: a `frame` column, then one column per shape name.
+// Weights CSV (a `frame` column, then one column per shape name) and blendshape captures such as
+// Apple ARKit / Live Link Face CSVs, mapped onto a rig's shape names by rule or by a mapping file.
 #pragma once
 
 #include <filesystem>
-#include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/weights.hpp"
 
@@ -13,7 +15,44 @@ namespace fg {
 // a row with the wrong number of fields, a non-numeric or non-finite value.
 Weights read_weights_csv(const std::filesystem::path& path);
 
-// Writes with max_digits10 digits, atomically.
+// Writes with the shortest exact digits (at most max_digits10), atomically.
 void write_weights_csv(const std::filesystem::path& path, const Weights& weights);
+
+// A capture CSV: frame numbers from a `frame` or `frame_number` column, the rate from an `fps`
+// column when there is one, and every other column a weight (capture metadata `sub_frame`,
+// `timecode` and `blendshapecount`, any case, are dropped).
+struct Capture {
+  Weights weights;   // the capture's own column names (e.g. "MouthSmileLeft")
+  double fps = 0.0;  // 0 when the file does not say
+};
+Capture read_capture_csv(const std::filesystem::path& path);
+
+// The ARKit naming rule: lower-case the first letter and turn a Left/Right suffix into _L/_R
+// ("MouthSmileLeft" → "mouthSmile_L", "JawOpen" → "jawOpen").
+std::string arkit_rule_name(const std::string& arkit_name);
+
+// Capture column → rig shape names (several when one column drives both halves; none to ignore
+// the column on purpose).
+using NameMapping = std::vector<std::pair<std::string, std::vector<std::string>>>;
+
+// A mapping file: CSV lines "from,to" (an optional "from,to" header; "to" may be empty to ignore
+// a column; a repeated "from" adds targets) or JSON, either {"From": "to"} / {"From": ["a", "b"]}
+// or [{"from": "From", "to": "to"}, ...]. Throws InputError naming the file (and line).
+NameMapping read_name_mapping(const std::filesystem::path& path);
+
+struct MappedWeights {
+  Weights weights;                            // one column per rig shape, in the rig's order
+  std::vector<std::string> unmapped_columns;  // capture columns that drive no rig shape
+  std::vector<std::string> undriven_shapes;   // rig shapes no column drives (their weight is 0)
+};
+
+// Maps `capture` onto `rig_shapes`. A column listed in `mapping` goes where it says (to shapes
+// the rig has); any other column by rule: the name with its first letter lower-cased if the rig
+// has it ("JawLeft" → "jawLeft": a direction, not a side), else arkit_rule_name, else both
+// its _L and _R halves if the rig has them (BrowInnerUp, CheekPuff), else the column's own name
+// if the rig has it, else it is reported in unmapped_columns. Throws InputError naming `context`
+// if two columns drive the same shape.
+MappedWeights map_weights_to_rig(const Weights& capture, const std::vector<std::string>& rig_shapes,
+                                 const NameMapping& mapping, const std::string& context);
 
 }  // namespace fg
