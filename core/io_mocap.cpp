@@ -14,6 +14,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Times written as frame / fps read back a hair off an integer rate: snap to it.
+double snap_rate(double fps) {
+  return std::abs(fps - std::round(fps)) < 1e-6 * fps ? std::round(fps) : fps;
+}
+
 // fps from the median spacing of increasing times; throws naming the line of a non-increasing one.
 double fps_from_times(const std::vector<double>& times, const std::vector<int>& lines,
                       const fs::path& path) {
@@ -26,10 +31,10 @@ double fps_from_times(const std::vector<double>& times, const std::vector<int>& 
     steps.push_back(times[i] - times[i - 1]);
   }
   if (steps.empty()) return 30.0;  // a single frame has no rate: the project default
-  std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
-  const double fps = 1.0 / steps[steps.size() / 2];
-  // Times written as frame / fps read back a hair off an integer rate: snap to it.
-  return std::abs(fps - std::round(fps)) < 1e-6 * fps ? std::round(fps) : fps;
+  // The lower median: a few dropped frames do not move it.
+  const size_t median = (steps.size() - 1) / 2;
+  std::nth_element(steps.begin(), steps.begin() + static_cast<long>(median), steps.end());
+  return snap_rate(1.0 / steps[median]);
 }
 
 std::vector<int> frames_from_times(const std::vector<double>& times, double fps) {
@@ -80,9 +85,15 @@ Animation read_marker_csv(const fs::path& path, std::optional<double> fps) {
   for (Eigen::Index r = 0; r < table.values.rows(); ++r)
     times[static_cast<size_t>(r)] = table.values(r, time_column);
   animation.fps = fps ? *fps : fps_from_times(times, table.lines, path);
+  if (frame_column >= 0) {
+    animation.frame_numbers = table.integer_column(frame_column, path);
+    // With frame numbers the rate is exact even across dropped frames.
+    const double frames = animation.frame_numbers.back() - animation.frame_numbers.front();
+    if (!fps && frames > 0) animation.fps = snap_rate(frames / (times.back() - times.front()));
+  } else {
+    animation.frame_numbers = frames_from_times(times, animation.fps);
+  }
   if (!(animation.fps > 0.0)) throw InputError(path.string() + ": fps must be positive");
-  animation.frame_numbers = frame_column >= 0 ? table.integer_column(frame_column, path)
-                                              : frames_from_times(times, animation.fps);
   const auto markers = static_cast<Eigen::Index>(xyz_columns.size());
   for (Eigen::Index r = 0; r < table.values.rows(); ++r) {
     Positions P(markers, 3);

@@ -12,9 +12,10 @@
 
 namespace fg {
 
-// fps: `fps` if given, else from the time column's median spacing. Throws InputError naming the
-// file and line on a missing time column, a marker without all of _x/_y/_z, a row with the
-// wrong field count, a non-numeric value or a gap (empty field), or times that do not increase.
+// fps: `fps` if given, else from the frame and time columns, else from the median time spacing.
+// Throws InputError naming the file and line on a missing time column, a marker without all of
+// _x/_y/_z, a row with the wrong field count, a non-numeric value or a gap (empty field), or times
+// that do not increase.
 Animation read_marker_csv(const std::filesystem::path& path, std::optional<double> fps = {});
 
 // fps from the header's DataRate. Same errors as read_marker_csv (a gap names the marker).
