@@ -314,16 +314,26 @@ void save_preset_file(const Graph& graph, const std::string& path) {
   if (ec) throw PresetError(path + ": cannot rename temporary file: " + ec.message());
 }
 
-std::unique_ptr<Graph> load_preset(const Registry& registry, std::string_view text,
-                                   const std::string& source, const std::string& base_dir) {
+namespace {
+
+std::unique_ptr<Graph> load_text(const Registry& registry, std::string_view text,
+                                 const std::string& source, const std::string& base_dir,
+                                 std::vector<std::string> chain) {
   Json j;
   try {
     j = Json::parse(text);
   } catch (const Json::parse_error& e) {
     throw parse_failure(source, text, e);
   }
-  LoadScope scope{registry, source, base_dir, {}};
+  LoadScope scope{registry, source, base_dir, std::move(chain)};
   return graph_from_json(scope, j);
+}
+
+}  // namespace
+
+std::unique_ptr<Graph> load_preset(const Registry& registry, std::string_view text,
+                                   const std::string& source, const std::string& base_dir) {
+  return load_text(registry, text, source, base_dir, {});
 }
 
 std::unique_ptr<Graph> load_preset_file(const Registry& registry, const std::string& path) {
@@ -331,8 +341,9 @@ std::unique_ptr<Graph> load_preset_file(const Registry& registry, const std::str
   if (!in) throw PresetError(path + ": cannot open");
   std::stringstream text;
   text << in.rdbuf();
-  return load_preset(registry, text.str(), path,
-                     fs::absolute(path).parent_path().lexically_normal().string());
+  return load_text(registry, text.str(), path,
+                   fs::absolute(path).parent_path().lexically_normal().string(),
+                   {fs::weakly_canonical(fs::absolute(path)).string()});
 }
 
 std::unique_ptr<Node> make_reference_node(const Registry& registry, const std::string& path,
