@@ -23,6 +23,7 @@ struct BoundedLsqState::Impl {
   Eigen::MatrixXd L;                  // #K×#K storage; top-left #F×#F: H_FF = L Lᵀ
   bool factor_with_temporal = false;  // which Gram matrix L factors
   bool factor_valid = true;           // false: rebuild L for `free` before use
+  int updates = 0;                    // row appends / deletions since L was built
 };
 
 BoundedLsqState::BoundedLsqState() = default;
@@ -45,6 +46,24 @@ const Eigen::VectorXd& BoundedLsqState::weights() const {
 
 namespace {
 
+// x ← L⁻¹ x for the top-left n×n lower triangle of L (column-major). Column-oriented so both
+// loops run over contiguous memory; for the sizes here (n ≤ ~100) it beats Eigen's blocked
+// triangular solver, whose panel overhead dominates.
+void forward_solve(const Eigen::MatrixXd& L, int n, Eigen::VectorXd& x) {
+  for (int j = 0; j < n; ++j) {
+    x[j] /= L(j, j);
+    if (j + 1 < n) x.segment(j + 1, n - j - 1) -= x[j] * L.col(j).segment(j + 1, n - j - 1);
+  }
+}
+
+// x ← L⁻ᵀ x, same storage.
+void backward_solve(const Eigen::MatrixXd& L, int n, Eigen::VectorXd& x) {
+  for (int i = n - 1; i >= 0; --i) {
+    if (i + 1 < n) x[i] -= L.col(i).segment(i + 1, n - i - 1).dot(x.segment(i + 1, n - i - 1));
+    x[i] /= L(i, i);
+  }
+}
+
 // The active-set iteration for min ½wᵀHw − gᵀw, lo ≤ w ≤ hi, on one state.
 class ActiveSet {
  public:
@@ -58,6 +77,7 @@ class ActiveSet {
   void refactor() {
     std::vector<int> wanted;
     wanted.swap(s_.free);
+    s_.updates = 0;
     for (int k : wanted) {
       if (!append(k, /*force=*/false)) snap_to_nearer_bound(k);
     }
@@ -73,6 +93,7 @@ class ActiveSet {
                                                               hi_.lpNorm<Eigen::Infinity>()),
                           std::numeric_limits<double>::min()});
     std::vector<char> taboo(static_cast<size_t>(K), 0);
+    gradient_.resize(K);
     converged = false;
     int iterations = 0;
     Eigen::VectorXd target(K);
@@ -101,14 +122,15 @@ class ActiveSet {
         if (step == 0.0) taboo[static_cast<size_t>(blocker)] = 1;
         continue;
       }
-      // Subproblem optimum reached: look for the bound variable whose multiplier is wrong.
-      const Eigen::VectorXd gradient = H_ * s_.w - g;
+      // Subproblem optimum reached: look for the bound variable whose multiplier is wrong. H is
+      // symmetric, so row k of Hw is the (contiguous) column k dotted with w.
       int release = -1;
       double worst = gradient_tolerance;
       for (int k = 0; k < K; ++k) {
-        if (taboo[static_cast<size_t>(k)]) continue;
         const signed char st = s_.status[static_cast<size_t>(k)];
-        const double violation = st == kAtLower ? -gradient[k] : st == kAtUpper ? gradient[k] : 0;
+        if (st == kFree || taboo[static_cast<size_t>(k)]) continue;
+        gradient_[k] = H_.col(k).dot(s_.w) - g[k];
+        const double violation = st == kAtLower ? -gradient_[k] : gradient_[k];
         if (violation > worst) worst = violation, release = k;
       }
       if (release < 0) {
@@ -116,9 +138,8 @@ class ActiveSet {
         break;
       }
       ++iterations;
-      if (!append(release, /*force=*/false)) push_along_null_direction(release, gradient);
+      if (!append(release, /*force=*/false)) push_along_null_direction(release, gradient_[release]);
     }
-    if (converged) refine(g);
     return iterations;
   }
 
@@ -138,29 +159,9 @@ class ActiveSet {
       const int k = s_.free[static_cast<size_t>(i)];
       rhs_[i] = g[k] - bound_part_[k];
     }
-    const auto L = s_.L.topLeftCorner(n, n).triangularView<Eigen::Lower>();
-    L.solveInPlace(rhs_);
-    L.transpose().solveInPlace(rhs_);
+    forward_solve(s_.L, n, rhs_);
+    backward_solve(s_.L, n, rhs_);
     for (int i = 0; i < n; ++i) target[s_.free[static_cast<size_t>(i)]] = rhs_[i];
-  }
-
-  // One iterative-refinement step on the free set (the incrementally updated factor has
-  // accumulated rounding), kept only if it stays inside the box.
-  void refine(const Eigen::VectorXd& g) {
-    const int n = num_free();
-    if (n == 0) return;
-    const Eigen::VectorXd gradient = H_ * s_.w - g;
-    rhs_.resize(n);
-    for (int i = 0; i < n; ++i) rhs_[i] = -gradient[s_.free[static_cast<size_t>(i)]];
-    const auto L = s_.L.topLeftCorner(n, n).triangularView<Eigen::Lower>();
-    L.solveInPlace(rhs_);
-    L.transpose().solveInPlace(rhs_);
-    for (int i = 0; i < n; ++i) {
-      const int k = s_.free[static_cast<size_t>(i)];
-      const double value = s_.w[k] + rhs_[i];
-      if (value < lo_[k] || value > hi_[k]) return;
-    }
-    for (int i = 0; i < n; ++i) s_.w[s_.free[static_cast<size_t>(i)]] += rhs_[i];
   }
 
   // Appends variable k to the factor: L ← [L 0; lᵀ √δ] with l = L⁻¹ H_Fk, δ = H_kk − ‖l‖².
@@ -170,13 +171,14 @@ class ActiveSet {
     const int n = num_free();
     column_.resize(n);
     for (int i = 0; i < n; ++i) column_[i] = H_(s_.free[static_cast<size_t>(i)], k);
-    if (n > 0) s_.L.topLeftCorner(n, n).triangularView<Eigen::Lower>().solveInPlace(column_);
+    forward_solve(s_.L, n, column_);
     const double pivot2 = H_(k, k) - column_.squaredNorm();
     if (!(pivot2 > dependency_tolerance_ * H_(k, k)) && !(force && pivot2 > 0.0)) return false;
     s_.L.row(n).head(n) = column_.transpose();
     s_.L(n, n) = std::sqrt(pivot2);
     s_.free.push_back(k);
     s_.status[static_cast<size_t>(k)] = kFree;
+    ++s_.updates;
     return true;
   }
 
@@ -205,6 +207,7 @@ class ActiveSet {
         for (int j = p; j <= i; ++j) s_.L(i, j) = s_.L(i + 1, j + 1);
     }
     s_.free.erase(s_.free.begin() + p);
+    ++s_.updates;
     s_.status[static_cast<size_t>(k)] = at;
     s_.w[k] = at == kAtLower ? lo_[k] : hi_[k];
   }
@@ -219,23 +222,22 @@ class ActiveSet {
   // ones: H_{F∪j} is singular along p = (−s·H_FF⁻¹H_Fj, s), where the objective is linear. Move
   // along p (downhill) until a bound blocks; if a free variable blocks, bind it — j is then
   // independent of the rest and joins the factor.
-  void push_along_null_direction(int j, const Eigen::VectorXd& gradient_at_start) {
+  void push_along_null_direction(int j, double gradient_at_start) {
     const int K = static_cast<int>(H_.rows());
     const double sign = s_.status[static_cast<size_t>(j)] == kAtUpper ? -1.0 : 1.0;
     // Gradient along the direction only changes by δ·t, negligible here; its sign fixes s.
-    const double slope = sign * gradient_at_start[j];
+    const double slope = sign * gradient_at_start;
     for (int guard = 0; guard <= K; ++guard) {
       const int n = num_free();
       column_.resize(n);
       for (int i = 0; i < n; ++i) column_[i] = H_(s_.free[static_cast<size_t>(i)], j);
-      const auto L = s_.L.topLeftCorner(n, n).triangularView<Eigen::Lower>();
-      if (n > 0) L.solveInPlace(column_);
+      forward_solve(s_.L, n, column_);
       const double pivot2 = H_(j, j) - column_.squaredNorm();
       if (pivot2 > dependency_tolerance_ * H_(j, j)) {
         append(j, false);
         return;
       }
-      if (n > 0) L.transpose().solveInPlace(column_);  // u = H_FF⁻¹ H_Fj
+      backward_solve(s_.L, n, column_);  // u = H_FF⁻¹ H_Fj
       // Largest step: j to its other bound, or a free variable to one of its bounds.
       double t = sign > 0 ? hi_[j] - s_.w[j] : s_.w[j] - lo_[j];
       int blocker = j;
@@ -276,7 +278,7 @@ class ActiveSet {
   const Eigen::VectorXd& hi_;
   double dependency_tolerance_;
   BoundedLsqState::Impl& s_;
-  Eigen::VectorXd rhs_, column_, x_, bound_part_;
+  Eigen::VectorXd rhs_, column_, x_, bound_part_, gradient_;
 };
 
 void require_size(const Eigen::VectorXd* v, Eigen::Index n, const char* what) {
@@ -374,14 +376,18 @@ BoundedLsqResult BoundedLsqSolver::run(const Eigen::VectorXd& bt_d, double d_squ
   }
   if (s.L.rows() != K) s.L.setZero(K, K);
   ActiveSet active(H, lo_, hi_, options_.dependency_tolerance, s);
-  if (!s.factor_valid || s.factor_with_temporal != temporal) active.refactor();
+  // Rank-one updates are stable, but a factor carried over thousands of frames is rebuilt now and
+  // then so that rounding cannot accumulate.
+  if (!s.factor_valid || s.factor_with_temporal != temporal || s.updates > 20 * K)
+    active.refactor();
   s.factor_valid = true;
   s.factor_with_temporal = temporal;
 
   BoundedLsqResult result;
   result.iterations = active.run(g, options_.max_iterations, result.converged);
   result.w = s.w;
-  const Eigen::VectorXd gradient = H * s.w - g;
+  const Eigen::VectorXd Hw = H * s.w;
+  const Eigen::VectorXd gradient = Hw - g;
   double pg = 0.0;
   for (Eigen::Index k = 0; k < K; ++k) {
     double component = gradient[k];
@@ -390,7 +396,7 @@ BoundedLsqResult BoundedLsqSolver::run(const Eigen::VectorXd& bt_d, double d_squ
     pg = std::max(pg, std::abs(component));
   }
   result.projected_gradient = pg;
-  result.objective = 0.5 * s.w.dot(H * s.w) - g.dot(s.w) + constant;
+  result.objective = 0.5 * s.w.dot(Hw) - g.dot(s.w) + constant;
   return result;
 }
 
