@@ -80,6 +80,9 @@ void add_retarget_command(CLI::App& app) {
   cmd->add_option("--residual-threshold", o.residual_threshold,
                   "Marker RMS (source units) under which a frame needs no shape")
       ->capture_default_str();
+  cmd->add_option("--min-residual-fraction", o.min_residual_fraction,
+                  "...or under this fraction of the source's own marker motion there")
+      ->capture_default_str();
   cmd->add_option("--tps-lambda", o.tps.regularization, "TPS regularisation (0 interpolates)")
       ->capture_default_str();
   cmd->add_option("--l2", o.l2, "Bounded solve: L2 pull to zero, relative to mean diag(BᵀB)")

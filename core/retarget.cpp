@@ -281,6 +281,7 @@ Positions RetargetResult::target_frame(int f, bool final_weights) const {
 RetargetResult retarget(const RetargetCase& c, const RetargetOptions& o) {
   if (o.max_new_shapes < 0) throw InputError("max_new_shapes must be ≥ 0");
   if (!(o.residual_threshold >= 0)) throw InputError("residual_threshold must be ≥ 0");
+  if (!(o.min_residual_fraction >= 0)) throw InputError("min_residual_fraction must be ≥ 0");
   if (o.dense_border_rings < 0) throw InputError("dense_border_rings must be ≥ 0");
   if (!(o.l2 >= 0) || !(o.temporal >= 0)) throw InputError("l2 and temporal must be ≥ 0");
   c.target.validate("target");
@@ -365,6 +366,11 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& o) {
   auto region_rms = [&](const Eigen::MatrixXd& Rm, int f, int r) {
     return marker_error_stats(Rm.col(f), ctx.regions.markers[static_cast<size_t>(r)]).rms;
   };
+  // Whether (f, r) with marker residuals Rm is worth a shape (see min_residual_fraction).
+  auto needs_shape = [&](const Eigen::MatrixXd& Rm, int f, int r) {
+    const double motion = region_rms(ctx.D, f, r);
+    return region_rms(Rm, f, r) > std::max(o.residual_threshold, o.min_residual_fraction * motion);
+  };
   Eigen::MatrixXd W = W_base;
   switch (o.strategy) {
     case SupplementalStrategy::None:
@@ -372,17 +378,17 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& o) {
     case SupplementalStrategy::PerFrame:
       for (int r = 0; r < R; ++r)
         for (const ProblematicFrame& p : res.spaces[static_cast<size_t>(r)].problematic)
-          if (region_rms(R_base, p.frame, r) > o.residual_threshold)
+          if (needs_shape(R_base, p.frame, r))
             add_supplemental_shape(ctx, res, W_base, R_base, p.frame, r);
       break;
     case SupplementalStrategy::Clustered:
       for (int r = 0; r < R; ++r) {
         std::set<int> candidates;
         for (const ProblematicFrame& p : res.spaces[static_cast<size_t>(r)].problematic)
-          candidates.insert(p.frame);
+          if (needs_shape(R_base, p.frame, r)) candidates.insert(p.frame);
         if (o.residual_threshold > 0)
           for (int f = 0; f < F; ++f)
-            if (region_rms(R_base, f, r) > o.residual_threshold) candidates.insert(f);
+            if (needs_shape(R_base, f, r)) candidates.insert(f);
         const std::vector<int> rows = ctx.regions.rows(r);
         const std::vector<int> frames(candidates.begin(), candidates.end());
         Eigen::MatrixXd Rr(static_cast<Eigen::Index>(rows.size()),
@@ -404,13 +410,13 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& o) {
         for (int f = 0; f < F; ++f)
           for (int r = 0; r < R; ++r) {
             const double e = region_rms(Rm, f, r);
-            if (e > worst && !used.count({f, r})) {
+            if (e > worst && !used.count({f, r}) && needs_shape(Rm, f, r)) {
               worst = e;
               wf = f;
               wr = r;
             }
           }
-        if (wf < 0 || worst <= o.residual_threshold) break;
+        if (wf < 0) break;
         used.insert({wf, wr});
         add_supplemental_shape(ctx, res, W, Rm, wf, wr);
         W = solve();

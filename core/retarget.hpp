@@ -65,6 +65,10 @@ struct RetargetOptions {
   // Marker RMS (source units) under which a frame needs no shape: greedy stops there, clustered
   // adds frames above it to the problematic ones, per_frame skips problematic frames under it.
   double residual_threshold = 0.0;
+  // ... and under which, relative to the source's own marker motion in that region and frame
+  // (RMS of frame − neutral), it needs none either: a flagged frame whose residual is a few
+  // percent of its motion is noise of the warp, and a shape made from it only overfits markers.
+  double min_residual_fraction = 0.1;
   ShellOptions shell;
   // Dense mode: region vertices within this many rings of the region's border are left to the
   // shell (a smooth fade to the still part of the face) instead of taking the residual.

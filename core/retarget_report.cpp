@@ -31,6 +31,7 @@ json options_json(const RetargetOptions& o) {
             {"strategy", to_string(o.strategy)},
             {"max_new_shapes", o.max_new_shapes},
             {"residual_threshold", o.residual_threshold},
+            {"min_residual_fraction", o.min_residual_fraction},
             {"shell_ks", o.shell.ks},
             {"shell_kb", o.shell.kb},
             {"dense_border_rings", o.dense_border_rings},

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 
 #include <algorithm>
 #include <cmath>
@@ -176,6 +177,7 @@ TEST_F(RetargetSynthetic, MarkerOnlySourceRemovesHeadMotion) {
     head.rotation = Eigen::AngleAxisd(0.2 * std::sin(0.3 * static_cast<double>(f)),
                                       Eigen::Vector3d(0.3, 1, 0.1).normalized())
                         .toRotationMatrix();
+    ASSERT_NEAR((head.rotation * head.rotation.transpose()).determinant(), 1.0, 1e-12);
     head.translation << 0.1 * static_cast<double>(f) / 40, -0.05,
         0.02 * std::cos(static_cast<double>(f));
     mocap.source.frames[f] = head.apply(P);

@@ -28,7 +28,7 @@ struct SyntheticRetargetOptions {
 
 // The source's proportions: a smooth non-affine map (what the TPS has to learn).
 inline Eigen::RowVector3d synthetic_source_map(const Eigen::RowVector3d& p) {
-  return {1.15 * p.x() + 0.08 * p.y() * p.y() + 0.2, 0.95 * p.y() + 0.05 * p.x() * p.x() - 0.1,
+  return {1.15 * p.x() + 0.03 * p.y() * p.y() + 0.2, 0.95 * p.y() + 0.02 * p.x() * p.x() - 0.1,
           1.1 * p.z() + 0.03 * p.x()};
 }
 
@@ -38,7 +38,7 @@ inline SyntheticRetargetCase synthetic_retarget_case(const SyntheticRetargetOpti
   Mesh neutral = grid_mesh(o.cells, o.cells, 2.0 / o.cells);
   for (int v = 0; v < neutral.num_vertices(); ++v) {
     const double x = neutral.V(v, 0), y = neutral.V(v, 1);
-    neutral.V(v, 2) = 0.4 * (1.0 - 0.5 * (x * x + y * y));
+    neutral.V(v, 2) = 0.6 * (1.0 - 0.5 * (x * x + y * y));
   }
   const int V = neutral.num_vertices();
   struct Bump {
@@ -54,9 +54,9 @@ inline SyntheticRetargetCase synthetic_retarget_case(const SyntheticRetargetOpti
       {"jawOpen", 0.0, -0.55, {0, -1, 0.2}, 0.2},
       {"smile_L", -0.5, -0.4, {-1, 0.5, 0}, 0.12},
       {"smile_R", 0.5, -0.4, {1, 0.5, 0}, 0.12},
-      // Missing from the target: a forehead push and a lip pucker.
-      {"foreheadPush", 0.0, 0.4, {0, 0.2, 1}, 0.25},
-      {"pucker", 0.0, -0.7, {0, 0.2, 1}, 0.25},
+      // Missing from the target: a forehead push, and the lips pushed up (against jawOpen).
+      {"foreheadPush", 0.0, 0.5, {0, 0.2, 1}, 0.25},
+      {"lipsPushUp", 0.0, -0.6, {0, 0.8, 0.6}, 0.2},
   };
   const int base_shapes = 6;
   const double sigma2 = 0.3 * 0.3;
@@ -89,9 +89,17 @@ inline SyntheticRetargetCase synthetic_retarget_case(const SyntheticRetargetOpti
     source_neutral.face_sizes.assign(static_cast<size_t>(T.rows()), 3);
     source_neutral.face_vertices.assign(T.data(), T.data() + T.size());
   }
+  // The same expressions on the source: moved by the linear part of the map (like a person's
+  // deltas on another identity), not by the map itself, whose off-surface behaviour no warp
+  // fitted on surface markers could know.
   std::vector<Positions> source_deltas;
-  for (const Positions& d : deltas)
-    source_deltas.push_back(map_all(neutral.V + d) - source_neutral.V);
+  for (const Positions& d : deltas) {
+    Positions sd(V, 3);
+    sd.col(0) = 1.15 * d.col(0);
+    sd.col(1) = 0.95 * d.col(1);
+    sd.col(2) = 1.1 * d.col(2) + 0.03 * d.col(0);
+    source_deltas.push_back(sd);
+  }
 
   const int n = o.cells + 1;
   for (int j = 0; j <= o.cells; j += o.marker_step)
