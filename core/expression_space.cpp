@@ -84,10 +84,16 @@ RegionExpressionSpace compare_expression_space(const Eigen::MatrixXd& target_dat
   }
 
   space.target_projections = centred * space.axes;
-  const Eigen::MatrixXd source_centred = source_data.rowwise() - space.mean.transpose();
-  space.source_projections = source_centred * space.axes;
+  // (s − mean)·axes without a centred copy of the (possibly long) source matrix; the residual by
+  // Pythagoras (orthonormal axes), accurate to ~1e-8 of the frame's norm.
+  const Eigen::RowVectorXd mean_projection = space.mean.transpose() * space.axes;
+  space.source_projections = source_data * space.axes;
+  space.source_projections.rowwise() -= mean_projection;
   space.source_residual =
-      (source_centred - space.source_projections * space.axes.transpose()).rowwise().norm();
+      ((source_data.rowwise() - space.mean.transpose()).rowwise().squaredNorm() -
+       space.source_projections.rowwise().squaredNorm())
+          .cwiseMax(0.0)
+          .cwiseSqrt();
   space.target_min = space.target_projections.colwise().minCoeff().transpose();
   space.target_max = space.target_projections.colwise().maxCoeff().transpose();
 

@@ -53,7 +53,7 @@ struct RegionExpressionSpace {
   Eigen::VectorXd target_min, target_max;  // #A range box of the target (Fig. 4 rectangle)
   Eigen::MatrixXd source_projections;      // #F×#A
   // #F distance of each source row from the kept affine subspace (mean + span(axes)): what the
-  // per-axis test cannot see. Informational, beyond the paper.
+  // per-axis test cannot see. Informational, beyond the paper; accurate to ~1e-8 of the frame norm.
   Eigen::VectorXd source_residual;
 
   // Frames holding a per-axis source max above target_max or min below target_min (only those
