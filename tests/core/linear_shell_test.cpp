@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
 
 #include "core/error.hpp"
+#include "core/io_obj.hpp"
 #include "core/laplacian.hpp"
 #include "core/mesh_topology.hpp"
 #include "tests/core/grid_mesh.hpp"
@@ -197,6 +201,58 @@ TEST(LinearShell, FloatingIslandIsHeldAtZero) {
   const Positions d = shell.solve(prescribed);
   EXPECT_LT((d.topRows(offset).array() - 1.0).abs().maxCoeff(), 1e-9);
   EXPECT_EQ(max_abs(d.bottomRows(second.num_vertices())), 0.0);
+}
+
+TEST(LinearShell, IctLowerFaceIsStationaryAndScaleFree) {
+  // Real quads (triangulated, with obtuse angles), real open borders (mouth, rim): the solution
+  // must still be stationary for the full-mesh operator at every free vertex, zero above the
+  // region, and scale with the mesh.
+  const std::filesystem::path dir = std::filesystem::path(FACEGRAPH_DATA_DIR) / "ict-face";
+  if (!std::filesystem::exists(dir / "generic_neutral_mesh.obj"))
+    GTEST_SKIP() << "ICT face data absent: " << dir;
+  const Mesh mesh = read_obj(dir / "generic_neutral_mesh.obj");
+  std::ifstream file(dir / "landmarks.json");
+  const auto landmarks =
+      nlohmann::json::parse(file).at("landmarks_multipie68").get<std::vector<int>>();
+  std::vector<int> region, constraints;
+  const double nose_tip_y = mesh.V(landmarks[30], 1);
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    if (mesh.V(v, 1) < nose_tip_y) region.push_back(v);
+  for (int k = 0; k < 68; ++k)
+    if (k <= 16 || k >= 48) constraints.push_back(landmarks[k]);
+  Positions prescribed = Positions::Zero(static_cast<int>(constraints.size()), 3);
+  std::mt19937 random(2);
+  std::normal_distribution<double> normal(0.0, 0.3);
+  for (int i = 0; i < prescribed.size(); ++i) prescribed.data()[i] = normal(random);
+
+  const ShellOptions options;
+  const LinearShell shell(mesh, region, constraints, options);
+  EXPECT_EQ(shell.num_held_islands(), 0);
+  const Positions d = shell.solve(prescribed);
+  // (The upper jaw-line landmarks lie above the nose tip: prescribed, so not zero.)
+  std::vector<char> prescribed_vertex(mesh.num_vertices(), 0);
+  for (const int v : constraints) prescribed_vertex[v] = 1;
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    if (mesh.V(v, 1) >= nose_tip_y && !prescribed_vertex[v]) {
+      ASSERT_EQ(d.row(v).squaredNorm(), 0.0) << "vertex " << v;
+    }
+  }
+
+  const Triangles T = mesh.triangulate();
+  const Eigen::SparseMatrix<double> L = cotangent_laplacian(mesh.V, T);
+  const Eigen::VectorXd m = lumped_mass(mesh.V, T);
+  const Eigen::VectorXd inverse_mass = m.mean() * m.cwiseInverse();
+  const Eigen::MatrixXd Ld = L * Eigen::MatrixXd(d);
+  const Eigen::MatrixXd Ad =
+      options.ks * Ld + options.kb * (L * Eigen::MatrixXd(inverse_mass.asDiagonal() * Ld));
+  double worst = 0;
+  for (const int v : shell.free_vertices()) worst = std::max(worst, Ad.row(v).norm());
+  EXPECT_LT(worst, 1e-9 * Ad.cwiseAbs().maxCoeff() + 1e-12) << "not stationary";
+
+  Mesh scaled = mesh;
+  scaled.V *= 10.0;
+  const Positions d_scaled = LinearShell(scaled, region, constraints).solve(10.0 * prescribed);
+  EXPECT_LT(max_abs(d_scaled - 10.0 * d), 1e-11 * max_abs(d_scaled));
 }
 
 void expect_input_error(const std::function<void()>& call, const std::string& needle) {
