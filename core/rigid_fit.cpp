@@ -1,5 +1,6 @@
 #include "core/rigid_fit.hpp"
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
 #include <sstream>
