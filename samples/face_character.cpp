@@ -16,7 +16,7 @@ namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
 constexpr double kProfileExponent = 4.0;  // sagittal superellipse: flat front, rounded top/chin
-constexpr double kCrossExponent = 2.2;    // cross-sections: a little flatter than a circle
+constexpr double kCrossExponent = 2.0;    // circular cross-sections (no singular midline)
 constexpr double kMaxAzimuth = 85.0 * kDegree;        // the mask reaches to just before the ears
 constexpr double kThetaUnderChin = -105.0 * kDegree;  // v = -1: under the chin, towards the neck
 constexpr double kThetaChin = -90.0 * kDegree;        // lowest point of the chin
@@ -109,26 +109,41 @@ FaceCharacter::FaceCharacter(const FaceLayout& layout, const FaceProportions& pr
   radius_up_ = (p.nose_length + p.forehead_height) /
                signed_power(std::sin(kThetaTop), 2.0 / kProfileExponent);
 
-  // Arc length along the sagittal profile, so canonical rows are spread evenly over the skin.
-  const int samples = 4097;
+  // The profile resampled uniformly in arc length, so canonical rows spread evenly over the skin.
+  // (A superellipse's angle parameter is singular where the curve is vertical or horizontal, so it
+  // is sampled finely first and interpolated in arc length, never in angle.)
+  const int dense = 200001;
   const double theta0 = -120.0 * kDegree, theta1 = 89.0 * kDegree;
-  table_theta_.resize(samples);
-  table_arc_.resize(samples);
-  Eigen::Vector2d previous = profile(theta0);
-  for (int i = 0; i < samples; ++i) {
-    const double theta = theta0 + (theta1 - theta0) * i / (samples - 1);
-    const Eigen::Vector2d point = profile(theta);
-    table_theta_[size_t(i)] = theta;
-    table_arc_[size_t(i)] = i == 0 ? 0.0 : table_arc_[size_t(i - 1)] + (point - previous).norm();
-    previous = point;
+  std::vector<double> dense_theta(dense), dense_arc(dense);
+  std::vector<Eigen::Vector2d> dense_point(dense);
+  for (int i = 0; i < dense; ++i) {
+    dense_theta[size_t(i)] = theta0 + (theta1 - theta0) * i / (dense - 1);
+    dense_point[size_t(i)] = profile(dense_theta[size_t(i)]);
+    dense_arc[size_t(i)] = i == 0
+                               ? 0.0
+                               : dense_arc[size_t(i - 1)] +
+                                     (dense_point[size_t(i)] - dense_point[size_t(i - 1)]).norm();
+  }
+  const int resampled = 8193;
+  arc_step_ = dense_arc.back() / (resampled - 1);
+  profile_table_.resize(resampled);
+  for (int i = 0, j = 1; i < resampled; ++i) {
+    const double arc = std::min(i * arc_step_, dense_arc.back());
+    while (j + 1 < dense && dense_arc[size_t(j)] < arc) ++j;
+    const double t = (arc - dense_arc[size_t(j - 1)]) /
+                     std::max(dense_arc[size_t(j)] - dense_arc[size_t(j - 1)], 1e-300);
+    profile_table_[size_t(i)] =
+        dense_point[size_t(j - 1)] + t * (dense_point[size_t(j)] - dense_point[size_t(j - 1)]);
   }
   auto arc_of_theta = [&](double theta) {
-    const auto it = std::lower_bound(table_theta_.begin(), table_theta_.end(), theta);
     const size_t i =
-        std::clamp<size_t>(size_t(it - table_theta_.begin()), 1, table_theta_.size() - 1);
-    const double t = (theta - table_theta_[i - 1]) / (table_theta_[i] - table_theta_[i - 1]);
-    return table_arc_[i - 1] + t * (table_arc_[i] - table_arc_[i - 1]);
+        std::clamp<size_t>(size_t(std::lower_bound(dense_theta.begin(), dense_theta.end(), theta) -
+                                  dense_theta.begin()),
+                           1, dense_theta.size() - 1);
+    const double t = (theta - dense_theta[i - 1]) / (dense_theta[i] - dense_theta[i - 1]);
+    return dense_arc[i - 1] + t * (dense_arc[i] - dense_arc[i - 1]);
   };
+  arc_chin_ = arc_of_theta(kThetaChin);
   // Inverse of the profile height: the θ at which the profile is at height y.
   auto theta_of_height = [&](double y) {
     return y >= 0.0 ? std::asin(std::pow(y / radius_up_, kProfileExponent / 2.0))
@@ -144,7 +159,7 @@ FaceCharacter::FaceCharacter(const FaceLayout& layout, const FaceProportions& pr
        arc_of_theta(kThetaTop)});
 
   // Columns: the canonical eye column lands on the character's eye spacing.
-  const double eye_width = half_width(theta_eye);
+  const double eye_width = half_width(arc_of_theta(theta_eye));
   const double eye_fraction = p.eye_half_spacing / eye_width;
   if (eye_fraction >= 0.8) {
     throw InputError("face proportions: eye_half_spacing " + std::to_string(p.eye_half_spacing) +
@@ -164,9 +179,18 @@ Eigen::Vector2d FaceCharacter::profile(double theta) const {
           proportions_.profile_depth * signed_power(std::cos(theta), 2.0 / kProfileExponent)};
 }
 
-double FaceCharacter::half_width(double theta) const {
+Eigen::Vector2d FaceCharacter::profile_at_arc(double arc) const {
+  const double position = arc / arc_step_;
+  const Eigen::Index last = Eigen::Index(profile_table_.size()) - 1;
+  const Eigen::Index i = std::clamp<Eigen::Index>(Eigen::Index(std::floor(position)), 0, last - 1);
+  const double t = position - double(i);  // beyond the table: continues along the end segments
+  return profile_table_[size_t(i)] +
+         t * (profile_table_[size_t(i + 1)] - profile_table_[size_t(i)]);
+}
+
+double FaceCharacter::half_width(double arc) const {
   const FaceProportions& p = proportions_;
-  const double height = profile(std::max(theta, kThetaChin)).x();
+  const double height = arc < arc_chin_ ? -radius_low_ : profile_at_arc(arc).x();
   if (height >= 0.0) {  // the forehead narrows a little towards the top
     const double t = height / (p.nose_length + p.forehead_height);
     return p.face_half_width * (1.0 - 0.12 * t * t);
@@ -175,19 +199,11 @@ double FaceCharacter::half_width(double theta) const {
   return p.face_half_width + (p.chin_half_width - p.face_half_width) * smoothstep(0.2, 1.0, down);
 }
 
-double FaceCharacter::theta_of_v(double v) const {
-  const double arc = arc_of_v_(v);
-  const auto it = std::lower_bound(table_arc_.begin(), table_arc_.end(), arc);
-  const size_t i = std::clamp<size_t>(size_t(it - table_arc_.begin()), 1, table_arc_.size() - 1);
-  const double t = (arc - table_arc_[i - 1]) / (table_arc_[i] - table_arc_[i - 1]);
-  return table_theta_[i - 1] + t * (table_theta_[i] - table_theta_[i - 1]);
-}
-
 Eigen::RowVector3d FaceCharacter::base_point(double u, double v) const {
-  const double theta = theta_of_v(v);
+  const double arc = arc_of_v_(v);
   const double phi = sigma_of_u_(u) * kMaxAzimuth;
-  const Eigen::Vector2d sagittal = profile(theta);
-  const double width = half_width(theta);
+  const Eigen::Vector2d sagittal = profile_at_arc(arc);
+  const double width = half_width(arc);
   const double depth = proportions_.head_depth_ratio * width;
   return {width * signed_power(std::sin(phi), 2.0 / kCrossExponent), sagittal.x(),
           sagittal.y() - depth * (1.0 - signed_power(std::cos(phi), 2.0 / kCrossExponent))};

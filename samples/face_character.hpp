@@ -82,14 +82,15 @@ class FaceCharacter {
   Eigen::RowVector3d jaw_pivot() const { return jaw_pivot_; }
 
  private:
-  double theta_of_v(double v) const;
-  double half_width(double theta) const;
-  Eigen::Vector2d profile(double theta) const;  // (Y, Z) of the sagittal profile
+  Eigen::Vector2d profile(double theta) const;       // (Y, Z) of the sagittal superellipse
+  Eigen::Vector2d profile_at_arc(double arc) const;  // the same, by arc length from its start
+  double half_width(double arc) const;               // of the head, at that profile point
 
   FaceLayout layout_;
   FaceProportions proportions_;
-  double radius_up_ = 0.0, radius_low_ = 0.0;    // vertical semi-axes of the profile above/below
-  std::vector<double> table_theta_, table_arc_;  // arc length along the profile, for θ(s)
+  double radius_up_ = 0.0, radius_low_ = 0.0;   // vertical semi-axes of the profile above/below
+  std::vector<Eigen::Vector2d> profile_table_;  // the profile at arc lengths i·arc_step_
+  double arc_step_ = 1.0, arc_chin_ = 0.0;
   MonotoneCubic arc_of_v_{{0.0, 1.0}, {0.0, 1.0}};
   MonotoneCubic sigma_of_u_{{0.0, 1.0}, {0.0, 1.0}};
   Eigen::RowVector3d jaw_pivot_ = Eigen::RowVector3d::Zero();
