@@ -168,7 +168,9 @@ LinearShell::LinearShell(const Mesh& rest, const std::vector<int>& region_vertic
                      " free vertices' system failed");
   const Eigen::VectorXd pivots = impl_->factor.vectorD();
   const double largest = pivots.cwiseAbs().maxCoeff();
-  if (!(pivots.minCoeff() > 1e-13 * largest))
+  // SPD pivots are bounded below by the smallest eigenvalue (≈ h⁴-relative for the bending
+  // term, ~1e-10 at 100k vertices); an unanchored or degenerate system gives ~1e-16.
+  if (!(pivots.minCoeff() > 1e-14 * largest))
     throw SolveError("LinearShell: the system of the " + std::to_string(impl_->free.size()) +
                      " free vertices is singular (pivot ratio " +
                      std::to_string(pivots.minCoeff() / largest) +

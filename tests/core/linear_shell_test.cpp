@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
+#include <thread>
 
 #include "core/error.hpp"
 #include "core/io_obj.hpp"
@@ -163,6 +164,22 @@ TEST(LinearShell, ReusedFactorisationMatchesAFreshOne) {
     const Positions fresh = LinearShell(mesh, region, constraints).solve(prescribed);
     EXPECT_EQ(max_abs(reused - fresh), 0.0) << "shape " << shape;
   }
+}
+
+TEST(LinearShell, ConcurrentSolvesMatchSequentialOnes) {
+  const Mesh mesh = testing::grid_mesh(kCells, kCells, 1.0);
+  const std::vector<int> constraints{grid_vertex(12, 12), grid_vertex(6, 18)};
+  const LinearShell shell(mesh, disk(mesh, 11.0), constraints);
+  std::vector<Positions> inputs, sequential, concurrent(8);
+  for (int k = 0; k < 8; ++k) {
+    inputs.push_back(Positions::Constant(2, 3, 0.1 * (k + 1)));
+    sequential.push_back(shell.solve(inputs.back()));
+  }
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 8; ++k)
+    threads.emplace_back([&, k] { concurrent[k] = shell.solve(inputs[k]); });
+  for (auto& thread : threads) thread.join();
+  for (int k = 0; k < 8; ++k) EXPECT_EQ(max_abs(concurrent[k] - sequential[k]), 0.0);
 }
 
 TEST(LinearShell, InnerZeroRingsHoldTheRegionsMargin) {
