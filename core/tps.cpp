@@ -28,25 +28,40 @@ void require_finite_points(const Positions& P, const std::string& what) {
   }
 }
 
-// Evaluates T on the rows of `P` (#n×3, n ≤ kBlockRows) into `out` (#n×3). The kernel matrix is
-// built one center (column) at a time so that the loop over points vectorises.
+// Evaluates T on the rows of `P` (#n×3) into `out` (#n×3). Points go four at a time through
+// every center, the kernel sum accumulated in registers (fixed-size Eigen arrays vectorise, and
+// no #n×#C kernel matrix is stored): the sqrt is the only real cost.
 void evaluate_block(const TpsWarp& warp, const Eigen::Ref<const Positions>& P,
                     Eigen::Ref<Positions> out) {
+  using Lane = Eigen::Array<double, 4, 1>;
   const Eigen::Index n = P.rows();
   const Eigen::Index C = warp.centers.rows();
   const double inv_scale = 1.0 / warp.scale;
-  Eigen::ArrayXd x = (P.col(0).array() - warp.centroid(0)) * inv_scale;
-  Eigen::ArrayXd y = (P.col(1).array() - warp.centroid(1)) * inv_scale;
-  Eigen::ArrayXd z = (P.col(2).array() - warp.centroid(2)) * inv_scale;
-  Eigen::MatrixXd K(n, C);  // #n×#C kernel values ‖x̂ − c_i‖
-  for (Eigen::Index c = 0; c < C; ++c) {
-    const double cx = warp.centers(c, 0), cy = warp.centers(c, 1), cz = warp.centers(c, 2);
-    K.col(c) = ((x - cx).square() + (y - cy).square() + (z - cz).square()).sqrt().matrix();
-  }
-  out.noalias() = K * warp.kernel_weights;
-  for (int a = 0; a < 3; ++a) {
-    out.col(a).array() +=
-        warp.affine(0, a) + warp.affine(1, a) * x + warp.affine(2, a) * y + warp.affine(3, a) * z;
+  const Eigen::Matrix<double, 3, 4> A = warp.affine.transpose();  // out = A · [1 x̂ ŷ ẑ]
+  for (Eigen::Index start = 0; start < n; start += 4) {
+    Lane x, y, z;
+    for (int l = 0; l < 4; ++l) {
+      const Eigen::Index i = std::min(start + l, n - 1);  // the last group repeats its last point
+      x[l] = (P(i, 0) - warp.centroid(0)) * inv_scale;
+      y[l] = (P(i, 1) - warp.centroid(1)) * inv_scale;
+      z[l] = (P(i, 2) - warp.centroid(2)) * inv_scale;
+    }
+    Lane ox = A(0, 0) + A(0, 1) * x + A(0, 2) * y + A(0, 3) * z;
+    Lane oy = A(1, 0) + A(1, 1) * x + A(1, 2) * y + A(1, 3) * z;
+    Lane oz = A(2, 0) + A(2, 1) * x + A(2, 2) * y + A(2, 3) * z;
+    for (Eigen::Index c = 0; c < C; ++c) {
+      const Lane r = ((x - warp.centers(c, 0)).square() + (y - warp.centers(c, 1)).square() +
+                      (z - warp.centers(c, 2)).square())
+                         .sqrt();
+      ox += r * warp.kernel_weights(c, 0);
+      oy += r * warp.kernel_weights(c, 1);
+      oz += r * warp.kernel_weights(c, 2);
+    }
+    for (int l = 0; l < 4 && start + l < n; ++l) {
+      out(start + l, 0) = ox[l];
+      out(start + l, 1) = oy[l];
+      out(start + l, 2) = oz[l];
+    }
   }
 }
 
@@ -164,58 +179,57 @@ Eigen::Matrix3d tps_jacobian(const TpsWarp& warp, const Eigen::RowVector3d& x) {
 }
 
 Rig warp_rig(const TpsWarp& warp, const Rig& rig) {
+  const int K = rig.num_shapes();
+  const Eigen::Index V = rig.num_vertices();
+  for (int k = 0; k < K; ++k) {
+    if (rig.deltas[static_cast<size_t>(k)].rows() != V) {
+      throw InputError("warp_rig: shape '" + rig.shape_names[static_cast<size_t>(k)] + "' has " +
+                       std::to_string(rig.deltas[static_cast<size_t>(k)].rows()) +
+                       " rows but the neutral has " + std::to_string(V));
+    }
+  }
   Rig out;
   out.neutral = with_positions(rig.neutral, apply_tps(warp, rig.neutral.V));
   out.shape_names = rig.shape_names;
   out.regions = rig.regions;
-  const int K = rig.num_shapes();
-  const Eigen::Index V = rig.num_vertices();
-
-  // Only rows a shape moves need evaluating: elsewhere T(p + 0) − T(p) is exactly zero.
-  std::vector<std::vector<Eigen::Index>> moved(static_cast<size_t>(K));
-  struct Task {
-    int shape;
-    size_t first;
-    size_t count;
-  };
-  std::vector<Task> tasks;
-  for (int k = 0; k < K; ++k) {
-    const Positions& delta = rig.deltas[static_cast<size_t>(k)];
-    if (delta.rows() != V) {
-      throw InputError("warp_rig: shape '" + rig.shape_names[static_cast<size_t>(k)] + "' has " +
-                       std::to_string(delta.rows()) + " rows but the neutral has " +
-                       std::to_string(V));
-    }
-    auto& rows = moved[static_cast<size_t>(k)];
-    for (Eigen::Index v = 0; v < V; ++v)
-      if (delta(v, 0) != 0.0 || delta(v, 1) != 0.0 || delta(v, 2) != 0.0) rows.push_back(v);
-    for (size_t first = 0; first < rows.size(); first += kBlockRows)
-      tasks.push_back({k, first, std::min<size_t>(kBlockRows, rows.size() - first)});
-  }
+  // Allocated here, first written inside the parallel loop (no serial zero fill).
   out.deltas.assign(static_cast<size_t>(K), Positions());
-  for (int k = 0; k < K; ++k) out.deltas[static_cast<size_t>(k)] = Positions::Zero(V, 3);
+  for (int k = 0; k < K; ++k) out.deltas[static_cast<size_t>(k)].resize(V, 3);
 
   const Positions& neutral = rig.neutral.V;
   const Positions& warped_neutral = out.neutral.V;
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, tasks.size()), [&](const auto& range) {
-    Positions block(kBlockRows, 3), warped(kBlockRows, 3);
-    for (size_t t = range.begin(); t != range.end(); ++t) {
-      const Task& task = tasks[t];
-      const auto& rows = moved[static_cast<size_t>(task.shape)];
-      const Positions& delta = rig.deltas[static_cast<size_t>(task.shape)];
-      const Eigen::Index n = static_cast<Eigen::Index>(task.count);
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const Eigen::Index v = rows[task.first + static_cast<size_t>(i)];
-        block.row(i) = neutral.row(v) + delta.row(v);
-      }
-      evaluate_block(warp, block.topRows(n), warped.topRows(n));
-      Positions& out_delta = out.deltas[static_cast<size_t>(task.shape)];
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const Eigen::Index v = rows[task.first + static_cast<size_t>(i)];
-        out_delta.row(v) = warped.row(i) - warped_neutral.row(v);
-      }
-    }
-  });
+  const Eigen::Index blocks = (V + kBlockRows - 1) / kBlockRows;
+  // One task per (shape, block of vertices). Only rows the shape moves are evaluated: elsewhere
+  // T(p + 0) − T(p) is exactly zero.
+  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, static_cast<Eigen::Index>(K) * blocks),
+                    [&](const auto& range) {
+                      Positions moved(kBlockRows, 3), warped(kBlockRows, 3);
+                      std::vector<Eigen::Index> rows;
+                      rows.reserve(kBlockRows);
+                      for (Eigen::Index task = range.begin(); task != range.end(); ++task) {
+                        const auto k = static_cast<size_t>(task / blocks);
+                        const Eigen::Index first = (task % blocks) * kBlockRows;
+                        const Eigen::Index last = std::min(V, first + kBlockRows);
+                        const Positions& delta = rig.deltas[k];
+                        Positions& out_delta = out.deltas[k];
+                        rows.clear();
+                        for (Eigen::Index v = first; v < last; ++v) {
+                          if (delta(v, 0) != 0.0 || delta(v, 1) != 0.0 || delta(v, 2) != 0.0) {
+                            moved.row(static_cast<Eigen::Index>(rows.size())) =
+                                neutral.row(v) + delta.row(v);
+                            rows.push_back(v);
+                          } else {
+                            out_delta.row(v).setZero();
+                          }
+                        }
+                        const auto n = static_cast<Eigen::Index>(rows.size());
+                        if (n == 0) continue;
+                        evaluate_block(warp, moved.topRows(n), warped.topRows(n));
+                        for (Eigen::Index i = 0; i < n; ++i)
+                          out_delta.row(rows[static_cast<size_t>(i)]) =
+                              warped.row(i) - warped_neutral.row(rows[static_cast<size_t>(i)]);
+                      }
+                    });
   return out;
 }
 
