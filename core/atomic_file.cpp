@@ -34,8 +34,8 @@ void write_file_atomically(const std::filesystem::path& path,
   if (path.has_parent_path()) {
     std::filesystem::create_directories(path.parent_path(), ec);
     if (ec) {
-      throw InputError(path.string() + ": cannot create the folder " +
-                       path.parent_path().string() + ": " + ec.message());
+      throw InputError(path.string() + ": cannot create the folder " + path.parent_path().string() +
+                       ": " + ec.message());
     }
   }
   const std::filesystem::path tmp = temporary_sibling(path);
@@ -68,14 +68,28 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
 }
 
 std::string read_file(const std::filesystem::path& path) {
+  // An ifstream opens a folder without complaint and then reads nothing.
+  if (std::filesystem::is_directory(path))
+    throw InputError(path.string() + ": is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const bool exists = std::filesystem::exists(path);
     throw InputError(path.string() + (exists ? ": cannot be read" : ": no such file"));
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::string content;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size > 0) {
+    content.resize(static_cast<size_t>(size));
+    in.read(content.data(), size);
+    if (in.gcount() != size) throw InputError(path.string() + ": reading failed");
+  } else {
+    std::ostringstream ss;  // a pipe or /proc file reports no size: read as a stream
+    ss << in.rdbuf();
+    content = ss.str();
+  }
+  return content;
 }
 
 }  // namespace fg
