@@ -137,6 +137,16 @@ TEST(ExpressionSpace, AllZeroAndEmptyTargetsGiveNoAxes) {
   }
 }
 
+TEST(ExpressionSpace, NoSourceFramesIsValid) {
+  const RegionExpressionSpace space =
+      compare_expression_space(cross_target(), Eigen::MatrixXd(0, 9));
+  EXPECT_EQ(space.num_axes(), 2);  // 0.9 of the variance on the first axis < 0.95
+  EXPECT_EQ(space.source_projections.rows(), 0);
+  EXPECT_EQ(space.source_residual.size(), 0);
+  EXPECT_TRUE(space.problematic.empty());
+  EXPECT_TRUE(space.is_problematic.empty());
+}
+
 void expect_input_error(const std::function<void()>& call, const std::string& needle) {
   try {
     call();
