@@ -179,9 +179,10 @@ void BM_Batch100k(benchmark::State& state) {
   }
   state.SetLabel(p.name + " threads=" + std::to_string(threads));
   state.counters["unconverged"] = unconverged;
-  state.counters["us_per_frame"] = benchmark::Counter(
-      static_cast<double>(F) * 1e-6,
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  // Seconds per frame (printed with an SI prefix: "7.1u" is 7.1 µs).
+  state.counters["per_frame"] =
+      benchmark::Counter(static_cast<double>(F), benchmark::Counter::kIsIterationInvariantRate |
+                                                     benchmark::Counter::kInvert);
 }
 
 void register_all() {
