@@ -90,6 +90,11 @@ LinearShell::LinearShell(const Mesh& rest, const std::vector<int>& region_vertic
     for (int v = 0; v < n; ++v)
       if (distance[v] > 0) role[v] = kZero;
   }
+  if (options.hold_outer_border) {
+    const std::vector<std::vector<int>> loops = boundary_loops(rest, "rest");
+    if (!loops.empty())
+      for (const int v : loops.front()) role[v] = kZero;
+  }
   for (std::size_t i = 0; i < constrained_vertices.size(); ++i) {
     const int v = constrained_vertices[i];
     if (v < 0 || v >= n)

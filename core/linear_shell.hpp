@@ -11,7 +11,8 @@
 //     condition (value and slope: the new displacement joins the still part of the face with C¹
 //     continuity); farther outside vertices never enter the system,
 //   - optionally d = 0 also on the first `inner_zero_rings` rings of region vertices next to the
-//     region's border (a wider still margin inside the region; default 0),
+//     region's border (a wider still margin inside the region; default 0), and on the mesh's
+//     outer boundary loop (hold_outer_border; default off),
 //   - every other region vertex free (solved).
 // Only the free vertices are unknowns: the system is restricted to them, factored once per
 // (mesh, region, constraint set) with a sparse LDLᵀ and reused for every new shape.
@@ -36,6 +37,13 @@ struct ShellOptions {
   double ks = 0.01;
   double kb = 1.0;           // bend stiffness, ≥ 0; ks + kb > 0
   int inner_zero_rings = 0;  // rings of region vertices next to its border also held at zero
+  // Also hold at zero the mesh's longest boundary loop (the rim where a face mask joins the rest
+  // of the head). A free open border has natural boundary conditions: the bending term carries
+  // the slope on past the last markers (on the ICT lower face, a uniform marker displacement
+  // overshoots by 17% at the neck rim with the defaults). Other borders (mouth, eyes) stay free.
+  // Needs a manifold border (boundary_loops). Ties between equally long loops: the loop through
+  // the lowest vertex index.
+  bool hold_outer_border = false;
   CotangentOptions cotangent;
 };
 

@@ -200,6 +200,26 @@ TEST(LinearShell, InnerZeroRingsHoldTheRegionsMargin) {
   EXPECT_EQ(shell.num_free(), static_cast<int>(region.size() - margin.size()) - 1);
 }
 
+TEST(LinearShell, HoldOuterBorderClampsTheRim) {
+  const Mesh mesh = testing::grid_mesh(kCells, kCells, 1.0);
+  std::vector<int> all(mesh.num_vertices());
+  for (int v = 0; v < mesh.num_vertices(); ++v) all[v] = v;
+  const std::vector<int> constraints{grid_vertex(12, 12), grid_vertex(3, 12)};
+  Positions prescribed(2, 3);
+  prescribed << 0, 0, 1, 0, 0, 1;
+  ShellOptions held;
+  held.hold_outer_border = true;
+  const Positions free_rim = LinearShell(mesh, all, constraints).solve(prescribed);
+  const LinearShell shell(mesh, all, constraints, held);
+  const Positions clamped = shell.solve(prescribed);
+  EXPECT_EQ(shell.num_free(), (kCells - 1) * (kCells - 1) - 2);
+  for (int i = 0; i <= kCells; ++i) {
+    EXPECT_EQ(clamped(grid_vertex(i, 0), 2), 0.0);
+    EXPECT_EQ(clamped(grid_vertex(0, i), 2), 0.0);
+  }
+  EXPECT_GT(free_rim(grid_vertex(0, 12), 2), 0.5) << "a free rim follows the nearby constraint";
+}
+
 TEST(LinearShell, FloatingIslandIsHeldAtZero) {
   // Two separate patches in one mesh; the second has no constraint and no outside neighbour.
   Mesh mesh = testing::grid_mesh(6, 6);
