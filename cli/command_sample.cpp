@@ -1,6 +1,7 @@
 // `facegraph sample --out DIR [--seed N] [--frames N]`: writes the procedural sample case.
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -40,7 +41,7 @@ void run_sample(const SampleArguments& args) {
   const Mesh& mesh = sample.grid.topology;
   std::ostringstream s;
   s << "facegraph sample: wrote a retargeting case to " << files.dir.string() << " (seed "
-    << options.seed << ", " << seconds << " s)\n"
+    << options.seed << ", " << std::fixed << std::setprecision(2) << seconds << " s)\n"
     << "  meshes   source and target: " << mesh.num_vertices() << " vertices, " << mesh.num_faces()
     << " quads each (shared topology; eye and mouth openings)\n"
     << "  source   " << sample.source_rig.num_shapes() << " shapes, " << sample.source.num_frames()
@@ -57,7 +58,7 @@ void run_sample(const SampleArguments& args) {
     const int k = sample.source_weights.find_shape(name);
     for (const samples::WeightPeak& p :
          samples::weight_peaks(sample.source_weights, k, samples::kMissingPeakWeight))
-      s << " " << p.frame << " (" << std::round(p.weight * 100) / 100 << ")";
+      s << " " << p.frame << " (" << p.weight << ")";
     s << "\n";
   }
   s << "  files    " << files.source_neutral.string() << "\n"
@@ -83,6 +84,13 @@ void add_sample_command(CLI::App& app) {
   sub->add_option("--out", args->out, "Folder to write the case into (created if missing)")
       ->required();
   sub->add_option("--seed", args->seed, "Seed of the generator (same seed, same case)")
+      ->check(CLI::Validator(  // CLI11 would otherwise wrap -3 to 2^64-3
+          [](std::string& text) {
+            return text.empty() || text[0] == '-'
+                       ? "the seed must be a non-negative integer (got " + text + ")"
+                       : std::string();
+          },
+          "UINT"))
       ->capture_default_str();
   sub->add_option("--frames", args->frames, "Length of the source animation")
       ->check(CLI::Range(1, 100000))

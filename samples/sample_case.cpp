@@ -98,6 +98,16 @@ RetargetCase SampleCase::to_retarget_case() const {
 SampleCaseFiles write_sample_case(const std::filesystem::path& dir, const SampleCase& sample) {
   namespace fs = std::filesystem;
   std::error_code error;
+  if (fs::is_directory(dir) && !fs::is_empty(dir, error)) {
+    // Rewriting a sample case: clear the folders it owns, so no stale frame of a longer earlier
+    // animation survives to be read back. Anything else is the user's: refuse to write into it.
+    if (!fs::is_regular_file(dir / "sample.json")) {
+      throw InputError(dir.string() +
+                       ": the folder is not empty and holds no sample case (no sample.json); "
+                       "choose a new or empty folder");
+    }
+    for (const char* owned : {"source", "target", "truth"}) fs::remove_all(dir / owned, error);
+  }
   fs::create_directories(dir, error);
   if (error || !fs::is_directory(dir))
     throw InputError(dir.string() + ": cannot create the case folder (" + error.message() + ")");

@@ -60,7 +60,9 @@ struct SampleCaseFiles {
 // plus truth/weights.csv (the source weights), truth/shapes/NAME.obj (the target's true version of
 // each missing shape) and sample.json (generator options, proportions, shapes, missing shapes
 // with the frames where they peak, per-frame weights). Every file is written atomically.
-// Throws InputError naming the path if the folder cannot be written.
+// An existing folder must be empty or hold an earlier sample case (its source/, target/ and
+// truth/ are then replaced). Throws InputError naming the path if the folder holds other files or
+// cannot be written.
 SampleCaseFiles write_sample_case(const std::filesystem::path& dir, const SampleCase& sample);
 
 }  // namespace fg::samples

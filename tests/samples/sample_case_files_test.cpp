@@ -126,4 +126,28 @@ TEST_F(SampleCaseFiles, UnwritableFolderIsAnInputErrorNamingIt) {
   }
 }
 
+TEST(SampleCaseRewrite, ReplacesAnEarlierSampleAndRefusesAForeignFolder) {
+  const fs::path dir = fs::path(FACEGRAPH_BINARY_DIR) / "tests" / "samples_case_rewrite";
+  fs::remove_all(dir);
+  fg::samples::SampleOptions options;
+  options.frames = 6;
+  fg::samples::write_sample_case(dir, fg::samples::make_sample_case(options));
+  options.frames = 3;  // a shorter animation: frames 4-6 of the first must not survive
+  fg::samples::write_sample_case(dir, fg::samples::make_sample_case(options));
+  EXPECT_FALSE(fs::exists(dir / "source" / "frames" / "frame_0004.obj"));
+  EXPECT_EQ(fg::read_case(dir).source.num_frames(), 3);
+  fs::remove_all(dir);
+
+  fs::create_directories(dir);
+  fg::write_file_atomically(dir / "notes.txt", std::string("someone else's\n"));
+  try {
+    fg::samples::write_sample_case(dir, fg::samples::make_sample_case(options));
+    FAIL() << "expected an InputError";
+  } catch (const fg::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not empty"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::exists(dir / "notes.txt"));
+  fs::remove_all(dir);
+}
+
 }  // namespace
