@@ -3,8 +3,9 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
-#include <regex>
+#include <optional>
 
 #include "core/error.hpp"
 #include "core/io_obj.hpp"
@@ -27,35 +28,51 @@ bool is_obj(const fs::path& p) {
   return ext == ".obj";
 }
 
-std::string regex_escape(const std::string& s) {
-  static const std::string special = R"(\^$.|?*+()[]{})";
-  std::string out;
-  for (char c : s) {
-    if (special.find(c) != std::string::npos) out += '\\';
-    out += c;
-  }
-  return out;
-}
+// A frame file name: literal prefix, the frame number, literal suffix. Plain matching, not
+// std::regex (slow, and GCC 12's <regex> trips -Wmaybe-uninitialized under the sanitizers).
+struct NamePattern {
+  std::string prefix;
+  std::string suffix;  // for a folder: ".obj" (any case) after the digits
 
-// Splits "frame_%04d.obj" into a regex "frame_(\d+)\.obj"; throws unless there is exactly one
-// %d-style conversion.
-std::regex pattern_regex(const std::string& name, const fs::path& pattern) {
-  static const std::regex conversion(R"(%0?\d*d)");
-  std::smatch m;
-  if (!std::regex_search(name, m, conversion) ||
-      std::regex_search(m.suffix().first, name.end(), conversion)) {
+  // The frame number of `name`, if it is one of this pattern's files.
+  std::optional<int> frame_of(const std::string& name, bool any_prefix) const {
+    if (name.size() < prefix.size() + suffix.size() + 1) return std::nullopt;
+    if (!any_prefix && name.compare(0, prefix.size(), prefix) != 0) return std::nullopt;
+    std::string tail = name.substr(name.size() - suffix.size());
+    if (any_prefix)
+      std::transform(tail.begin(), tail.end(), tail.begin(),
+                     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (tail != suffix) return std::nullopt;
+    const size_t end = name.size() - suffix.size();
+    size_t begin = end;
+    while (begin > (any_prefix ? 0 : prefix.size()) &&
+           std::isdigit(static_cast<unsigned char>(name[begin - 1])))
+      --begin;
+    if (begin == end || (!any_prefix && begin != prefix.size())) return std::nullopt;
+    int frame = 0;
+    if (!parse_int(std::string_view(name).substr(begin, end - begin), frame)) return std::nullopt;
+    return frame;
+  }
+};
+
+// Splits "frame_%04d.obj" at its one %d-style conversion (%d, %4d, %04d).
+NamePattern parse_pattern(const std::string& name, const fs::path& pattern) {
+  const size_t percent = name.find('%');
+  size_t end = percent + 1;
+  while (end < name.size() && std::isdigit(static_cast<unsigned char>(name[end]))) ++end;
+  if (end >= name.size() || name[end] != 'd' || name.find('%', end) != std::string::npos) {
     throw InputError(pattern.string() +
                      ": a frame pattern needs exactly one %d conversion (e.g. frame_%04d.obj)");
   }
-  return std::regex(regex_escape(m.prefix().str()) + R"((-?\d+))" + regex_escape(m.suffix().str()));
+  return {name.substr(0, percent), name.substr(end + 1)};
 }
 
 std::vector<NumberedFile> find_frames(const fs::path& pattern_or_folder) {
   fs::path folder;
-  std::regex name_regex;
-  if (fs::is_directory(pattern_or_folder)) {
+  NamePattern pattern{"", ".obj"};
+  const bool whole_folder = fs::is_directory(pattern_or_folder);
+  if (whole_folder) {
     folder = pattern_or_folder;
-    name_regex = std::regex(R"(.*?(\d+)\.[oO][bB][jJ])");
   } else {
     folder = pattern_or_folder.parent_path();
     if (folder.empty()) folder = ".";
@@ -64,19 +81,16 @@ std::vector<NumberedFile> find_frames(const fs::path& pattern_or_folder) {
       throw InputError(pattern_or_folder.string() +
                        ": neither a folder nor a frame pattern such as frame_%04d.obj");
     }
-    name_regex = pattern_regex(name, pattern_or_folder);
+    pattern = parse_pattern(name, pattern_or_folder);
     if (!fs::is_directory(folder))
       throw InputError(pattern_or_folder.string() + ": no such folder " + folder.string());
   }
   std::vector<NumberedFile> files;
   for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
     if (!entry.is_regular_file() || !is_obj(entry.path())) continue;
-    const std::string name = entry.path().filename().string();
-    std::smatch m;
-    if (!std::regex_match(name, m, name_regex)) continue;
-    int frame = 0;
-    if (!parse_int(m[1].str(), frame)) continue;
-    files.push_back({frame, entry.path()});
+    if (const std::optional<int> frame =
+            pattern.frame_of(entry.path().filename().string(), whole_folder))
+      files.push_back({*frame, entry.path()});
   }
   if (files.empty())
     throw InputError(pattern_or_folder.string() + ": no numbered OBJ frames found");

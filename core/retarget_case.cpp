@@ -1,6 +1,7 @@
 #include "core/retarget_case.hpp"
 
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -32,15 +33,26 @@ std::optional<double> read_case_fps(const fs::path& dir) {
   return root["fps"].get<double>();
 }
 
+// Exactly one of the source animation forms must be present: two would leave it to chance
+// which one a retarget uses.
 Animation read_case_source(const fs::path& source, std::optional<double> fps) {
-  if (fs::is_directory(source / "frames"))
-    return read_obj_sequence(source / "frames", fps.value_or(30.0));
-  for (const char* name : {"animation.glb", "animation.gltf"})
-    if (fs::exists(source / name)) return read_gltf_animation(source / name, fps);
-  if (fs::exists(source / "markers.csv")) return read_marker_csv(source / "markers.csv", fps);
-  if (fs::exists(source / "markers.trc")) return read_marker_trc(source / "markers.trc");
-  throw InputError(source.string() +
-                   ": no source animation (frames/, animation.glb, markers.csv or markers.trc)");
+  std::vector<std::string> present;
+  for (const char* name :
+       {"frames", "animation.glb", "animation.gltf", "markers.csv", "markers.trc"})
+    if (fs::exists(source / name)) present.emplace_back(name);
+  if (present.empty()) {
+    throw InputError(source.string() +
+                     ": no source animation (frames/, animation.glb, markers.csv or markers.trc)");
+  }
+  if (present.size() > 1) {
+    throw InputError(source.string() + ": more than one source animation (" + present[0] + " and " +
+                     present[1] + "); keep one");
+  }
+  const fs::path path = source / present[0];
+  if (present[0] == "frames") return read_obj_sequence(path, fps.value_or(30.0));
+  if (present[0].starts_with("animation.")) return read_gltf_animation(path, fps);
+  if (present[0] == "markers.csv") return read_marker_csv(path, fps);
+  return read_marker_trc(path);
 }
 
 // The mocap columns named by markers.json must exist in the source animation.
@@ -60,6 +72,25 @@ void check_source_markers(const MarkerSet& markers, const Animation& source,
       throw InputError(where + " needs a \"source_vertex\" (the source is a mesh animation)");
     }
   }
+}
+
+// Rewriting a case over an older one must not leave the older one's extra frames, shapes or
+// source form behind (read_case would pick them up): *.obj files of `folder` that are not in
+// `keep` are removed.
+void remove_stale_objs(const fs::path& folder, const std::set<std::string>& keep) {
+  if (!fs::is_directory(folder)) return;
+  std::vector<fs::path> stale;
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder))
+    if (entry.is_regular_file() && entry.path().extension() == ".obj" &&
+        !keep.contains(entry.path().filename().string()))
+      stale.push_back(entry.path());
+  for (const fs::path& p : stale) fs::remove(p);
+}
+
+std::set<std::string> frame_files(const Animation& animation) {
+  std::set<std::string> names;
+  for (int frame : animation.frame_numbers) names.insert(sequence_file_name("frame_", frame));
+  return names;
 }
 
 }  // namespace
@@ -136,6 +167,28 @@ void write_case(const fs::path& dir, const RetargetCase& c) {
   nlohmann::json meta;
   meta["fps"] = c.source.fps;
   write_file_atomically(dir / "case.json", meta.dump(2) + "\n");
+
+  const fs::path source = dir / "source";
+  if (c.source.kind == Animation::Kind::FullMesh) {
+    remove_stale_objs(source / "frames", frame_files(c.source));
+    for (const char* other : {"animation.glb", "animation.gltf", "markers.csv", "markers.trc"})
+      fs::remove(source / other);
+  } else {
+    fs::remove_all(source / "frames");
+    for (const char* other : {"animation.glb", "animation.gltf", "markers.trc"})
+      fs::remove(source / other);
+  }
+  if (!c.source_neutral) fs::remove(source / "neutral.obj");
+  std::set<std::string> shapes;
+  for (const std::string& name : c.target.shape_names) shapes.insert(name + ".obj");
+  remove_stale_objs(dir / "target" / "shapes", shapes);
+  if (c.target.regions.empty()) fs::remove(dir / "regions.json");
+  if (c.truth) {
+    remove_stale_objs(dir / "truth", frame_files(*c.truth));
+  } else if (fs::is_directory(dir / "truth")) {
+    remove_stale_objs(dir / "truth", {});
+    if (fs::is_empty(dir / "truth")) fs::remove(dir / "truth");
+  }
 }
 
 }  // namespace fg

@@ -26,10 +26,13 @@ struct RetargetCase {
   std::optional<Animation> truth;      // FullMesh frames of the target (#V_tgt×3), if known
 };
 
-// Reads a case folder laid out as above. Throws InputError naming the offending file.
+// Reads a case folder laid out as above (exactly one source animation form; fps from case.json,
+// else the glTF/mocap file, else 30). Throws InputError naming the offending file.
 RetargetCase read_case(const std::filesystem::path& dir);
 
-// Writes a case folder laid out as above (OBJ sequence for the animation), every file atomically.
+// Writes a case folder laid out as above (an OBJ sequence, or markers.csv for mocap), every file
+// atomically, plus case.json {"fps": ...}. Frames, shapes and source forms of an older case in the
+// same folder that this one does not have are removed, so read_case sees exactly this case.
 void write_case(const std::filesystem::path& dir, const RetargetCase& c);
 
 }  // namespace fg

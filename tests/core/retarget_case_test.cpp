@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
+#include "core/io_gltf.hpp"
 #include "core/io_obj.hpp"
 #include "temp_folder.hpp"
 
@@ -155,6 +156,72 @@ TEST(RetargetCase, SourceMarkerThatIsNotInTheMocapIsAnError) {
   c.markers.markers = {{"a", -1, "Chin", 1, "lower"}};
   TempFolder dir;
   EXPECT_INPUT_ERROR(write_case(dir / "case", c), "markers.json", "'Chin'");
+}
+
+TEST(RetargetCase, GlbSourceAnimationIsEvaluatedIntoFrames) {
+  const RetargetCase c = small_case();
+  TempFolder dir;
+  write_case(dir / "case", c);
+  std::filesystem::remove_all(dir / "case" / "source" / "frames");
+  std::filesystem::remove(dir / "case" / "case.json");  // the rate comes from the glb
+  Rig source;
+  source.neutral = *c.source_neutral;
+  Positions lift = Positions::Zero(16, 3);
+  lift.col(2).setConstant(0.5);
+  source.add_shape_delta("lift", lift, "test");
+  Weights w;
+  w.shape_names = {"lift"};
+  w.frame_numbers = {1, 2, 3, 4};
+  w.W = Eigen::Vector4d(0.0, 0.25, 0.5, 1.0);
+  GltfWriteOptions options;
+  options.fps = 48.0;
+  write_gltf(dir / "case" / "source" / "animation.glb", source, &w, options);
+
+  const RetargetCase back = read_case(dir / "case");
+  EXPECT_EQ(back.source.kind, Animation::Kind::FullMesh);
+  EXPECT_EQ(back.source.fps, 48.0);
+  EXPECT_EQ(back.source.frame_numbers, w.frame_numbers);
+  ASSERT_EQ(back.source.num_frames(), 4);
+  const Positions expected = (c.source_neutral->V + 0.5 * lift).cast<float>().cast<double>();
+  EXPECT_TRUE(back.source.frames[2].isApprox(expected, 1e-6));
+}
+
+TEST(RetargetCase, TrcSourceAndTwoSourcesIsAnError) {
+  RetargetCase c = small_case();
+  c.source_neutral.reset();
+  c.source = Animation{};
+  c.source.kind = Animation::Kind::MarkersOnly;
+  c.source.marker_names = {"LMouth", "RMouth", "Nose"};
+  c.source.frame_numbers = {1};
+  c.source.frames = {Positions::Zero(3, 3)};
+  c.markers.markers = {{"a", -1, "LMouth", 1, "lower"}, {"b", -1, "Nose", 6, "upper"}};
+  TempFolder dir;
+  write_case(dir / "case", c);
+  std::filesystem::copy_file(testing::fixture("markers.trc"),
+                             dir / "case" / "source" / "markers.trc");
+  EXPECT_INPUT_ERROR(read_case(dir / "case"), "source", "more than one source animation",
+                     "markers.csv", "markers.trc");
+  std::filesystem::remove(dir / "case" / "source" / "markers.csv");
+  const RetargetCase back = read_case(dir / "case");
+  EXPECT_EQ(back.source.fps, 120.0);
+  EXPECT_EQ(back.source.num_frames(), 4);
+  EXPECT_EQ(back.markers.markers[1].source_marker, "Nose");
+}
+
+TEST(RetargetCase, RewritingACaseLeavesNoStaleFramesOrShapes) {
+  RetargetCase c = small_case();
+  TempFolder dir;
+  write_case(dir / "case", c);
+  c.source.frames.pop_back();
+  c.source.frame_numbers.pop_back();
+  c.truth.reset();
+  c.target.shape_names.pop_back();
+  c.target.deltas.pop_back();
+  write_case(dir / "case", c);
+  const RetargetCase back = read_case(dir / "case");
+  EXPECT_EQ(back.source.frame_numbers, (std::vector<int>{1, 2}));
+  EXPECT_EQ(back.target.shape_names, (std::vector<std::string>{"jawOpen"}));
+  EXPECT_FALSE(back.truth);
 }
 
 }  // namespace
