@@ -97,8 +97,9 @@ class ActiveSet {
     converged = false;
     int iterations = 0;
     Eigen::VectorXd target(K);
+    reset_z(g);
     while (iterations < max_iterations) {
-      solve_free(g, target);
+      solve_free(target);
       // Step towards the free subproblem's minimiser, stopped by the first bound it meets.
       double step = 1.0;
       int blocker = -1;
@@ -138,7 +139,10 @@ class ActiveSet {
         break;
       }
       ++iterations;
-      if (!append(release, /*force=*/false)) push_along_null_direction(release, gradient_[release]);
+      if (!append_updating_z(release, g)) {
+        push_along_null_direction(release, gradient_[release]);
+        reset_z(g);
+      }
     }
     return iterations;
   }
@@ -146,22 +150,44 @@ class ActiveSet {
  private:
   int num_free() const { return static_cast<int>(s_.free.size()); }
 
-  // w_F ← H_FF⁻¹ (g_F − H_FB w_B) written into `target` (free entries only).
-  void solve_free(const Eigen::VectorXd& g, Eigen::VectorXd& target) {
+  // z ← L⁻¹ (g_F − H_FB w_B): the forward-solved right-hand side of the free subproblem. Kept up
+  // to date through appends and deletions, so that each step costs one backward solve.
+  void reset_z(const Eigen::VectorXd& g) {
     const int n = num_free();
-    if (n == 0) return;
     bound_part_.setZero(H_.rows());  // H_:B w_B, column by column (bound weights are often 0)
     for (Eigen::Index b = 0; b < H_.rows(); ++b)
       if (s_.status[static_cast<size_t>(b)] != kFree && s_.w[b] != 0.0)
         bound_part_ += H_.col(b) * s_.w[b];
-    rhs_.resize(n);
+    z_.resize(H_.rows());
     for (int i = 0; i < n; ++i) {
       const int k = s_.free[static_cast<size_t>(i)];
-      rhs_[i] = g[k] - bound_part_[k];
+      z_[i] = g[k] - bound_part_[k];
     }
-    forward_solve(s_.L, n, rhs_);
+    forward_solve(s_.L, n, z_);
+  }
+
+  // The free subproblem's minimiser w_F = L⁻ᵀ z, written into `target` (free entries only).
+  void solve_free(Eigen::VectorXd& target) {
+    const int n = num_free();
+    if (n == 0) return;
+    rhs_ = z_.head(n);
     backward_solve(s_.L, n, rhs_);
     for (int i = 0; i < n; ++i) target[s_.free[static_cast<size_t>(i)]] = rhs_[i];
+  }
+
+  // append(k) for a bound variable k leaving its bound, with z extended to the new free set:
+  // the old rows gain H_Fk·w_k (k no longer counts as bound), and the new row is
+  // (g_k − H_kB w_B − lᵀz) / L_kk.
+  bool append_updating_z(int k, const Eigen::VectorXd& g) {
+    const double value = s_.w[k];
+    if (!append(k, /*force=*/false)) return false;
+    const int n = num_free() - 1;  // position of k
+    if (value != 0.0) z_.head(n) += value * column_;
+    double rhs = g[k];
+    for (Eigen::Index b = 0; b < H_.rows(); ++b)
+      if (s_.status[static_cast<size_t>(b)] != kFree && s_.w[b] != 0.0) rhs -= H_(b, k) * s_.w[b];
+    z_[n] = (rhs - column_.dot(z_.head(n))) / s_.L(n, n);
+    return true;
   }
 
   // Appends variable k to the factor: L ← [L 0; lᵀ √δ] with l = L⁻¹ H_Fk, δ = H_kk − ‖l‖².
@@ -192,8 +218,14 @@ class ActiveSet {
     if (m > 0) {
       x_ = s_.L.col(p).segment(p + 1, m);
       auto L22 = s_.L.block(p + 1, p + 1, m, m);
+      // The same rotations carry z: L₂₂ z₂ + x z_p = L₂₂' z₂'.
+      double zeta = z_[p];
       for (int i = 0; i < m; ++i) {
         const double r = std::hypot(L22(i, i), x_[i]);
+        const double cosine = L22(i, i) / r, sine = x_[i] / r;
+        const double zi = z_[p + 1 + i];
+        z_[p + 1 + i] = cosine * zi + sine * zeta;
+        zeta = cosine * zeta - sine * zi;
         const double c = r / L22(i, i), sn = x_[i] / L22(i, i);
         L22(i, i) = r;
         for (int j = i + 1; j < m; ++j) {
@@ -205,11 +237,19 @@ class ActiveSet {
       for (int i = p; i < n - 1; ++i) s_.L.row(i).head(p) = s_.L.row(i + 1).head(p);
       for (int i = p; i < n - 1; ++i)
         for (int j = p; j <= i; ++j) s_.L(i, j) = s_.L(i + 1, j + 1);
+      for (int i = p; i < n - 1; ++i) z_[i] = z_[i + 1];
     }
     s_.free.erase(s_.free.begin() + p);
     ++s_.updates;
     s_.status[static_cast<size_t>(k)] = at;
     s_.w[k] = at == kAtLower ? lo_[k] : hi_[k];
+    // k now counts as bound at w_k: the free rows lose H_Fk·w_k.
+    if (s_.w[k] != 0.0 && n > 1) {
+      column_.resize(n - 1);
+      for (int i = 0; i < n - 1; ++i) column_[i] = H_(s_.free[static_cast<size_t>(i)], k);
+      forward_solve(s_.L, n - 1, column_);
+      z_.head(n - 1) -= s_.w[k] * column_;
+    }
   }
 
   void snap_to_nearer_bound(int k) {
@@ -278,7 +318,7 @@ class ActiveSet {
   const Eigen::VectorXd& hi_;
   double dependency_tolerance_;
   BoundedLsqState::Impl& s_;
-  Eigen::VectorXd rhs_, column_, x_, bound_part_, gradient_;
+  Eigen::VectorXd rhs_, column_, x_, bound_part_, gradient_, z_;
 };
 
 void require_size(const Eigen::VectorXd* v, Eigen::Index n, const char* what) {

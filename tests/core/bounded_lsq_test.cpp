@@ -249,6 +249,27 @@ TEST(BoundedLsq, WarmStartReachesTheSameOptimum) {
   }
 }
 
+// One state carried over thousands of frames (many factor updates, periodic rebuilds).
+TEST(BoundedLsq, LongWarmSequenceStaysAccurate) {
+  std::mt19937 rng(12);
+  const MatrixXd B = random_matrix(60, 20, rng);
+  const fg::BoundedLsqSolver solver(B);
+  fg::BoundedLsqState state;
+  VectorXd w = VectorXd::Constant(20, 0.5);
+  long changes = 0;
+  for (int frame = 0; frame < 3000; ++frame) {
+    w = (w + random_vector(20, rng, 0.1)).cwiseMax(-0.3).cwiseMin(1.3);
+    const VectorXd d = B * w + random_vector(60, rng, 0.01);
+    const fg::BoundedLsqResult r = solver.solve(d, state);
+    changes += r.iterations;
+    if (frame % 250 == 249) {
+      EXPECT_LE(relative_kkt(solver, r.w, d), 1e-9) << "frame " << frame;
+      EXPECT_LT((r.w - solver.solve(d).w).lpNorm<Eigen::Infinity>(), 1e-9) << "frame " << frame;
+    }
+  }
+  EXPECT_GT(changes, 3000);  // the active set really moved
+}
+
 TEST(BoundedLsq, BatchIsIndependentOfThreadCountAndMatchesSequence) {
   std::mt19937 rng(9);
   const MatrixXd B = random_matrix(204, 53, rng);
