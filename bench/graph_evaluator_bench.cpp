@@ -146,7 +146,10 @@ void BM_WideGraph(benchmark::State& state) {
   state.SetLabel(executor_name(kind));
   per_node(state, width + 1);
 }
-BENCHMARK(BM_WideGraph)->ArgsProduct({{1000, 10000}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WideGraph)
+    ->ArgsProduct({{1000, 10000}, {0, 1, 2}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -37,6 +37,7 @@ void Graph::Impl::notify(const std::function<void(GraphObserver&)>& call) {
   std::vector<GraphObserver*> targets;
   {
     std::lock_guard lock(observers_mutex);
+    if (observers.empty()) return;  // the common headless case: no copy per node
     targets = observers;
   }
   for (GraphObserver* o : targets) call(*o);

@@ -144,6 +144,49 @@ ParamValue ParamSpec::coerce(const ParamValue& value, const std::string& context
   throw fail(expected);
 }
 
+ParamValue parse_param(const ParamSpec& spec, const std::string& text, const std::string& context) {
+  auto number = [&](const std::string& item) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size())
+      throw EditError(context + ": '" + item + "' is not a number");
+    return v;
+  };
+  ParamValue value;
+  switch (spec.kind) {
+    case ParamKind::Bool:
+      if (text == "true" || text == "1" || text == "yes" || text == "on")
+        value = true;
+      else if (text == "false" || text == "0" || text == "no" || text == "off")
+        value = false;
+      else
+        throw EditError(context + ": '" + text + "' is not true or false");
+      break;
+    case ParamKind::Int:
+    case ParamKind::Double:
+      value = number(text);
+      break;
+    case ParamKind::String:
+    case ParamKind::Path:
+    case ParamKind::Enum:
+      value = text;
+      break;
+    case ParamKind::Doubles: {
+      std::vector<double> list;
+      std::stringstream in(text);
+      for (std::string item; std::getline(in, item, ',');) list.push_back(number(item));
+      value = std::move(list);
+      break;
+    }
+  }
+  return spec.coerce(value, context);
+}
+
 void hash_param(Hasher& h, const ParamValue& value) {
   h.u64(value.index());
   std::visit(

@@ -47,6 +47,11 @@ struct ParamSpec {
   ParamValue coerce(const ParamValue& value, const std::string& context) const;
 };
 
+// Parses command-line text ("--set name=value") as a value of `spec`: true/false/1/0/yes/no,
+// integers, numbers, plain strings, comma-separated numbers for Doubles; then coerce()s it.
+// Throws EditError starting with `context`.
+ParamValue parse_param(const ParamSpec& spec, const std::string& text, const std::string& context);
+
 void hash_param(Hasher& h, const ParamValue& value);
 // Human-readable value for messages and the CLI: true, 3, 0.5, "text", [1, 2].
 std::string format_param(const ParamValue& value);

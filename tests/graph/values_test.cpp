@@ -1,0 +1,67 @@
+#include <gtest/gtest.h>
+
+#include "graph/cache.hpp"
+#include "graph/error.hpp"
+#include "graph/hash.hpp"
+#include "graph/param.hpp"
+#include "graph/value.hpp"
+
+namespace fg::graph {
+namespace {
+
+TEST(GraphHash, StreamingEqualsOneShotAndFieldsAreDelimited) {
+  const std::string text = "the quick brown fox jumps over the lazy dog, twice over";
+  Hasher pieces;
+  for (char c : text) pieces.bytes(&c, 1);
+  EXPECT_EQ(pieces.finish(), Hasher().bytes(text.data(), text.size()).finish());
+  EXPECT_NE(Hasher().string("ab").string("c").finish(), Hasher().string("a").string("bc").finish());
+  EXPECT_NE(Hasher().finish(), Hasher().u64(0).finish());
+  EXPECT_EQ(Hasher().f64(0.0).finish(), Hasher().f64(-0.0).finish());
+  EXPECT_EQ(Hasher().u64(1).finish().to_hex().size(), 32u);
+}
+
+TEST(GraphValue, ContentHashAndTypeName) {
+  const ValuePtr a = make_value(std::vector<double>{1, 2, 3});
+  const ValuePtr b = make_value(std::vector<double>{1, 2, 3});
+  const ValuePtr c = make_value(std::vector<double>{1, 2, 4});
+  EXPECT_EQ(a->hash(), b->hash());
+  EXPECT_NE(a->hash(), c->hash());
+  EXPECT_EQ(a->type(), "Doubles");
+  EXPECT_NE(make_value(1.0)->hash(), make_value(std::int64_t{1})->hash());  // type is hashed
+  EXPECT_EQ(value_if<double>(*a), nullptr);
+  EXPECT_GE(a->byte_size(), 3 * sizeof(double));
+}
+
+TEST(GraphCache, CountsHitsMissesAndBytesOncePerValue) {
+  Cache cache;
+  const ValuePtr v = make_value(std::vector<double>(100));
+  cache.insert(Hash128{1, 1}, v);
+  cache.insert(Hash128{2, 2}, v);  // same value under another key: bytes count once
+  EXPECT_EQ(cache.find(Hash128{1, 1}), v);
+  EXPECT_EQ(cache.find(Hash128{3, 3}), nullptr);
+  const CacheStats s = cache.stats();
+  EXPECT_EQ(s.hits, 1u);
+  EXPECT_EQ(s.misses, 1u);
+  EXPECT_EQ(s.entries, 2u);
+  EXPECT_EQ(s.bytes, v->byte_size());
+  cache.set_limit(0);
+  EXPECT_EQ(cache.stats().entries, 0u);
+  EXPECT_EQ(cache.stats().bytes, 0u);
+  EXPECT_EQ(cache.stats().evictions, 2u);
+}
+
+TEST(GraphParam, ParseFromCommandLineText) {
+  EXPECT_EQ(parse_param(ParamSpec::real("v", 0), "0.95", "v"), ParamValue(0.95));
+  EXPECT_EQ(parse_param(ParamSpec::integer("n", 0), "12", "n"), ParamValue(std::int64_t{12}));
+  EXPECT_EQ(parse_param(ParamSpec::boolean("b", false), "yes", "b"), ParamValue(true));
+  EXPECT_EQ(parse_param(ParamSpec::reals("d", {}), "1,2.5", "d"),
+            ParamValue(std::vector<double>{1, 2.5}));
+  EXPECT_EQ(parse_param(ParamSpec::choice("s", {"markers", "dense"}, "markers"), "dense", "s"),
+            ParamValue(std::string("dense")));
+  EXPECT_THROW(parse_param(ParamSpec::integer("n", 0), "1.5", "n"), EditError);
+  EXPECT_THROW(parse_param(ParamSpec::real("v", 0), "abc", "v"), EditError);
+  EXPECT_THROW(parse_param(ParamSpec::choice("s", {"a"}, "a"), "b", "s"), EditError);
+}
+
+}  // namespace
+}  // namespace fg::graph
