@@ -206,7 +206,9 @@ void add_supplemental_shape(Context& ctx, RetargetResult& res, const Eigen::Matr
     residual = marker_rows(R.col(f), ctx.regions.markers[static_cast<size_t>(r)]);
   } else {
     Positions predicted = Positions::Zero(res.deformed.num_vertices(), 3);
-    for (int k = 0; k < res.deformed.num_shapes(); ++k)
+    // W may predate shapes added since (per_frame and clustered build every shape from the base
+    // solve): only its own columns take part.
+    for (int k = 0; k < static_cast<int>(W.cols()); ++k)
       if (W(f, k) != 0.0) predicted += W(f, k) * res.deformed.deltas[static_cast<size_t>(k)];
     const Positions source_delta =
         ctx.c.source.frames[static_cast<size_t>(f)] - ctx.source.neutral_mesh;
@@ -363,6 +365,28 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& o) {
           "count from the target, so no surface correspondence can be made");
     ctx.correspondence = correspond_surfaces(res.deformed.neutral.V, c.target.neutral, source_mesh);
   }
+  // Dense fit: every target vertex against the source's expression delta at its corresponding
+  // point, both in deformed (source) space; xyz interleaved per vertex, #3Vt rows.
+  const bool dense_fit = o.residuals == ResidualMode::Dense && o.dense_fit;
+  Eigen::MatrixXd D_dense;
+  if (dense_fit) {
+    const Eigen::Index rows = 3 * static_cast<Eigen::Index>(c.target.num_vertices());
+    D_dense.resize(rows, F);
+    for (int f = 0; f < F; ++f) {
+      const Positions sampled = ctx.correspondence->interpolate(
+          c.source.frames[static_cast<size_t>(f)] - ctx.source.neutral_mesh);
+      D_dense.col(f) = Eigen::Map<const Eigen::VectorXd>(sampled.data(), rows);
+    }
+  }
+  auto solve_after_base = [&]() -> Eigen::MatrixXd {
+    if (!dense_fit) return solve();
+    const Eigen::Index rows = D_dense.rows();
+    Eigen::MatrixXd B(rows, res.deformed.num_shapes());
+    for (int k = 0; k < res.deformed.num_shapes(); ++k)
+      B.col(k) = Eigen::Map<const Eigen::VectorXd>(
+          res.deformed.deltas[static_cast<size_t>(k)].data(), rows);
+    return solve_all_frames(B, D_dense, o);
+  };
   auto region_rms = [&](const Eigen::MatrixXd& Rm, int f, int r) {
     return marker_error_stats(Rm.col(f), ctx.regions.markers[static_cast<size_t>(r)]).rms;
   };
@@ -419,7 +443,7 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& o) {
         if (wf < 0) break;
         used.insert({wf, wr});
         add_supplemental_shape(ctx, res, W, Rm, wf, wr);
-        W = solve();
+        W = solve_after_base();
         Rm = residuals(W);
       }
       break;
@@ -428,8 +452,9 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& o) {
   timer.lap("supplemental");
 
   // 5. Final solve and report.
-  if (!res.added.empty() && o.strategy != SupplementalStrategy::Greedy) W = solve();
-  const Eigen::MatrixXd R_final = res.added.empty() ? R_base : residuals(W);
+  const bool resolved = o.strategy == SupplementalStrategy::Greedy && !res.added.empty();
+  if (!resolved && (!res.added.empty() || dense_fit)) W = solve_after_base();
+  const Eigen::MatrixXd R_final = (res.added.empty() && !dense_fit) ? R_base : residuals(W);
   res.weights = make_weights(res.target, c.source.frame_numbers, W);
   timer.lap("final_solve");
 
