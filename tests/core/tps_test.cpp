@@ -2,11 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <random>
 
 #include "core/error.hpp"
+#include "core/io_obj.hpp"
 
 namespace {
 
@@ -188,6 +193,38 @@ TEST(Tps, InverseDisplacementUndoesTheWarpAwayFromMarkers) {
   const fg::Positions zero = fg::inverse_tps_displacement(warp, markers, 0.0 * markers);
   EXPECT_LT(zero.cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_THROW(fg::inverse_tps_displacement(warp, p, r.topRows(10)), fg::InputError);
+}
+
+// Real proportions: the ICT neutral's 68 landmarks warped onto another identity (the ICT
+// source face). Light: three OBJs of 9409 vertices.
+TEST(Tps, IctLandmarkWarpInvertsAcrossTheFace) {
+  const std::filesystem::path ict = std::filesystem::path(FACEGRAPH_DATA_DIR) / "ict-face";
+  if (!std::filesystem::exists(ict / "landmarks.json"))
+    GTEST_SKIP() << "ICT data not found under " << ict;
+  const fg::Positions neutral = fg::read_obj(ict / "generic_neutral_mesh.obj").V;
+  const fg::Positions source =
+      fg::read_obj(ict / "identity000.obj").V - fg::read_obj(ict / "identity002.obj").V + neutral;
+  std::ifstream in(ict / "landmarks.json");
+  const std::vector<int> landmarks = nlohmann::json::parse(in)["landmarks_multipie68"];
+  fg::Positions from(68, 3), to(68, 3);
+  for (int i = 0; i < 68; ++i) {
+    from.row(i) = neutral.row(landmarks[static_cast<size_t>(i)]);
+    to.row(i) = source.row(landmarks[static_cast<size_t>(i)]);
+  }
+  const fg::TpsWarp warp = fg::fit_tps(from, to);
+  EXPECT_LT((fg::apply_tps(warp, from) - to).cwiseAbs().maxCoeff(), 1e-9);
+  // Every 7th vertex of the face, displaced by up to ~2 mm (units are cm) in warped space.
+  std::mt19937 rng(8);
+  fg::Positions p(neutral.rows() / 7, 3);
+  for (Eigen::Index i = 0; i < p.rows(); ++i) p.row(i) = neutral.row(7 * i);
+  const fg::Positions r = 0.2 * random_points(static_cast<int>(p.rows()), rng);
+  const fg::Positions e = fg::inverse_tps_displacement(warp, p, r);
+  const fg::Positions goal = fg::apply_tps(warp, p) + r;
+  EXPECT_LT((fg::apply_tps(warp, p + e) - goal).rowwise().norm().maxCoeff(), 1e-9);
+  const fg::TpsWarp swapped = fg::fit_swapped_tps(warp);
+  const double swapped_error =
+      (fg::apply_tps(warp, fg::apply_tps(swapped, goal)) - goal).rowwise().norm().maxCoeff();
+  EXPECT_GT(swapped_error, 1e-4) << "the swapped fit alone would have been exact";
 }
 
 }  // namespace
