@@ -65,3 +65,71 @@ TEST(GraphParam, ParseFromCommandLineText) {
 
 }  // namespace
 }  // namespace fg::graph
+
+namespace fg::graph::testing_custom {
+
+// A face-like payload: how nodes/ will register Mesh, Rig, ... on wires.
+struct Points {
+  std::vector<double> xyz;
+};
+
+}  // namespace fg::graph::testing_custom
+
+template <>
+struct fg::graph::ValueTraits<fg::graph::testing_custom::Points> {
+  static constexpr std::string_view name = "Points";
+  static void hash(Hasher& h, const testing_custom::Points& p) { h.array(p.xyz); }
+  static std::size_t byte_size(const testing_custom::Points& p) {
+    return p.xyz.capacity() * sizeof(double);
+  }
+};
+
+#include "graph/registry.hpp"
+
+namespace fg::graph {
+namespace {
+
+TEST(GraphValue, CustomTypesRegisterByName) {
+  using testing_custom::Points;
+  Registry registry;
+  EXPECT_FALSE(registry.has_port_type("Points"));
+  registry.register_type<Points>("xyz triples");
+  EXPECT_TRUE(registry.has_port_type("Points"));
+  EXPECT_THROW(registry.register_type<Points>(), RegistryError);
+  const ValuePtr v = make_value(Points{{1, 2, 3}});
+  ASSERT_NE(value_if<Points>(*v), nullptr);
+  EXPECT_EQ(value_if<Points>(*v)->xyz.size(), 3u);
+  EXPECT_EQ(v->hash(), make_value(Points{{1, 2, 3}})->hash());
+  EXPECT_NE(v->hash(), make_value(std::vector<double>{1, 2, 3})->hash());
+}
+
+TEST(GraphRegistry, InvalidDeclarationsAreRefusedByName) {
+  class BadType : public Node {
+   public:
+    BadType() { add_input("in", "Mesh"); }
+    void compute(ComputeContext&) const override {}
+  };
+  class BadDefault : public Node {
+   public:
+    BadDefault() { add_param(ParamSpec::real("x", 5).range(0, 1)); }
+    void compute(ComputeContext&) const override {}
+  };
+  Registry registry;
+  try {
+    registry.register_node<BadType>({"Bad", "Test", 1, ""});
+    FAIL();
+  } catch (const RegistryError& e) {
+    EXPECT_STREQ(e.what(), "node type 'Bad': input 'in' has unregistered type 'Mesh'");
+  }
+  try {
+    registry.register_node<BadDefault>({"Bad2", "Test", 1, ""});
+    FAIL();
+  } catch (const RegistryError& e) {
+    EXPECT_STREQ(e.what(), "node type 'Bad2': parameter 'x': default: 5 is outside [0, 1]");
+  }
+  EXPECT_EQ(registry.find("Bad"), nullptr);
+  EXPECT_NE(registry.find("Input"), nullptr);
+}
+
+}  // namespace
+}  // namespace fg::graph
