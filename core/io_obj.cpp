@@ -71,69 +71,72 @@ ObjScan scan_obj_text(std::string_view text, const std::filesystem::path& path) 
 
 }  // namespace
 
+// What tinyobjloader's callback API reports: raw (unresolved) corner indices face by face, and
+// how many vertices came before each face (negative OBJ indices count back from there). The
+// callback API skips LoadObj's per-face allocations and shape building (2-3x less CPU).
+struct ObjFaces {
+  int vertices_seen = 0;
+  std::vector<int> raw_indices;      // as written: 1-based, negative = relative, 0 = unparsable
+  std::vector<int> face_sizes;       // #F
+  std::vector<int> vertices_before;  // #F
+};
+
 Mesh read_obj(const std::filesystem::path& path) {
   const std::string text = read_file(path);
   const ObjScan scan = scan_obj_text(text, path);
 
-  tinyobj::attrib_t attrib;
-  std::vector<tinyobj::shape_t> shapes;
-  std::vector<tinyobj::material_t> materials;
+  tinyobj::callback_t callback;
+  callback.vertex_cb = [](void* data, tinyobj::real_t, tinyobj::real_t, tinyobj::real_t,
+                          tinyobj::real_t) { ++static_cast<ObjFaces*>(data)->vertices_seen; };
+  callback.index_cb = [](void* data, tinyobj::index_t* indices, int count) {
+    auto* faces = static_cast<ObjFaces*>(data);
+    faces->face_sizes.push_back(count);
+    faces->vertices_before.push_back(faces->vertices_seen);
+    for (int k = 0; k < count; ++k) faces->raw_indices.push_back(indices[k].vertex_index);
+  };
+  ObjFaces faces;
+  faces.raw_indices.reserve(scan.face_sizes.size() * 4);
   std::string warnings;
   std::string errors;
   std::istringstream stream(text);
   // No material reader: an OBJ's mtllib is irrelevant here and must not be searched for.
-  if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warnings, &errors, &stream, nullptr,
-                        /*triangulate=*/false)) {
+  if (!tinyobj::LoadObjWithCallback(stream, callback, &faces, nullptr, &warnings, &errors)) {
     while (!errors.empty() && errors.back() == '\n') errors.pop_back();
     throw InputError(path.string() + ": unparsable OBJ: " + errors);
   }
 
-  Mesh mesh;
-  const Eigen::Index vertex_count = static_cast<Eigen::Index>(scan.coordinates.size() / 3);
-  if (static_cast<Eigen::Index>(attrib.vertices.size() / 3) != vertex_count) {
+  const auto vertex_count = static_cast<int>(scan.coordinates.size() / 3);
+  if (faces.vertices_seen != vertex_count || faces.face_sizes != scan.face_sizes) {
     throw InputError(path.string() + ": unparsable OBJ: tinyobjloader read " +
-                     std::to_string(attrib.vertices.size() / 3) + " vertices where there are " +
-                     std::to_string(vertex_count) + " 'v' lines");
-  }
-  mesh.V = Eigen::Map<const Positions>(scan.coordinates.data(), vertex_count, 3);
-
-  const size_t face_count = scan.face_sizes.size();
-  mesh.face_sizes.reserve(face_count);
-  mesh.face_vertices.reserve(face_count * 4);
-  size_t face = 0;
-  for (const tinyobj::shape_t& shape : shapes) {
-    size_t corner = 0;
-    for (const unsigned char size_byte : shape.mesh.num_face_vertices) {
-      if (face >= face_count) {
-        throw InputError(path.string() + ": unparsable OBJ: more faces than 'f' lines");
-      }
-      const int size = scan.face_sizes[face];
-      // num_face_vertices is a byte: compare modulo 256 and trust our own count.
-      if (static_cast<unsigned char>(size) != size_byte) {
-        throw InputError(file_line(path, scan.face_lines[face]) +
-                         ": unparsable face (tinyobjloader read " + std::to_string(size_byte) +
-                         " corners)");
-      }
-      for (int k = 0; k < size; ++k, ++corner) {
-        const int v = shape.mesh.indices[corner].vertex_index;
-        if (v < 0 || v >= vertex_count) {
-          throw InputError(file_line(path, scan.face_lines[face]) + ": face index " +
-                           std::to_string(v >= 0 ? v + 1 : v) + " out of range (the mesh has " +
-                           std::to_string(vertex_count) + " vertices)");
-        }
-        mesh.face_vertices.push_back(v);
-      }
-      mesh.face_sizes.push_back(size);
-      ++face;
-    }
-  }
-  if (face != face_count) {
-    throw InputError(path.string() + ": unparsable OBJ: tinyobjloader read " +
-                     std::to_string(face) + " faces where there are " + std::to_string(face_count) +
-                     " 'f' lines");
+                     std::to_string(faces.vertices_seen) + " vertices and " +
+                     std::to_string(faces.face_sizes.size()) + " faces where there are " +
+                     std::to_string(vertex_count) + " 'v' and " +
+                     std::to_string(scan.face_sizes.size()) + " 'f' lines");
   }
   if (vertex_count == 0) throw InputError(path.string() + ": empty mesh (no vertices)");
-  if (face_count == 0) throw InputError(path.string() + ": empty mesh (no faces)");
+  if (faces.face_sizes.empty()) throw InputError(path.string() + ": empty mesh (no faces)");
+
+  Mesh mesh;
+  mesh.V = Eigen::Map<const Positions>(scan.coordinates.data(), vertex_count, 3);
+  mesh.face_sizes = std::move(faces.face_sizes);
+  mesh.face_vertices.resize(faces.raw_indices.size());
+  size_t corner = 0;
+  for (size_t f = 0; f < mesh.face_sizes.size(); ++f) {
+    for (int k = 0; k < mesh.face_sizes[f]; ++k, ++corner) {
+      const int raw = faces.raw_indices[corner];
+      if (raw == 0) {
+        throw InputError(file_line(path, scan.face_lines[f]) +
+                         ": unparsable face (a vertex index is 0 or not a number)");
+      }
+      const int v = raw > 0 ? raw - 1 : faces.vertices_before[f] + raw;
+      if (v < 0 || v >= vertex_count) {
+        throw InputError(file_line(path, scan.face_lines[f]) + ": face index " +
+                         std::to_string(raw) + " out of range (the mesh has " +
+                         std::to_string(vertex_count) + " vertices)");
+      }
+      mesh.face_vertices[corner] = v;
+    }
+  }
   return mesh;
 }
 

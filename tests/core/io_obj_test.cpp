@@ -79,7 +79,9 @@ TEST(ReadObj, TooFewCoordinatesNamesTheLine) {
 TEST(ReadObj, ZeroFaceIndexIsUnparsable) {
   TempFolder dir;
   write_text(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 0 1 2\n");
-  EXPECT_INPUT_ERROR(read_obj(dir / "bad.obj"), "bad.obj", "unparsable", "line 4");
+  EXPECT_INPUT_ERROR(read_obj(dir / "bad.obj"), "bad.obj:4", "unparsable face");
+  write_text(dir / "word.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 two 3\n");
+  EXPECT_INPUT_ERROR(read_obj(dir / "word.obj"), "word.obj:4", "unparsable face");
 }
 
 TEST(ReadObj, NanAndInfCoordinatesNameTheLine) {

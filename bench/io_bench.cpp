@@ -1,0 +1,77 @@
+// Reading and writing faces: the ICT neutral (9409 vertices, 9230 quads) and its 57-shape rig
+// from 58 OBJs, and the same rig as a .glb. Needs ../shared/data/ict-face (skips otherwise).
+//
+//   bench_io                          all timings
+//   bench_io --benchmark_filter=Rig   the rig loads only
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include <filesystem>
+
+#include "core/io_gltf.hpp"
+#include "core/io_obj.hpp"
+#include "core/io_rig.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kIct = fs::path(FACEGRAPH_DATA_DIR) / "ict-face";
+
+bool have_ict(benchmark::State& state) {
+  if (fs::exists(kIct / "generic_neutral_mesh.obj")) return true;
+  state.SkipWithError("../shared/data/ict-face is absent");
+  return false;
+}
+
+fs::path scratch(const char* name) {
+  const fs::path dir = fs::temp_directory_path() / "facegraph-bench-io";
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+void BM_ReadObjIctNeutral(benchmark::State& state) {
+  if (!have_ict(state)) return;
+  for (auto _ : state) benchmark::DoNotOptimize(fg::read_obj(kIct / "generic_neutral_mesh.obj"));
+  state.SetBytesProcessed(state.iterations() *
+                          static_cast<int64_t>(fs::file_size(kIct / "generic_neutral_mesh.obj")));
+}
+BENCHMARK(BM_ReadObjIctNeutral)->Unit(benchmark::kMillisecond);
+
+void BM_WriteObjIctNeutral(benchmark::State& state) {
+  if (!have_ict(state)) return;
+  const fg::Mesh mesh = fg::read_obj(kIct / "generic_neutral_mesh.obj");
+  for (auto _ : state) fg::write_obj(scratch("neutral.obj"), mesh);
+}
+BENCHMARK(BM_WriteObjIctNeutral)->Unit(benchmark::kMillisecond);
+
+// The whole rig: 58 files, parsed in parallel on `threads` TBB threads.
+void BM_ReadIctRigFromObjs(benchmark::State& state) {
+  if (!have_ict(state)) return;
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                              static_cast<size_t>(state.range(0)));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        fg::read_rig_obj_folder(kIct / "generic_neutral_mesh.obj", kIct / "expressions"));
+}
+BENCHMARK(BM_ReadIctRigFromObjs)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_WriteIctRigGlb(benchmark::State& state) {
+  if (!have_ict(state)) return;
+  const fg::Rig rig =
+      fg::read_rig_obj_folder(kIct / "generic_neutral_mesh.obj", kIct / "expressions");
+  for (auto _ : state) fg::write_gltf(scratch("rig.glb"), rig);
+}
+BENCHMARK(BM_WriteIctRigGlb)->Unit(benchmark::kMillisecond);
+
+void BM_ReadIctRigGlb(benchmark::State& state) {
+  if (!have_ict(state)) return;
+  fg::write_gltf(scratch("rig.glb"),
+                 fg::read_rig_obj_folder(kIct / "generic_neutral_mesh.obj", kIct / "expressions"));
+  for (auto _ : state) benchmark::DoNotOptimize(fg::read_gltf_rig(scratch("rig.glb")));
+}
+BENCHMARK(BM_ReadIctRigGlb)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
