@@ -99,6 +99,8 @@ void add_retarget_command(CLI::App& app) {
   cmd->add_option("--dense-border-rings", o.dense_border_rings,
                   "Dense mode: rings at a region's border left to the shell")
       ->capture_default_str();
+  cmd->add_flag("!--marker-fit", o.dense_fit,
+                "Dense mode: solve the final weights at the markers, not on the whole surface");
   cmd->add_option("--shape-prefix", o.shape_prefix, "Name prefix of the new shapes")
       ->capture_default_str();
   cmd->add_option("--neutral-frame", o.neutral_frame,

@@ -29,7 +29,8 @@ namespace fg {
 // Where the residual a new shape is built from is measured.
 enum class ResidualMode {
   Markers,  // the paper: at the region's markers only, spread by the shell
-  Dense,    // every region vertex (full-mesh sources only), the shell only fades the border
+  Dense,    // every region vertex (full-mesh sources only), the shell only fades the border;
+            // the final solve then fits the whole surface (RetargetOptions::dense_fit)
 };
 
 // Which (frame, region) pairs get a new shape.
@@ -73,6 +74,10 @@ struct RetargetOptions {
   // Dense mode: region vertices within this many rings of the region's border are left to the
   // shell (a smooth fade to the still part of the face) instead of taking the residual.
   int dense_border_rings = 2;
+  // Dense mode: the solves after the base one fit every target vertex (against the source's
+  // expression delta at its corresponding point) instead of the markers only, so a new shape is
+  // used where it matches the whole surface, not merely where it helps the markers.
+  bool dense_fit = true;
   std::string shape_prefix = "supp";  // new shapes are named <prefix>_<region>_f<frame number>
 
   // Marker-only sources.
@@ -93,6 +98,7 @@ struct AddedShape {
 struct FrameReport {
   int frame_number = 0;
   ErrorStats marker_base, marker_final;  // at all markers, deformed-target space (source units)
+                                         // base: marker solve on the original rig
   std::optional<ErrorStats> surface_base, surface_final;  // all target vertices vs truth
   std::vector<std::string> problematic_regions;           // regions that flagged this frame
 };

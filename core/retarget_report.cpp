@@ -35,6 +35,7 @@ json options_json(const RetargetOptions& o) {
             {"shell_ks", o.shell.ks},
             {"shell_kb", o.shell.kb},
             {"dense_border_rings", o.dense_border_rings},
+            {"dense_fit", o.dense_fit},
             {"neutral_frame", o.neutral_frame},
             {"separate_neutral_capture", o.neutral_markers.has_value()},
             {"stable_markers", o.stable_markers}};

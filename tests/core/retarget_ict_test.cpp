@@ -48,6 +48,11 @@ TEST_F(RetargetIct, DenseResidualsCutFullFaceErrorByAThird) {
   EXPECT_LE(after, 0.7 * base);
   EXPECT_LT(summarize(dense, ErrorKind::MarkerFinal).mean,
             summarize(dense, ErrorKind::MarkerBase).mean);
+  // Here the source's and the target's expressions agree, so no frame may get worse.
+  for (const FrameReport& fr : dense.frames) {
+    EXPECT_LE(fr.surface_final->rms, 1.05 * fr.surface_base->rms) << "frame " << fr.frame_number;
+    EXPECT_LE(fr.marker_final.rms, 1.05 * fr.marker_base.rms) << "frame " << fr.frame_number;
+  }
 }
 
 TEST_F(RetargetIct, MarkerModeLowersMarkerErrorAndOracleBoundsTheBase) {

@@ -85,6 +85,16 @@ TEST_F(RetargetSynthetic, DenseResidualsCutSurfaceErrorAgainstTruth) {
   expect_no_frame_worse(r, true);
 }
 
+TEST_F(RetargetSynthetic, RunsAreRepeatable) {
+  RetargetOptions o;
+  o.residuals = ResidualMode::Dense;
+  const RetargetResult a = retarget(sample_->c, o), b = retarget(sample_->c, o);
+  ASSERT_EQ(a.target.num_shapes(), b.target.num_shapes());
+  for (int k = 0; k < a.target.num_shapes(); ++k)
+    EXPECT_EQ(a.target.deltas[static_cast<size_t>(k)], b.target.deltas[static_cast<size_t>(k)]);
+  EXPECT_EQ(a.weights.W, b.weights.W);
+}
+
 TEST_F(RetargetSynthetic, NewShapesStayInTheirRegion) {
   const RetargetResult r = retarget(sample_->c);
   for (size_t i = 0; i < r.added.size(); ++i) {

@@ -1,0 +1,104 @@
+// The retarget pipeline on the procedural sample (issue 3, Accuracy): the frames where the
+// generator's missing shapes peak are flagged; on the flagged frames marker RMS drops ≥ 50% and,
+// with dense residuals, full-surface RMS against the ground truth drops ≥ 30% versus base NNLS;
+// no frame's marker RMS gets more than 5% worse (the paper's mode).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "core/retarget.hpp"
+#include "samples/face_animation.hpp"
+#include "samples/sample_case.hpp"
+#include "samples/sample_manifest.hpp"
+
+namespace fg {
+namespace {
+
+class RetargetSample : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    sample_ = new samples::SampleCase(samples::make_sample_case({}));
+    c_ = new RetargetCase(sample_->to_retarget_case());
+  }
+  static void TearDownTestSuite() {
+    delete c_;
+    delete sample_;
+  }
+  static samples::SampleCase* sample_;
+  static RetargetCase* c_;
+};
+samples::SampleCase* RetargetSample::sample_ = nullptr;
+RetargetCase* RetargetSample::c_ = nullptr;
+
+std::vector<int> flagged_frames(const RetargetResult& r) {
+  std::vector<int> out;
+  for (size_t f = 0; f < r.frames.size(); ++f)
+    if (!r.frames[f].problematic_regions.empty()) out.push_back(static_cast<int>(f));
+  return out;
+}
+
+// For each missing shape: is one of its peaks (weight ≥ 0.8) within 2 frames of a flagged frame?
+std::vector<std::string> missing_shapes_flagged(const samples::SampleCase& sample,
+                                                const RetargetResult& r) {
+  std::vector<std::string> out;
+  const std::vector<int> flagged = flagged_frames(r);
+  for (const std::string& name : sample.missing_shapes) {
+    const int k = sample.source_weights.find_shape(name);
+    bool hit = false;
+    for (const samples::WeightPeak& p : samples::weight_peaks(sample.source_weights, k, 0.8))
+      for (int f : flagged)
+        hit = hit || std::abs(r.frames[static_cast<size_t>(f)].frame_number - p.frame) <= 2;
+    if (hit) out.push_back(name);
+  }
+  return out;
+}
+
+void expect_no_frame_worse(const RetargetResult& r) {
+  for (const FrameReport& fr : r.frames) {
+    EXPECT_LE(fr.marker_final.rms, 1.05 * fr.marker_base.rms + 1e-9)
+        << "marker RMS of frame " << fr.frame_number;
+  }
+}
+
+TEST_F(RetargetSample, FlagsTheFramesWhereMissingShapesPeak) {
+  // The paper's 95% of the variance: per-axis extremes only, so a missing shape whose peak is
+  // inside the target's range on every kept axis is not seen (two of the five, here).
+  const RetargetResult r = retarget(*c_);
+  EXPECT_GE(missing_shapes_flagged(*sample_, r).size(), 3u);
+  // Keeping more axes sees all five.
+  RetargetOptions o;
+  o.variance_kept = 0.99;
+  const RetargetResult wide = retarget(*c_, o);
+  EXPECT_EQ(missing_shapes_flagged(*sample_, wide), sample_->missing_shapes);
+}
+
+TEST_F(RetargetSample, SupplementalShapesHalveMarkerErrorOnFlaggedFrames) {
+  const RetargetResult r = retarget(*c_);
+  const std::vector<int> flagged = flagged_frames(r);
+  ASSERT_FALSE(flagged.empty());
+  ASSERT_FALSE(r.added.empty());
+  EXPECT_LE(summarize(r, ErrorKind::MarkerFinal, flagged).mean,
+            0.5 * summarize(r, ErrorKind::MarkerBase, flagged).mean);
+  expect_no_frame_worse(r);
+}
+
+TEST_F(RetargetSample, DenseResidualsCutSurfaceErrorOnFlaggedFrames) {
+  RetargetOptions o;
+  o.residuals = ResidualMode::Dense;
+  const RetargetResult r = retarget(*c_, o);
+  const std::vector<int> flagged = flagged_frames(r);
+  ASSERT_FALSE(flagged.empty());
+  EXPECT_LE(summarize(r, ErrorKind::MarkerFinal, flagged).mean,
+            0.5 * summarize(r, ErrorKind::MarkerBase, flagged).mean);
+  EXPECT_LE(summarize(r, ErrorKind::SurfaceFinal, flagged).mean,
+            0.7 * summarize(r, ErrorKind::SurfaceBase, flagged).mean);
+  EXPECT_LT(summarize(r, ErrorKind::SurfaceFinal).mean, summarize(r, ErrorKind::SurfaceBase).mean);
+  // Not asserted here: every frame within 5% of the base. The sample's truth is the target's own
+  // version of each expression, and where the source's differs (its jawOpen at frame 97, flagged),
+  // following the source moves frames nearby away from that truth; bench_retarget_accuracy
+  // counts those frames. The ICT case, where expressions agree, asserts it.
+}
+
+}  // namespace
+}  // namespace fg
