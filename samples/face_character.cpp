@@ -32,8 +32,9 @@ double smoothstep(double edge0, double edge1, double x) {
   return t * t * (3.0 - 2.0 * t);
 }
 
-// A smooth compact dome: (1 - ρ²)^power inside the ellipse, 0 outside.
-double dome(double u, double v, double cu, double cv, double ru, double rv, double power = 2.0) {
+// A smooth compact dome: (1 - ρ²)^power inside the ellipse, 0 outside (C2 at the rim for
+// power 3, so no shading crease shows where a feature ends).
+double dome(double u, double v, double cu, double cv, double ru, double rv, double power = 3.0) {
   const double a = (u - cu) / ru, b = (v - cv) / rv;
   const double r2 = a * a + b * b;
   return r2 < 1.0 ? std::pow(1.0 - r2, power) : 0.0;
@@ -89,7 +90,7 @@ FaceProportions sample_target_proportions() {
   p.eye_socket_depth = 0.5;
   p.nose_protrusion = 1.6;
   p.cheek_fullness = 0.9;
-  p.lip_fullness = 0.6;
+  p.lip_fullness = 0.85;
   p.chin_protrusion = 0.5;
   p.muzzle = 0.8;
   return p;
@@ -230,14 +231,14 @@ double FaceCharacter::relief(double u, double v) const {
   height += 0.25 * dome(side_u, v, L.eye_u, L.eye_v + L.eye_radius_v, 1.1 * L.eye_radius_u, 0.035);
   height += 0.15 * dome(side_u, v, L.eye_u, L.eye_v - L.eye_radius_v, L.eye_radius_u, 0.03);
   // Cheekbones and cheeks.
-  height += 0.5 * p.cheek_fullness * dome(side_u, v, 0.44, L.eye_v - 0.14, 0.30, 0.12);
+  height += 0.5 * p.cheek_fullness * dome(side_u, v, 0.44, L.eye_v - 0.14, 0.34, 0.16);
   height += p.cheek_fullness * dome(side_u, v, 0.38, L.nose_base_v + 0.02, 0.38, 0.34);
 
   // Nose: a dorsum widening and rising from between the eyes to the tip, a round tip, two alae;
   // combined with a soft maximum so they blend without a crease.
   const double nose_top = L.eye_v + 0.04, nose_tip = L.nose_base_v + 0.05;
   const double t = std::clamp((nose_top - v) / (nose_top - nose_tip), 0.0, 1.0);
-  const double dorsum_half_width = 0.06 + 0.05 * t;
+  const double dorsum_half_width = 0.07 + 0.06 * t;
   double dorsum = 0.0;
   if (side_u < dorsum_half_width) {
     const double across = side_u / dorsum_half_width;
@@ -245,9 +246,9 @@ double FaceCharacter::relief(double u, double v) const {
     if (v > nose_top) dorsum *= dome(0.0, v, 0.0, nose_top, 1.0, 0.07);
     if (v < nose_tip) dorsum *= dome(0.0, v, 0.0, nose_tip, 1.0, 0.05);
   }
-  const double tip = p.nose_protrusion * dome(side_u, v, 0.0, nose_tip, 0.09, 0.075);
+  const double tip = p.nose_protrusion * dome(side_u, v, 0.0, nose_tip, 0.11, 0.085);
   const double ala =
-      0.5 * p.nose_protrusion * dome(side_u, v, 0.085, L.nose_base_v + 0.035, 0.06, 0.055);
+      0.5 * p.nose_protrusion * dome(side_u, v, 0.095, L.nose_base_v + 0.035, 0.075, 0.065);
   height += std::pow(std::pow(dorsum, 4) + std::pow(tip, 4) + std::pow(ala, 4), 0.25);
 
   // Mouth: the muzzle, both lips, the fold under the lower lip, the chin.

@@ -32,7 +32,7 @@ struct FaceProportions {
   double eye_socket_depth = 0.6;
   double nose_protrusion = 1.9;
   double cheek_fullness = 0.6;
-  double lip_fullness = 0.55;
+  double lip_fullness = 0.8;
   double chin_protrusion = 0.6;
   double muzzle = 0.9;  // forward bulge of the whole mouth area
 
