@@ -113,7 +113,7 @@ FaceCharacter::FaceCharacter(const FaceLayout& layout, const FaceProportions& pr
   // The profile resampled uniformly in arc length, so canonical rows spread evenly over the skin.
   // (A superellipse's angle parameter is singular where the curve is vertical or horizontal, so it
   // is sampled finely first and interpolated in arc length, never in angle.)
-  const int dense = 200001;
+  const int dense = 20001;
   const double theta0 = -120.0 * kDegree, theta1 = 89.0 * kDegree;
   std::vector<double> dense_theta(dense), dense_arc(dense);
   std::vector<Eigen::Vector2d> dense_point(dense);

@@ -71,29 +71,35 @@ bool quad_is_convex(const Eigen::MatrixX2d& uv, const int* corners, double min_c
 
 // Moves each rim vertex onto its ellipse (radially, in the ellipse's normalised frame) so the
 // openings are smooth rather than staircased — or only part way where the full move would fold
-// or squash one of its quads (near the narrow tips of the mouth).
-void snap_rims_to_ellipses(const FaceLayout& layout, FaceGrid& grid,
-                           const std::vector<std::vector<int>>& faces_of_vertex) {
+// or squash one of its quads (near the narrow tips of the mouth). The moves are reduced for all
+// offending vertices at once, never in a sweep order, so the grid stays mirror-symmetric.
+void snap_rims_to_ellipses(const FaceLayout& layout, FaceGrid& grid) {
   const auto holes = layout.holes();
-  const double cell_area = (2.0 / (layout.columns - 1)) * (2.0 / (layout.rows - 1));
-  for (Eigen::Index m = 0; m < grid.uv.rows(); ++m) {
+  const double min_cross = 0.15 * (2.0 / (layout.columns - 1)) * (2.0 / (layout.rows - 1));
+  const Eigen::MatrixX2d start = grid.uv;
+  Eigen::MatrixX2d target = start;
+  std::vector<double> share(static_cast<size_t>(start.rows()), 0.0);
+  for (Eigen::Index m = 0; m < start.rows(); ++m) {
     const int hole = grid.rim_hole[static_cast<size_t>(m)];
     if (hole < 0) continue;
     const CanonicalEllipse& e = holes[static_cast<size_t>(hole)];
-    const Eigen::RowVector2d start = grid.uv.row(m);
-    const double rho = e.rho(start.x(), start.y());
+    const double rho = e.rho(start(m, 0), start(m, 1));
     if (rho < 1e-9) continue;
     const Eigen::RowVector2d center(e.center_u, e.center_v);
-    const Eigen::RowVector2d target = center + (start - center) / rho;
-    for (double t : {1.0, 0.75, 0.5, 0.25}) {
-      grid.uv.row(m) = start + t * (target - start);
-      bool ok = true;
-      for (int face : faces_of_vertex[static_cast<size_t>(m)])
-        ok = ok && quad_is_convex(grid.uv, &grid.topology.face_vertices[size_t(4 * face)],
-                                  0.15 * cell_area);
-      if (ok) break;
-      grid.uv.row(m) = start;  // the grid position is always valid
+    target.row(m) = center + (start.row(m) - center) / rho;
+    share[static_cast<size_t>(m)] = 1.0;
+  }
+  const std::vector<int>& corners = grid.topology.face_vertices;
+  for (int round = 0; round < 5; ++round) {
+    for (Eigen::Index m = 0; m < start.rows(); ++m)
+      grid.uv.row(m) = start.row(m) + share[size_t(m)] * (target.row(m) - start.row(m));
+    std::vector<int> shrink;
+    for (int f = 0; f < grid.topology.num_faces(); ++f) {
+      if (quad_is_convex(grid.uv, &corners[size_t(4 * f)], min_cross)) continue;
+      for (int k = 0; k < 4; ++k) shrink.push_back(corners[size_t(4 * f + k)]);
     }
+    if (shrink.empty()) break;
+    for (int m : shrink) share[size_t(m)] = std::max(0.0, share[size_t(m)] - 0.25);
   }
 }
 
@@ -141,20 +147,15 @@ FaceGrid make_face_grid(const FaceLayout& layout) {
       grid.rim_hole[static_cast<size_t>(m)] = rim[grid_id(i, j)];
     }
   }
-  std::vector<std::vector<int>> faces_of_vertex(static_cast<size_t>(count));
   for (int j = 0; j < cv; ++j) {
     for (int i = 0; i < cu; ++i) {
       if (hole_of_cell[static_cast<size_t>(j * cu + i)] >= 0) continue;
-      const int face = grid.topology.num_faces();
       grid.topology.face_sizes.push_back(4);
-      for (const auto& [di, dj] : {std::pair{0, 0}, {1, 0}, {1, 1}, {0, 1}}) {
-        const int m = mesh_id[grid_id(i + di, j + dj)];
-        grid.topology.face_vertices.push_back(m);
-        faces_of_vertex[static_cast<size_t>(m)].push_back(face);
-      }
+      for (const auto& [di, dj] : {std::pair{0, 0}, {1, 0}, {1, 1}, {0, 1}})
+        grid.topology.face_vertices.push_back(mesh_id[grid_id(i + di, j + dj)]);
     }
   }
-  snap_rims_to_ellipses(layout, grid, faces_of_vertex);
+  snap_rims_to_ellipses(layout, grid);
   grid.topology.V = Positions::Zero(count, 3);
   grid.topology.V.leftCols(2) = grid.uv;
   return grid;

@@ -265,6 +265,42 @@ TEST(SampleCase, ShapesAreLocalised) {
     EXPECT_EQ(max_row_norm(delta(name), right_side), 0.0) << name;
 }
 
+TEST(SampleCase, FacesAreSymmetricAndRightShapesMirrorLeftOnes) {
+  const SampleCase& s = sample_seed1();
+  // Mirror partner of each vertex, by its canonical coordinates.
+  std::map<std::pair<long, long>, int> by_uv;
+  auto key = [](double u, double v) {
+    return std::pair{std::lround(u * 1e7), std::lround(v * 1e7)};
+  };
+  for (Eigen::Index i = 0; i < s.grid.uv.rows(); ++i)
+    by_uv[key(s.grid.uv(i, 0), s.grid.uv(i, 1))] = int(i);
+  std::vector<int> mirror(size_t(s.grid.uv.rows()), -1);
+  for (Eigen::Index i = 0; i < s.grid.uv.rows(); ++i) {
+    const auto it = by_uv.find(key(-s.grid.uv(i, 0), s.grid.uv(i, 1)));
+    ASSERT_NE(it, by_uv.end()) << "vertex " << i << " has no mirror partner";
+    mirror[size_t(i)] = it->second;
+  }
+  const Eigen::RowVector3d flip(-1.0, 1.0, 1.0);
+  for (const fg::Rig* rig : {&s.source_rig, &s.target_truth_rig}) {
+    const Positions& V = rig->neutral.V;
+    for (Eigen::Index i = 0; i < V.rows(); ++i)
+      ASSERT_LT((V.row(mirror[size_t(i)]) - V.row(i).cwiseProduct(flip)).norm(), 1e-9) << i;
+    for (const char* side :
+         {"mouthSmile", "eyeBlink", "browOuterUp", "cheekPuff", "mouthStretch"}) {
+      const int left = rig->find_shape(std::string(side) + "_L");
+      const int right = rig->find_shape(std::string(side) + "_R");
+      ASSERT_GE(left, 0);
+      ASSERT_GE(right, 0);
+      double worst = 0.0;
+      for (Eigen::Index i = 0; i < V.rows(); ++i)
+        worst = std::max(worst, (rig->deltas[size_t(right)].row(mirror[size_t(i)]) -
+                                 rig->deltas[size_t(left)].row(i).cwiseProduct(flip))
+                                    .norm());
+      EXPECT_LT(worst, 1e-9) << side;
+    }
+  }
+}
+
 TEST(SampleCase, MarkersArePaperCountsOnValidDistinctVertices) {
   const SampleCase& s = sample_seed1();
   EXPECT_EQ(s.markers.indices_in_region("upper").size(), 24u);
