@@ -3,6 +3,7 @@
 // tightly packed, 4-byte aligned, min/max where the spec requires them).
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -104,6 +105,23 @@ std::string base64(const std::string& bytes) {
     out += alphabet[(chunk >> 12) & 63];
     out += i + 1 < bytes.size() ? alphabet[(chunk >> 6) & 63] : '=';
     out += i + 2 < bytes.size() ? alphabet[chunk & 63] : '=';
+  }
+  return out;
+}
+
+// A relative URI for a file name: RFC 3986 unreserved characters as they are, the rest
+// percent-encoded (a space in "my face.bin" would make the URI invalid).
+std::string uri_for(const std::string& file_name) {
+  static const char* hex = "0123456789ABCDEF";
+  std::string out;
+  for (const unsigned char c : file_name) {
+    if (std::isalnum(c) || c == '-' || c == '.' || c == '_' || c == '~') {
+      out += static_cast<char>(c);
+    } else {
+      out += '%';
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
   }
   return out;
 }
@@ -237,7 +255,7 @@ void write_gltf(const fs::path& path, const Rig& rig, const Weights* animation,
     if (options.separate_buffer) {
       const fs::path bin = fs::path(path).replace_extension(".bin");
       write_file_atomically(bin, buffer.bytes());
-      gltf_buffer["uri"] = bin.filename().string();
+      gltf_buffer["uri"] = uri_for(bin.filename().string());
     } else {
       gltf_buffer["uri"] = "data:application/octet-stream;base64," + base64(buffer.bytes());
     }

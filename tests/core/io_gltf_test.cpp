@@ -103,6 +103,17 @@ TEST(WriteGltf, StepInterpolationAndColumnsInAnyOrder) {
   EXPECT_EQ(back.W(1, rig.find_shape("mouthSmile_L")), 0.0);
 }
 
+TEST(WriteGltf, SeparateBufferNameIsAValidUri) {
+  const Rig rig = testing::grid_rig(2);
+  TempFolder dir;
+  GltfWriteOptions options;
+  options.separate_buffer = true;
+  write_gltf(dir / "my face.gltf", rig, nullptr, options);
+  EXPECT_TRUE(std::filesystem::exists(dir / "my face.bin"));
+  EXPECT_NE(testing::read_text(dir / "my face.gltf").find("\"my%20face.bin\""), std::string::npos);
+  expect_rig_matches_float32(read_gltf_rig(dir / "my face.gltf"), rig);
+}
+
 TEST(WriteGltf, RigWithoutAnimationHasNoAnimations) {
   const Rig rig = testing::grid_rig(2);
   TempFolder dir;
