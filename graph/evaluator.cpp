@@ -47,6 +47,19 @@ std::string node_blame(const Task& t) {
   return outs.size() == 1 ? blame(t, outs[0].name) : t.name;
 }
 
+// Size and modification time of a tracked input file (nothing if it does not exist: the node
+// will report that itself).
+void hash_file_stamp(Hasher& h, const ParamValue& value) {
+  const auto* path = std::get_if<std::string>(&value);
+  if (!path || path->empty()) return;
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(*path, ec);
+  if (ec) return;
+  const auto time = std::filesystem::last_write_time(*path, ec);
+  if (ec) return;
+  h.u64(size).i64(static_cast<std::int64_t>(time.time_since_epoch().count()));
+}
+
 ParamValue resolve_path(const ParamValue& value, const std::string& base_dir) {
   const auto* text = std::get_if<std::string>(&value);
   if (!text || text->empty() || base_dir.empty()) return value;
@@ -176,8 +189,10 @@ std::vector<EvalResult> Evaluator::evaluate(const std::vector<Plug>& requests,
     h.string(node.type_info().name).i64(node.type_info().version).boolean(t.enabled);
     if (t.enabled) {
       for (std::size_t p = 0; p < t.params.size(); ++p) {
-        h.string(node.params()[p].name);
+        const ParamSpec& spec = node.params()[p];
+        h.string(spec.name);
         hash_param(h, t.params[p]);
+        if (spec.kind == ParamKind::Path && spec.stamp_file) hash_file_stamp(h, t.params[p]);
       }
       node.hash_instance(h);
       if (t.external) h.hash(t.external->hash());

@@ -112,6 +112,10 @@ NodeId Graph::add_node(std::string_view type, std::string name) {
 
 NodeId Graph::add_node(std::unique_ptr<Node> node, std::string name) {
   if (!node) throw EditError("add_node: null node");
+  if (!node->has_type())
+    throw EditError(
+        "add_node: the node has no registered type (make it with Registry::create "
+        "or stamp it with Registry::adopt)");
   NodeId id = kNoNode;
   edit(*impl_, [&](Notes& notes) {
     if (name.empty()) name = auto_name(*impl_, node->type_info().name);
@@ -339,6 +343,27 @@ ParamSpec Graph::exposed_spec(std::string_view public_name) const {
   const ExposedParam& e = find_exposed(*impl_, public_name);
   const NodeRecord& r = impl_->record(e.node);
   return r.node->params()[r.node->param_index(e.param)];
+}
+
+void Graph::touch(NodeId id) {
+  edit(*impl_, [&](Notes& notes) {
+    mark_dirty(*impl_, id, notes);
+    return true;
+  });
+}
+
+void Graph::refresh_files() {
+  edit(*impl_, [&](Notes& notes) {
+    for (NodeId id : impl_->order) {
+      const NodeRecord& r = impl_->record(id);
+      for (const ParamSpec& p : r.node->params())
+        if (p.kind == ParamKind::Path && p.stamp_file) {
+          mark_dirty(*impl_, id, notes);
+          break;
+        }
+    }
+    return true;
+  });
 }
 
 void Graph::set_position(NodeId id, double x, double y) {

@@ -91,6 +91,13 @@ class Graph {
   void unexpose(std::string_view public_name);
   void set_exposed(std::string_view public_name, const ParamValue& value);
 
+  // Marks a node and its downstream dirty without changing it (its key is recomputed on the next
+  // evaluation; unchanged inputs still hit the cache).
+  void touch(NodeId id);
+  // touch() on every node with a tracked file parameter (ParamSpec::track_file): after files
+  // changed on disk, only the nodes reading them (and what depends on them) recompute.
+  void refresh_files();
+
   void set_position(NodeId id, double x, double y);
   // Path parameters are resolved against this folder (a preset's folder) when evaluated.
   void set_base_dir(std::string dir);

@@ -51,6 +51,7 @@ class Node {
   virtual void hash_instance(Hasher&) const {}
 
   const NodeTypeInfo& type_info() const { return *type_; }
+  bool has_type() const { return type_ != nullptr; }  // set by Registry::create / adopt
   const std::vector<PortSpec>& inputs() const { return inputs_; }
   const std::vector<PortSpec>& outputs() const { return outputs_; }
   const std::vector<ParamSpec>& params() const { return params_; }

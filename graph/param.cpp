@@ -83,6 +83,11 @@ ParamSpec& ParamSpec::hint(std::string text) {
   return *this;
 }
 
+ParamSpec& ParamSpec::track_file() {
+  stamp_file = true;
+  return *this;
+}
+
 ParamValue ParamSpec::coerce(const ParamValue& value, const std::string& context) const {
   auto fail = [&](const std::string& why) -> EditError { return EditError(context + ": " + why); };
   auto check_range = [&](double v) {

@@ -27,7 +27,8 @@ struct ParamSpec {
   std::optional<double> max;
   std::vector<std::string> choices;  // Enum only
   std::string doc;
-  std::string ui_hint;  // free-form for the editor: "slider", "file:*.obj", ...
+  std::string ui_hint;      // free-form for the editor: "slider", "file:*.obj", ...
+  bool stamp_file = false;  // Path: the file's size and mtime join the cache key
 
   // Fluent construction: ParamSpec::real("gain", 1.0).range(0, 10).describe("...").
   static ParamSpec boolean(std::string name, bool value);
@@ -40,6 +41,9 @@ struct ParamSpec {
   ParamSpec& range(double lo, double hi);
   ParamSpec& describe(std::string text);
   ParamSpec& hint(std::string text);
+  // For input files (Path): editing the file on disk changes the key, so after
+  // Graph::refresh_files() only nodes whose files changed recompute. Leave it off for outputs.
+  ParamSpec& track_file();
 
   // Converts `value` to this parameter's representation (an Int given to a Double parameter is
   // widened, a whole Double given to an Int narrowed) and checks range and choices; throws

@@ -42,6 +42,9 @@ class Registry {
   // Holds the built-in port types (Bool, Int, Double, String, Doubles) and node types (Input,
   // Output, Group).
   Registry();
+  // Not copyable: the built-in Group factory and every node's type entry point into it.
+  Registry(const Registry&) = delete;
+  Registry& operator=(const Registry&) = delete;
 
   void register_port_type(std::string name, std::string doc = "");
   template <class T>

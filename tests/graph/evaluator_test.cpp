@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "graph/builtin_nodes.hpp"
 #include "graph/registry.hpp"
 #include "tests/graph/test_nodes.hpp"
@@ -256,6 +258,50 @@ TEST_F(GraphEvaluatorTest, CountersSeparateComputesFromHits) {
   value("A.out");
   EXPECT_EQ(evaluator.counters().computed, 4u);
   EXPECT_GE(evaluator.counters().cache_hits, 1u);
+}
+
+}  // namespace
+}  // namespace fg::graph
+
+namespace fg::graph {
+namespace {
+
+// Reads a number from a text file named by a tracked Path parameter.
+class ReadNumber : public Node {
+ public:
+  ReadNumber() {
+    add_output("out", "Double");
+    add_param(ParamSpec::path("file", "").track_file());
+  }
+  void compute(ComputeContext& ctx) const override {
+    testing::compute_log().record(ctx.node_name());
+    std::ifstream in(ctx.param_as<std::string>("file"));
+    double v = 0;
+    if (!(in >> v)) throw PortError("file", "cannot read " + ctx.param_as<std::string>("file"));
+    ctx.output("out", v);
+  }
+};
+
+TEST_F(GraphEvaluatorTest, RefreshFilesRecomputesOnlyNodesWhoseFilesChanged) {
+  registry.register_node<ReadNumber>({"ReadNumber", "Test", 1, ""});
+  const std::string dir = ::testing::TempDir();
+  std::ofstream(dir + "/graph_a.txt") << "1";
+  std::ofstream(dir + "/graph_b.txt") << "2";
+  graph.set_base_dir(dir);  // relative paths resolve here
+  graph.set_param(add("ReadNumber", "RA"), "file", std::string("graph_a.txt"));
+  graph.set_param(add("ReadNumber", "RB"), "file", std::string("graph_b.txt"));
+  add("Add", "A");
+  wire("RA.out", "A.a");
+  wire("RB.out", "A.b");
+  EXPECT_EQ(value("A.out"), 3.0);
+  compute_log().clear();
+  graph.refresh_files();  // nothing changed on disk
+  EXPECT_EQ(value("A.out"), 3.0);
+  EXPECT_EQ(compute_log().total(), 0);
+  std::ofstream(dir + "/graph_b.txt") << "40";  // a different size: a different stamp
+  graph.refresh_files();
+  EXPECT_EQ(value("A.out"), 41.0);
+  EXPECT_EQ(compute_log().names(), (std::vector<std::string>{"RB", "A"}));
 }
 
 }  // namespace
