@@ -1,0 +1,465 @@
+#include "core/retarget_stages.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <set>
+
+#include "core/bounded_lsq.hpp"
+#include "core/error.hpp"
+#include "core/mesh_topology.hpp"
+#include "core/rigid_fit.hpp"
+
+namespace fg {
+namespace {
+
+Positions gather_rows(const Positions& P, const std::vector<int>& rows) {
+  Positions out(static_cast<Eigen::Index>(rows.size()), 3);
+  for (size_t i = 0; i < rows.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = P.row(rows[i]);
+  return out;
+}
+
+void require_neutral_frame(int neutral_frame, int frames) {
+  if (neutral_frame < 0 || neutral_frame >= frames)
+    throw InputError("neutral_frame " + std::to_string(neutral_frame) +
+                     " is out of range (the source has " + std::to_string(frames) + " frames)");
+}
+
+// Bounded solve of every frame of D (#rows×#F) with basis B (#rows×#K); zero columns stay out.
+Eigen::MatrixXd solve_all_frames(const Eigen::MatrixXd& B, const Eigen::MatrixXd& D,
+                                 const WeightSolveOptions& o) {
+  std::vector<int> live;
+  for (Eigen::Index k = 0; k < B.cols(); ++k)
+    if (B.col(k).squaredNorm() > 0) live.push_back(static_cast<int>(k));
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(D.cols(), B.cols());
+  if (live.empty()) return W;
+  Eigen::MatrixXd B_live(B.rows(), static_cast<Eigen::Index>(live.size()));
+  for (size_t j = 0; j < live.size(); ++j)
+    B_live.col(static_cast<Eigen::Index>(j)) = B.col(live[j]);
+  const double mean_diagonal = B_live.colwise().squaredNorm().mean();
+  BoundedLsqOptions bo;
+  bo.l2 = o.l2 * mean_diagonal;
+  bo.temporal = o.temporal * mean_diagonal;
+  const BoundedLsqSolver solver(B_live, bo);
+  const BoundedLsqBatchResult batch = solve_bounded_lsq_batch(solver, D);
+  for (size_t j = 0; j < live.size(); ++j)
+    W.col(live[j]) = batch.W.col(static_cast<Eigen::Index>(j));
+  return W;
+}
+
+std::string frame_tag(int frame_number) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "f%04d", frame_number);
+  return buf;
+}
+
+// The supplemental stage's working state: the growing rigs and the sculptors built on first use.
+struct Sculpting {
+  const ProportionMatch& m;
+  const RetargetOptions& o;
+  const DenseSource* dense;
+  Supplement& out;
+  std::vector<std::optional<RegionSculptor>> sculptors;
+
+  const RegionSculptor& sculptor_for(int r) {
+    auto& slot = sculptors[static_cast<size_t>(r)];
+    if (slot) return *slot;
+    const Mesh& rest = out.target.neutral;
+    const std::vector<int> region_vertices = m.vertex_regions.vertices_of(r);
+    const std::vector<int>& region_markers = m.regions.markers[static_cast<size_t>(r)];
+    std::vector<int> constrained;
+    if (o.residuals == ResidualMode::Markers) {
+      for (int mk : region_markers)
+        constrained.push_back(m.marker_vertices[static_cast<size_t>(mk)]);
+    } else {
+      std::vector<char> inside(static_cast<size_t>(rest.num_vertices()), 0);
+      for (int v : region_vertices) inside[static_cast<size_t>(v)] = 1;
+      std::vector<int> outside;
+      for (int v = 0; v < rest.num_vertices(); ++v)
+        if (!inside[static_cast<size_t>(v)]) outside.push_back(v);
+      const std::vector<int> hops =
+          ring_distance(vertex_adjacency(rest), outside, o.dense_border_rings);
+      for (int v : region_vertices)
+        if (hops[static_cast<size_t>(v)] < 0) constrained.push_back(v);
+      // The region's markers always carry their residual, even inside the border band.
+      for (int mk : region_markers) {
+        const int v = m.marker_vertices[static_cast<size_t>(mk)];
+        if (hops[static_cast<size_t>(v)] >= 0) constrained.push_back(v);
+      }
+      std::sort(constrained.begin(), constrained.end());
+      constrained.erase(std::unique(constrained.begin(), constrained.end()), constrained.end());
+    }
+    if (constrained.empty())
+      throw InputError("region '" + m.regions.names[static_cast<size_t>(r)] +
+                       "' has no vertex to prescribe a residual on");
+    slot.emplace(make_region_sculptor(rest, r, region_vertices, constrained, o.shell));
+    return *slot;
+  }
+
+  // One new shape for frame f and region r from weights W (#F×#K of out.deformed) whose marker
+  // residuals are R (#3M×#F).
+  void add_shape(const Eigen::MatrixXd& W, const Eigen::MatrixXd& R, int f, int r) {
+    const RegionSculptor& sculptor = sculptor_for(r);
+    Positions residual;
+    if (o.residuals == ResidualMode::Markers) {
+      residual = marker_rows(R.col(f), m.regions.markers[static_cast<size_t>(r)]);
+    } else {
+      Positions predicted = Positions::Zero(out.deformed.num_vertices(), 3);
+      for (int k = 0; k < out.deformed.num_shapes(); ++k)
+        if (W(f, k) != 0.0) predicted += W(f, k) * out.deformed.deltas[static_cast<size_t>(k)];
+      const Positions source_delta =
+          m.source->frames[static_cast<size_t>(f)] - m.source_points.neutral_mesh;
+      residual = dense_expression_residual(dense->correspondence, source_delta, predicted,
+                                           sculptor.constrained);
+    }
+    const Positions delta = sculpt_supplemental_delta(sculptor, m.warp, m.swapped, residual);
+    const Positions twin = warp_delta(m.warp, out.target.neutral.V, out.deformed.neutral.V, delta);
+
+    const int frame_number = m.frame_numbers()[static_cast<size_t>(f)];
+    const std::string& region = m.regions.names[static_cast<size_t>(r)];
+    const std::string base_name = o.shape_prefix + "_" + region + "_" + frame_tag(frame_number);
+    std::string name = base_name;
+    for (int n = 2; out.target.find_shape(name) >= 0; ++n)
+      name = base_name + "_" + std::to_string(n);
+    out.target.add_shape_delta(name, delta, "supplemental shape");
+    out.deformed.add_shape_delta(name, twin, "supplemental shape");
+    out.shape_regions.push_back({r});
+
+    AddedShape added;
+    added.name = name;
+    added.region = region;
+    added.frame = f;
+    added.frame_number = frame_number;
+    added.residual_rms =
+        marker_error_stats(R.col(f), m.regions.markers[static_cast<size_t>(r)]).rms;
+    out.added.push_back(added);
+  }
+
+  // The solve after the base one: the dense fit when asked for, else at the markers.
+  Eigen::MatrixXd solve() const {
+    if (o.residuals == ResidualMode::Dense && o.dense_fit)
+      return solve_dense_weights(*dense, out.deformed, weight_solve_options(o));
+    return solve_marker_weights(m, out.deformed, out.shape_regions, weight_solve_options(o));
+  }
+};
+
+}  // namespace
+
+SourceMarkerOptions source_marker_options(const RetargetOptions& o) {
+  return {o.neutral_frame, o.neutral_markers, o.stable_markers};
+}
+
+WeightSolveOptions weight_solve_options(const RetargetOptions& o) {
+  return {o.l2, o.temporal};
+}
+
+SourceMarkers source_markers(const Animation& anim, const Mesh* source_neutral,
+                             const MarkerSet& markers, const SourceMarkerOptions& o) {
+  const int F = anim.num_frames();
+  if (F == 0) throw InputError("source: the animation has no frames");
+  SourceMarkers out;
+  std::vector<int> rows;
+  if (anim.kind == Animation::Kind::FullMesh) {
+    for (const Marker& mk : markers.markers) {
+      if (mk.source_vertex < 0)
+        throw InputError("markers.json: marker '" + mk.name +
+                         "' has no source_vertex, but the source is a full-mesh animation");
+      if (mk.source_vertex >= anim.points_per_frame())
+        throw InputError("markers.json: marker '" + mk.name + "' source_vertex " +
+                         std::to_string(mk.source_vertex) + " is out of range (the source has " +
+                         std::to_string(anim.points_per_frame()) + " vertices)");
+      rows.push_back(mk.source_vertex);
+    }
+    if (source_neutral) {
+      if (source_neutral->num_vertices() != anim.points_per_frame())
+        throw InputError(
+            "source/neutral.obj has " + std::to_string(source_neutral->num_vertices()) +
+            " vertices but the source frames have " + std::to_string(anim.points_per_frame()));
+      out.neutral_mesh = source_neutral->V;
+    } else {
+      require_neutral_frame(o.neutral_frame, F);
+      out.neutral_mesh = anim.frames[static_cast<size_t>(o.neutral_frame)];
+    }
+    out.neutral = gather_rows(out.neutral_mesh, rows);
+    for (const Positions& frame : anim.frames) out.frames.push_back(gather_rows(frame, rows));
+    return out;
+  }
+
+  for (const Marker& mk : markers.markers) {
+    const int row = anim.find_marker(mk.source_marker);
+    if (mk.source_marker.empty() || row < 0)
+      throw InputError("markers.json: marker '" + mk.name + "' names source marker '" +
+                       mk.source_marker + "', which the source capture does not have");
+    rows.push_back(row);
+  }
+  for (const Positions& frame : anim.frames) out.frames.push_back(gather_rows(frame, rows));
+  if (o.neutral_markers) {
+    if (o.neutral_markers->rows() != markers.size())
+      throw InputError("neutral_markers has " + std::to_string(o.neutral_markers->rows()) +
+                       " rows for " + std::to_string(markers.size()) + " markers");
+    require_finite(*o.neutral_markers, "neutral_markers");
+    out.neutral = *o.neutral_markers;
+  } else {
+    require_neutral_frame(o.neutral_frame, F);
+    out.neutral = out.frames[static_cast<size_t>(o.neutral_frame)];
+  }
+  if (!o.stable_markers.empty()) {
+    std::vector<int> stable;
+    for (const std::string& name : o.stable_markers) {
+      int found = -1;
+      for (int i = 0; i < markers.size(); ++i)
+        if (markers.markers[static_cast<size_t>(i)].name == name) found = i;
+      if (found < 0) throw InputError("stable_markers: no marker is named '" + name + "'");
+      stable.push_back(found);
+    }
+    out.frames = remove_rigid_motion(out.frames, out.neutral, stable);
+  }
+  return out;
+}
+
+ProportionMatch match_proportions(const Rig& target, const MarkerSet& markers,
+                                  std::shared_ptr<const Animation> source,
+                                  std::optional<Mesh> source_neutral,
+                                  const SourceMarkerOptions& source_options,
+                                  const TpsOptions& tps_options) {
+  if (!source) throw InputError("source: no animation");
+  target.validate("target");
+  source->validate("source");
+  markers.validate("markers.json", -1, target.num_vertices());
+  if (target.num_shapes() == 0) throw InputError("target: the rig has no shapes");
+
+  ProportionMatch m;
+  m.markers = markers;
+  m.regions = marker_regions(markers);
+  m.marker_vertices = markers.target_vertices();
+  m.source_points =
+      source_markers(*source, source_neutral ? &*source_neutral : nullptr, markers, source_options);
+  m.source = std::move(source);
+  m.source_neutral = std::move(source_neutral);
+  m.D = marker_delta_columns(m.source_points.frames, m.source_points.neutral);
+  m.warp = fit_tps(gather_rows(target.neutral.V, m.marker_vertices), m.source_points.neutral,
+                   tps_options);
+  m.swapped = fit_swapped_tps(m.warp);
+  m.vertex_regions = target_vertex_regions(target, markers, m.regions);
+  return m;
+}
+
+Rig with_match_regions(Rig rig, const ProportionMatch& match) {
+  rig.regions = match.vertex_regions;
+  return rig;
+}
+
+Rig deform_rig(const ProportionMatch& match, const Rig& target_with_regions) {
+  return warp_rig(match.warp, target_with_regions);
+}
+
+std::vector<RegionExpressionSpace> compare_region_spaces(const ProportionMatch& m,
+                                                         const Rig& deformed,
+                                                         double variance_kept) {
+  ExpressionSpaceOptions eo;
+  eo.variance_kept = variance_kept;
+  const Eigen::MatrixXd source_rows = m.D.transpose();  // #F×3M
+  std::vector<RegionExpressionSpace> spaces;
+  for (int r = 0; r < m.regions.size(); ++r) {
+    const std::vector<int>& ms = m.regions.markers[static_cast<size_t>(r)];
+    std::vector<int> vertices;
+    for (int mk : ms) vertices.push_back(m.marker_vertices[static_cast<size_t>(mk)]);
+    const std::vector<int> cols = m.regions.rows(r);
+    Eigen::MatrixXd region_source(source_rows.rows(), static_cast<Eigen::Index>(cols.size()));
+    for (size_t j = 0; j < cols.size(); ++j)
+      region_source.col(static_cast<Eigen::Index>(j)) = source_rows.col(cols[j]);
+    RegionExpressionSpace space =
+        compare_expression_space(shape_marker_deltas(deformed, vertices), region_source, eo);
+    space.region = m.regions.names[static_cast<size_t>(r)];
+    space.markers = ms;
+    spaces.push_back(std::move(space));
+  }
+  return spaces;
+}
+
+Eigen::MatrixXd solve_marker_weights(const ProportionMatch& m, const Rig& deformed,
+                                     const std::vector<std::vector<int>>& shape_regions,
+                                     const WeightSolveOptions& options) {
+  return solve_all_frames(marker_basis(deformed, m.marker_vertices, m.regions, shape_regions), m.D,
+                          options);
+}
+
+DenseSource dense_source(const ProportionMatch& m, const Rig& target, const Rig& deformed) {
+  if (m.source->kind != Animation::Kind::FullMesh)
+    throw InputError(
+        "residuals=dense needs a full-mesh source animation (this one has markers only)");
+  const Mesh source_mesh = m.source_neutral
+                               ? *m.source_neutral
+                               : with_positions(target.neutral, m.source_points.neutral_mesh);
+  if (!m.source_neutral && source_mesh.num_vertices() != target.num_vertices())
+    throw InputError(
+        "residuals=dense: the source has no neutral mesh and a different vertex "
+        "count from the target, so no surface correspondence can be made");
+  DenseSource out;
+  out.correspondence = correspond_surfaces(deformed.neutral.V, target.neutral, source_mesh);
+  const Eigen::Index rows = 3 * static_cast<Eigen::Index>(target.num_vertices());
+  const int F = m.num_frames();
+  out.D.resize(rows, F);
+  for (int f = 0; f < F; ++f) {
+    const Positions sampled = out.correspondence.interpolate(
+        m.source->frames[static_cast<size_t>(f)] - m.source_points.neutral_mesh);
+    out.D.col(f) = Eigen::Map<const Eigen::VectorXd>(sampled.data(), rows);
+  }
+  return out;
+}
+
+Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const Rig& deformed,
+                                    const WeightSolveOptions& options) {
+  const Eigen::Index rows = dense.D.rows();
+  if (rows != 3 * static_cast<Eigen::Index>(deformed.num_vertices()))
+    throw InputError("dense fit: the rig has " + std::to_string(deformed.num_vertices()) +
+                     " vertices, the dense source " + std::to_string(rows / 3));
+  Eigen::MatrixXd B(rows, deformed.num_shapes());
+  for (int k = 0; k < deformed.num_shapes(); ++k)
+    B.col(k) =
+        Eigen::Map<const Eigen::VectorXd>(deformed.deltas[static_cast<size_t>(k)].data(), rows);
+  return solve_all_frames(B, dense.D, options);
+}
+
+Eigen::MatrixXd marker_residuals(const ProportionMatch& m, const Rig& deformed,
+                                 const Eigen::MatrixXd& W) {
+  return m.D - marker_basis(deformed, m.marker_vertices, m.regions) * W.transpose();
+}
+
+Weights make_weights(const Rig& rig, const std::vector<int>& frame_numbers,
+                     const Eigen::MatrixXd& W) {
+  Weights out;
+  out.shape_names = rig.shape_names;
+  out.frame_numbers = frame_numbers;
+  out.W = W;
+  return out;
+}
+
+Supplement add_supplemental_shapes(const ProportionMatch& m, const Rig& target, const Rig& deformed,
+                                   std::vector<std::vector<int>> shape_regions,
+                                   const std::vector<RegionExpressionSpace>& spaces,
+                                   const Eigen::MatrixXd& W_base, const RetargetOptions& o,
+                                   const DenseSource* dense) {
+  if (o.max_new_shapes < 0) throw InputError("max_new_shapes must be ≥ 0");
+  if (!(o.residual_threshold >= 0)) throw InputError("residual_threshold must be ≥ 0");
+  if (!(o.min_residual_fraction >= 0)) throw InputError("min_residual_fraction must be ≥ 0");
+  if (o.dense_border_rings < 0) throw InputError("dense_border_rings must be ≥ 0");
+  if (o.residuals == ResidualMode::Dense && !dense)
+    throw InputError("residuals=dense: no dense source was given");
+  const int F = m.num_frames();
+  const int R = m.regions.size();
+  if (static_cast<int>(spaces.size()) != R)
+    throw InputError("expression spaces: " + std::to_string(spaces.size()) + " regions, the " +
+                     "markers have " + std::to_string(R));
+  if (W_base.rows() != F || W_base.cols() != deformed.num_shapes())
+    throw InputError("base weights: " + std::to_string(W_base.rows()) + "×" +
+                     std::to_string(W_base.cols()) + ", expected " + std::to_string(F) + "×" +
+                     std::to_string(deformed.num_shapes()) + " (frames × shapes)");
+
+  Supplement out{target, deformed, std::move(shape_regions), {}, {}};
+  Sculpting s{m, o, dense, out, std::vector<std::optional<RegionSculptor>>(static_cast<size_t>(R))};
+  const Eigen::MatrixXd R_base = marker_residuals(m, deformed, W_base);
+  auto region_rms = [&](const Eigen::MatrixXd& Rm, int f, int r) {
+    return marker_error_stats(Rm.col(f), m.regions.markers[static_cast<size_t>(r)]).rms;
+  };
+  // Whether (f, r) with marker residuals Rm is worth a shape (see min_residual_fraction).
+  auto needs_shape = [&](const Eigen::MatrixXd& Rm, int f, int r) {
+    const double motion = region_rms(m.D, f, r);
+    return region_rms(Rm, f, r) > std::max(o.residual_threshold, o.min_residual_fraction * motion);
+  };
+  switch (o.strategy) {
+    case SupplementalStrategy::None:
+      break;
+    case SupplementalStrategy::PerFrame:
+      for (int r = 0; r < R; ++r)
+        for (const ProblematicFrame& p : spaces[static_cast<size_t>(r)].problematic)
+          if (needs_shape(R_base, p.frame, r)) s.add_shape(W_base, R_base, p.frame, r);
+      break;
+    case SupplementalStrategy::Clustered:
+      for (int r = 0; r < R; ++r) {
+        std::set<int> candidates;
+        for (const ProblematicFrame& p : spaces[static_cast<size_t>(r)].problematic)
+          if (needs_shape(R_base, p.frame, r)) candidates.insert(p.frame);
+        if (o.residual_threshold > 0)
+          for (int f = 0; f < F; ++f)
+            if (needs_shape(R_base, f, r)) candidates.insert(f);
+        const std::vector<int> rows = m.regions.rows(r);
+        const std::vector<int> frames(candidates.begin(), candidates.end());
+        Eigen::MatrixXd Rr(static_cast<Eigen::Index>(rows.size()),
+                           static_cast<Eigen::Index>(frames.size()));
+        for (size_t j = 0; j < frames.size(); ++j)
+          for (size_t i = 0; i < rows.size(); ++i)
+            Rr(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+                R_base(rows[i], frames[j]);
+        for (int pick : cluster_representatives(Rr, o.max_new_shapes))
+          s.add_shape(W_base, R_base, frames[static_cast<size_t>(pick)], r);
+      }
+      break;
+    case SupplementalStrategy::Greedy: {
+      Eigen::MatrixXd W = W_base;
+      Eigen::MatrixXd Rm = R_base;
+      std::set<std::pair<int, int>> used;
+      for (int n = 0; n < o.max_new_shapes; ++n) {
+        double worst = -1;
+        int wf = -1, wr = -1;
+        for (int f = 0; f < F; ++f)
+          for (int r = 0; r < R; ++r) {
+            const double e = region_rms(Rm, f, r);
+            if (e > worst && !used.count({f, r}) && needs_shape(Rm, f, r)) {
+              worst = e;
+              wf = f;
+              wr = r;
+            }
+          }
+        if (wf < 0) break;
+        used.insert({wf, wr});
+        s.add_shape(W, Rm, wf, wr);
+        W = s.solve();
+        Rm = marker_residuals(m, out.deformed, W);
+      }
+      if (!out.added.empty()) out.weights = W;
+      break;
+    }
+  }
+  return out;
+}
+
+std::vector<FrameReport> frame_reports(const ProportionMatch& m,
+                                       const std::vector<RegionExpressionSpace>& spaces,
+                                       const Rig& target, const Eigen::MatrixXd& W_base,
+                                       const Eigen::MatrixXd& R_base,
+                                       const Eigen::MatrixXd& W_final,
+                                       const Eigen::MatrixXd& R_final, const Animation* truth) {
+  const int F = m.num_frames();
+  if (truth && (truth->num_frames() != F || truth->points_per_frame() != target.num_vertices()))
+    throw InputError("truth: " + std::to_string(truth->num_frames()) + " frames of " +
+                     std::to_string(truth->points_per_frame()) + " vertices, expected " +
+                     std::to_string(F) + " of " + std::to_string(target.num_vertices()));
+  if (W_final.rows() != F || W_final.cols() != target.num_shapes() || W_base.rows() != F ||
+      W_base.cols() > target.num_shapes())
+    throw InputError("weights: " + std::to_string(W_final.rows()) + "×" +
+                     std::to_string(W_final.cols()) + " for " + std::to_string(F) +
+                     " frames and a rig of " + std::to_string(target.num_shapes()) + " shapes");
+  std::vector<std::vector<std::string>> flagged(static_cast<size_t>(F));
+  for (const RegionExpressionSpace& space : spaces)
+    for (const ProblematicFrame& p : space.problematic)
+      flagged[static_cast<size_t>(p.frame)].push_back(space.region);
+  std::vector<FrameReport> frames(static_cast<size_t>(F));
+  for (int f = 0; f < F; ++f) {
+    FrameReport& fr = frames[static_cast<size_t>(f)];
+    fr.frame_number = m.frame_numbers()[static_cast<size_t>(f)];
+    fr.marker_base = marker_error_stats(R_base.col(f));
+    fr.marker_final = marker_error_stats(R_final.col(f));
+    fr.problematic_regions = flagged[static_cast<size_t>(f)];
+    if (truth) {
+      const Positions& true_frame = truth->frames[static_cast<size_t>(f)];
+      Eigen::VectorXd w = Eigen::VectorXd::Zero(target.num_shapes());
+      w.head(W_base.cols()) = W_base.row(f).transpose();
+      fr.surface_base = point_error_stats(target.evaluate(w) - true_frame);
+      fr.surface_final =
+          point_error_stats(target.evaluate(W_final.row(f).transpose()) - true_frame);
+    }
+  }
+  return frames;
+}
+
+}  // namespace fg

@@ -1,0 +1,137 @@
+// The retarget pipeline (core/retarget.hpp) cut into its stages, so that the node graph (nodes/)
+// runs exactly the code retarget() runs, one node per stage:
+//   match_proportions        TPS Match     markers on both sides, the warp, vertex regions
+//   compare_region_spaces    PCA Compare   per region expression spaces, problematic frames
+//   solve_marker_weights /   NNLS Solve    bounded solve of every frame (markers, or dense fit)
+//   solve_dense_weights
+//   add_supplemental_shapes  Shell Sculpt  new shapes per strategy, on both rigs
+//   frame_reports            Error Report  per-frame errors before / after
+// Marker rows: a marker matrix has 3 rows per marker, xyz interleaved (row 3m + a).
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/animation.hpp"
+#include "core/retarget.hpp"
+
+namespace fg {
+
+// How the neutral and the motion of the source are taken at the markers.
+struct SourceMarkerOptions {
+  int neutral_frame = 0;  // frame index taken as the neutral when there is no neutral mesh
+  std::optional<Positions> neutral_markers;  // mocap: a separate neutral capture (#M×3)
+  std::vector<std::string> stable_markers;   // mocap: names for the rigid head-motion fit
+};
+
+SourceMarkerOptions source_marker_options(const RetargetOptions& options);
+
+// The source side at the markers, in MarkerSet order.
+struct SourceMarkers {
+  std::vector<Positions> frames;  // #F, each #M×3
+  Positions neutral;              // #M×3
+  Positions neutral_mesh;         // full-mesh sources: #Vs×3 neutral positions (else empty)
+};
+
+// Throws InputError naming the marker (source vertex out of range, unknown source marker) or the
+// option (neutral_frame out of range, unknown stable marker).
+SourceMarkers source_markers(const Animation& source, const Mesh* source_neutral,
+                             const MarkerSet& markers, const SourceMarkerOptions& options);
+
+// What every stage after the TPS match shares (the "Warp" wire of the node graph).
+struct ProportionMatch {
+  MarkerSet markers;
+  MarkerRegions regions;             // markers per region
+  std::vector<int> marker_vertices;  // #M target vertex of each marker
+  Regions vertex_regions;            // #V_target region of each target vertex (named as regions)
+  std::shared_ptr<const Animation> source;  // the source animation (dense residuals read it)
+  std::optional<Mesh> source_neutral;       // as given (dense correspondence)
+  SourceMarkers source_points;
+  Eigen::MatrixXd D;      // #3M×#F marker deltas of the source frames
+  TpsWarp warp, swapped;  // target neutral → source neutral, and the swapped fit
+
+  int num_frames() const { return static_cast<int>(D.cols()); }
+  const std::vector<int>& frame_numbers() const { return source->frame_numbers; }
+};
+
+// Stage 1. Validates the inputs, takes the source at the markers, fits the TPS from the target
+// neutral's markers onto the source neutral's and labels the target's vertices by region
+// (target.regions when present, else nearest marker). `source` must outlive the result's use;
+// pass an owning pointer, or an aliasing one to data that outlives it.
+ProportionMatch match_proportions(const Rig& target, const MarkerSet& markers,
+                                  std::shared_ptr<const Animation> source,
+                                  std::optional<Mesh> source_neutral,
+                                  const SourceMarkerOptions& source_options,
+                                  const TpsOptions& tps_options);
+
+// `rig` with the match's vertex regions, and its warped twin (the deformed target).
+Rig with_match_regions(Rig rig, const ProportionMatch& match);
+Rig deform_rig(const ProportionMatch& match, const Rig& target_with_regions);
+
+// Stage 2: per region, the deformed target's expression space against the source frames.
+std::vector<RegionExpressionSpace> compare_region_spaces(const ProportionMatch& match,
+                                                         const Rig& deformed, double variance_kept);
+
+// Stage 3 (and 5): bounded solves of every frame, W #F×#K. λ, μ are relative to the mean
+// diagonal of BᵀB. Shapes whose column is zero keep weight 0.
+struct WeightSolveOptions {
+  double l2 = 1e-6;
+  double temporal = 0.0;
+};
+WeightSolveOptions weight_solve_options(const RetargetOptions& options);
+
+// At the markers, each shape acting on the markers of its regions (shape_regions, #K lists).
+Eigen::MatrixXd solve_marker_weights(const ProportionMatch& match, const Rig& deformed,
+                                     const std::vector<std::vector<int>>& shape_regions,
+                                     const WeightSolveOptions& options);
+
+// Dense fit: every target vertex against the source's expression delta at its corresponding point.
+struct DenseSource {
+  SurfaceCorrespondence correspondence;  // target vertex → point on the source
+  Eigen::MatrixXd D;                     // #3Vt×#F source expression deltas at those points
+};
+// Throws InputError when the source is marker-only, or has no neutral mesh and a vertex count
+// different from the target's.
+DenseSource dense_source(const ProportionMatch& match, const Rig& target, const Rig& deformed);
+Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const Rig& deformed,
+                                    const WeightSolveOptions& options);
+
+// R #3M×#F: source marker deltas minus the deformed rig's prediction with W (#F×#K).
+Eigen::MatrixXd marker_residuals(const ProportionMatch& match, const Rig& deformed,
+                                 const Eigen::MatrixXd& W);
+
+Weights make_weights(const Rig& rig, const std::vector<int>& frame_numbers,
+                     const Eigen::MatrixXd& W);
+
+// Stage 4: new shapes chosen by options.strategy from the base weights (#F×#K_base) and the
+// spaces' problematic frames, added to both rigs (target and its warped twin).
+struct Supplement {
+  Rig target, deformed;                         // augmented
+  std::vector<std::vector<int>> shape_regions;  // #K augmented
+  std::vector<AddedShape> added;
+  // The weights of the strategy's last solve on the augmented rig (greedy re-solves after each
+  // shape); empty when it did not solve.
+  Eigen::MatrixXd weights;
+};
+// `dense` is needed for residuals = dense (and for the dense fit of greedy's re-solves).
+Supplement add_supplemental_shapes(const ProportionMatch& match, const Rig& target,
+                                   const Rig& deformed, std::vector<std::vector<int>> shape_regions,
+                                   const std::vector<RegionExpressionSpace>& spaces,
+                                   const Eigen::MatrixXd& base_weights,
+                                   const RetargetOptions& options, const DenseSource* dense);
+
+// Stage 6: per-frame errors. W_base #F×#K_base (its shapes the first of `target`), W_final
+// #F×#K; R_* their marker residuals; `truth` FullMesh target frames or null. Throws InputError
+// naming "truth" when its frame or vertex count does not match.
+std::vector<FrameReport> frame_reports(const ProportionMatch& match,
+                                       const std::vector<RegionExpressionSpace>& spaces,
+                                       const Rig& target, const Eigen::MatrixXd& base_weights,
+                                       const Eigen::MatrixXd& base_residuals,
+                                       const Eigen::MatrixXd& final_weights,
+                                       const Eigen::MatrixXd& final_residuals,
+                                       const Animation* truth);
+
+}  // namespace fg

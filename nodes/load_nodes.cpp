@@ -1,0 +1,182 @@
+// Load Mesh, Load Rig, Load Animation, Load Markers: files of a retargeting case onto wires.
+#include <cstdint>
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "core/io_animation.hpp"
+#include "core/io_case.hpp"
+#include "core/io_gltf.hpp"
+#include "core/io_mocap.hpp"
+#include "core/io_obj.hpp"
+#include "core/io_rig.hpp"
+#include "core/io_text.hpp"
+#include "nodes/face_nodes.hpp"
+#include "nodes/face_values.hpp"
+
+namespace fg::nodes {
+namespace {
+
+using graph::ComputeContext;
+using graph::ParamSpec;
+
+namespace fs = std::filesystem;
+
+// The Path parameter `name`, which must be set.
+fs::path required_path(const ComputeContext& ctx, const std::string& name) {
+  const std::string& path = ctx.param_as<std::string>(name);
+  if (path.empty()) throw InputError("parameter '" + name + "' is empty: give a file");
+  return path;
+}
+
+class LoadMesh final : public graph::Node {
+ public:
+  LoadMesh() {
+    add_output("mesh", "Mesh", "the mesh, faces as in the file");
+    add_param(ParamSpec::path("path", "").describe("OBJ file").hint("file:*.obj"));
+  }
+  void compute(ComputeContext& ctx) const override {
+    ctx.output("mesh", read_obj(required_path(ctx, "path")));
+  }
+};
+
+class LoadRig final : public graph::Node {
+ public:
+  LoadRig() {
+    add_output("rig", "Rig", "neutral plus named shapes (deltas)");
+    add_param(ParamSpec::path("path", "")
+                  .describe("a folder (neutral.obj + shapes/NAME.obj), a .gltf/.glb with morph "
+                            "targets, or an .fbx/.dae with blendshapes")
+                  .hint("file:*.gltf *.glb *.fbx *.dae|folder"));
+  }
+  void compute(ComputeContext& ctx) const override {
+    ctx.output("rig", read_rig(required_path(ctx, "path")));
+  }
+};
+
+Animation read_any_animation(const fs::path& path, double fps) {
+  const std::string ext = path.extension().string();
+  const std::optional<double> given = fps > 0 ? std::optional<double>(fps) : std::nullopt;
+  if (ext == ".gltf" || ext == ".glb") return read_gltf_animation(path, given);
+  if (ext == ".csv") return read_marker_csv(path, given);
+  if (ext == ".trc") {
+    Animation a = read_marker_trc(path);
+    if (given) a.fps = *given;
+    return a;
+  }
+  return read_obj_sequence(path, given.value_or(30.0));
+}
+
+// The frames of `a` whose numbers lie in `range`.
+Animation select_frames(Animation a, const FrameRange& range, const std::string& text) {
+  Animation out = a;
+  out.frames.clear();
+  out.frame_numbers.clear();
+  for (size_t i = 0; i < a.frame_numbers.size(); ++i)
+    if (range.contains(a.frame_numbers[i])) {
+      out.frame_numbers.push_back(a.frame_numbers[i]);
+      out.frames.push_back(std::move(a.frames[i]));
+    }
+  if (out.frames.empty())
+    throw InputError("parameter 'frames': no frame of the animation lies in " + text +
+                     " (it has frames " + std::to_string(a.frame_numbers.front()) + "-" +
+                     std::to_string(a.frame_numbers.back()) + ")");
+  return out;
+}
+
+class LoadAnimation final : public graph::Node {
+ public:
+  LoadAnimation() {
+    add_output("animation", "Animation",
+               "the frames read (an empty animation when optional "
+               "and no file is given)");
+    add_param(ParamSpec::path("path", "")
+                  .describe("an OBJ sequence (folder of frame_NNNN.obj, or a printf pattern), a "
+                            ".gltf/.glb weights animation, or marker mocap (.csv / .trc)")
+                  .hint("file:*.gltf *.glb *.csv *.trc|folder"));
+    add_param(ParamSpec::text("frames", "")
+                  .describe("frame numbers to keep: A-B, A-, -B, A, or empty for all (the analysis "
+                            "sees only these)"));
+    add_param(ParamSpec::real("fps", 0.0)
+                  .range(0, 1000)
+                  .describe("frame rate; 0 takes it from the file (30 for OBJ sequences)"));
+    add_param(ParamSpec::boolean("optional", false)
+                  .describe("an empty path or a missing file gives an empty animation instead of "
+                            "an error (e.g. a ground truth that may be absent)"));
+  }
+  void compute(ComputeContext& ctx) const override {
+    const std::string& path = ctx.param_as<std::string>("path");
+    if (ctx.param_as<bool>("optional") && (path.empty() || !fs::exists(path))) {
+      ctx.output("animation", Animation{});
+      return;
+    }
+    const std::string& frames = ctx.param_as<std::string>("frames");
+    const FrameRange range = parse_frame_range(frames, "frames");
+    Animation a = read_any_animation(required_path(ctx, "path"), ctx.param_as<double>("fps"));
+    if (range.first || range.last) a = select_frames(std::move(a), range, frames);
+    ctx.output("animation", std::move(a));
+  }
+};
+
+class LoadMarkers final : public graph::Node {
+ public:
+  LoadMarkers() {
+    add_output("markers", "Markers", "marker correspondences and target regions");
+    add_param(ParamSpec::path("markers", "")
+                  .describe("markers.json: source vertex (or mocap marker) ↔ target vertex, region")
+                  .hint("file:*.json"));
+    add_param(ParamSpec::path("regions", "")
+                  .describe("regions.json: a region per target vertex; empty: each vertex takes "
+                            "the region of its nearest marker")
+                  .hint("file:*.json"));
+  }
+  void compute(ComputeContext& ctx) const override {
+    CaseMarkers out;
+    out.markers = read_markers_json(required_path(ctx, "markers"));
+    const std::string& regions = ctx.param_as<std::string>("regions");
+    if (!regions.empty()) out.regions = read_regions_json(regions);
+    ctx.output("markers", std::move(out));
+  }
+};
+
+}  // namespace
+
+FrameRange parse_frame_range(const std::string& text, const std::string& parameter) {
+  FrameRange range;
+  if (text.empty()) return range;
+  auto bad = [&] {
+    return InputError(parameter + ": '" + text + "' is not a frame range (A-B, A-, -B or A)");
+  };
+  // A leading '-' opens the range on the left; frame numbers are not negative.
+  const size_t dash = text.find('-', 1);
+  const std::string a = dash == std::string::npos ? text : text.substr(0, dash);
+  const std::string b = dash == std::string::npos ? text : text.substr(dash + 1);
+  int value = 0;
+  if (text[0] == '-') {
+    if (!parse_int(text.substr(1), value)) throw bad();
+    range.last = value;
+    return range;
+  }
+  if (!parse_int(a, value)) throw bad();
+  range.first = value;
+  if (b.empty()) return range;
+  if (!parse_int(b, value)) throw bad();
+  range.last = value;
+  if (*range.last < *range.first) throw bad();
+  return range;
+}
+
+void register_load_nodes(graph::Registry& registry) {
+  registry.register_node<LoadMesh>({kLoadMesh, "Load", 1, "Reads a mesh from an OBJ file."});
+  registry.register_node<LoadRig>(
+      {kLoadRig, "Load", 1,
+       "Reads a blendshape rig: a folder of OBJs, glTF 2.0 morph targets, or FBX/DAE "
+       "blendshapes."});
+  registry.register_node<LoadAnimation>(
+      {kLoadAnimation, "Load", 1,
+       "Reads a source (or ground-truth) animation: OBJ sequence, glTF weights animation or "
+       "marker mocap, optionally limited to a range of frame numbers."});
+  registry.register_node<LoadMarkers>(
+      {kLoadMarkers, "Load", 1, "Reads markers.json and, optionally, regions.json."});
+}
+
+}  // namespace fg::nodes

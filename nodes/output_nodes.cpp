@@ -1,0 +1,102 @@
+// Subdivide and Export: refine a rig for rendering; write rigs, weights, frames and reports.
+#include <cstdint>
+#include <filesystem>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/io_animation.hpp"
+#include "core/io_gltf.hpp"
+#include "core/io_obj.hpp"
+#include "core/io_rig.hpp"
+#include "core/io_weights.hpp"
+#include "core/retarget_report.hpp"
+#include "core/subdivision.hpp"
+#include "nodes/face_nodes.hpp"
+#include "nodes/face_values.hpp"
+
+namespace fg::nodes {
+namespace {
+
+using graph::ComputeContext;
+using graph::ParamSpec;
+
+class Subdivide final : public graph::Node {
+ public:
+  Subdivide() {
+    add_input("rig", "Rig", "the rig to refine");
+    add_output("rig", "Rig", "the refined neutral with every shape's delta carried exactly");
+    add_param(ParamSpec::integer("levels", 1).range(0, 3).describe("uniform refinement levels"));
+    add_param(ParamSpec::choice("scheme", {"automatic", "catmull_clark", "loop"}, "automatic")
+                  .describe("automatic: Loop for all-triangle meshes, Catmull-Clark otherwise"));
+    set_pass_through("rig", "rig");
+  }
+  void compute(ComputeContext& ctx) const override {
+    SubdivisionOptions o;
+    o.levels = static_cast<int>(ctx.param_as<std::int64_t>("levels"));
+    const std::string& scheme = ctx.param_as<std::string>("scheme");
+    o.scheme = scheme == "loop"            ? SubdivisionScheme::Loop
+               : scheme == "catmull_clark" ? SubdivisionScheme::CatmullClark
+                                           : SubdivisionScheme::Automatic;
+    ctx.output("rig", subdivide_rig(ctx.input_as<Rig>("rig"), o));
+  }
+};
+
+// What an Export writes, by `format`.
+class Export final : public graph::Node {
+ public:
+  Export() {
+    add_input("rig", "Rig", "gltf, obj_shapes, obj_frames (topology)").optional = true;
+    add_input("weights", "Weights", "gltf (the weights animation), csv").optional = true;
+    add_input("animation", "Animation", "obj_frames: the frames to write").optional = true;
+    add_input("report", "Report", "json").optional = true;
+    add_output("path", "String", "the file or folder written");
+    add_param(
+        ParamSpec::choice("format", {"gltf", "obj_shapes", "obj_frames", "csv", "json"}, "gltf")
+            .describe("gltf: rig with morph targets, targetNames and the weights animation "
+                      "(.glb or .gltf); obj_shapes: neutral.obj + shapes/NAME.obj; "
+                      "obj_frames: frame_NNNN.obj per frame; csv: weights; json: report"));
+    add_param(ParamSpec::text("path", "out.glb")
+                  .describe("file (gltf, csv, json) or folder (obj_*); `facegraph run` puts "
+                            "relative paths under --out")
+                  .hint("file:save"));
+    add_param(
+        ParamSpec::real("fps", 30.0).range(1e-3, 1000).describe("gltf: key times are frame / fps"));
+  }
+  void compute(ComputeContext& ctx) const override {
+    const std::string& format = ctx.param_as<std::string>("format");
+    const std::filesystem::path path = ctx.param_as<std::string>("path");
+    if (path.empty()) throw InputError("parameter 'path' is empty");
+    if (format == "gltf") {
+      GltfWriteOptions o;
+      o.fps = ctx.param_as<double>("fps");
+      const Weights* w = ctx.has_input("weights") ? &ctx.input_as<Weights>("weights") : nullptr;
+      write_gltf(path, ctx.input_as<Rig>("rig"), w, o);
+    } else if (format == "obj_shapes") {
+      write_rig_obj_folder(path, ctx.input_as<Rig>("rig"));
+    } else if (format == "obj_frames") {
+      write_obj_sequence(path, ctx.input_as<Rig>("rig").neutral,
+                         ctx.input_as<Animation>("animation"));
+    } else if (format == "csv") {
+      write_weights_csv(path, ctx.input_as<Weights>("weights"));
+    } else {
+      const RetargetReport& r = ctx.input_as<RetargetReport>("report");
+      write_file_atomically(path, retarget_report_json(r.result, r.options));
+    }
+    ctx.output("path", path.string());
+  }
+};
+
+}  // namespace
+
+void register_output_nodes(graph::Registry& registry) {
+  registry.register_node<Subdivide>(
+      {kSubdivide, "Geometry", 1,
+       "Uniform subdivision (OpenSubdiv Far) of the neutral, carrying every shape's delta with "
+       "the same refinement operator."});
+  registry.register_node<Export>(
+      {kExport, "Output", 1,
+       "Writes a glTF 2.0 rig (morph targets, names, weights animation), OBJs per shape or per "
+       "frame, a weights CSV or the JSON report; every file atomically."});
+}
+
+}  // namespace fg::nodes

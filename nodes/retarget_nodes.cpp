@@ -1,0 +1,357 @@
+// The paper's pipeline as nodes, one per stage of core/retarget_stages.hpp: TPS Match, PCA
+// Compare, NNLS Solve, Shell Sculpt, Apply Weights, Error Report.
+#include <cstdint>
+
+#include "core/error.hpp"
+#include "core/retarget_stages.hpp"
+#include "nodes/face_nodes.hpp"
+#include "nodes/face_values.hpp"
+
+namespace fg::nodes {
+namespace {
+
+using graph::ComputeContext;
+using graph::ParamSpec;
+
+int int_param(const ComputeContext& ctx, const char* name) {
+  return static_cast<int>(ctx.param_as<std::int64_t>(name));
+}
+
+// The input `port` as an owning pointer to its payload (shares the wire's value, no copy).
+template <class T>
+std::shared_ptr<const T> shared_input(const ComputeContext& ctx, const char* port) {
+  const T& payload = ctx.input_as<T>(port);
+  return std::shared_ptr<const T>(ctx.input(port), &payload);
+}
+
+// Weights (named columns) as a #F×#K matrix in the shape order of `rig`: shapes the weights do
+// not name stay 0.
+Eigen::MatrixXd weights_for_rig(const Weights& w, const Rig& rig, const std::string& port) {
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(w.num_frames(), rig.num_shapes());
+  for (int j = 0; j < w.num_shapes(); ++j) {
+    const int k = rig.find_shape(w.shape_names[static_cast<size_t>(j)]);
+    if (k < 0)
+      throw graph::PortError(port, "weight column '" + w.shape_names[static_cast<size_t>(j)] +
+                                       "' is not a shape of the rig");
+    W.col(k) = w.W.col(j);
+  }
+  return W;
+}
+
+class TpsMatch final : public graph::Node {
+ public:
+  TpsMatch() {
+    add_input("target", "Rig", "the target rig");
+    add_input("markers", "Markers", "marker correspondences (and target regions)");
+    add_input("source", "Animation", "the source animation (full mesh or mocap markers)");
+    add_input("source_neutral", "Mesh", "the source rest pose; without it frame neutral_frame")
+        .optional = true;
+    add_output("warp", "Warp",
+               "the TPS (target neutral → source neutral) and the source at the "
+               "markers, shared by the later stages");
+    add_output("target", "Rig", "the target rig with its per-vertex regions");
+    add_output("deformed", "Rig", "the target rig warped to the source's proportions");
+    add_param(
+        ParamSpec::real("tps_lambda", 0.0)
+            .range(0, 1e6)
+            .describe("TPS smoothing λ in normalised units (0 interpolates the markers exactly)"));
+    add_param(
+        ParamSpec::integer("neutral_frame", 0)
+            .range(0, 1e9)
+            .describe("frame index taken as the source neutral when no source_neutral is wired"));
+    add_param(ParamSpec::text("stable_markers", "")
+                  .describe("mocap: comma-separated marker names for removing rigid head motion "
+                            "(empty: none)"));
+  }
+  void compute(ComputeContext& ctx) const override {
+    const CaseMarkers& markers = ctx.input_as<CaseMarkers>("markers");
+    Rig target = ctx.input_as<Rig>("target");
+    if (!markers.regions.empty()) target.regions = markers.regions;
+    SourceMarkerOptions so;
+    so.neutral_frame = int_param(ctx, "neutral_frame");
+    so.stable_markers = split_names(ctx.param_as<std::string>("stable_markers"));
+    TpsOptions to;
+    to.regularization = ctx.param_as<double>("tps_lambda");
+    std::optional<Mesh> neutral;
+    if (ctx.has_input("source_neutral")) neutral = ctx.input_as<Mesh>("source_neutral");
+    ProportionMatch match =
+        match_proportions(target, markers.markers, shared_input<Animation>(ctx, "source"),
+                          std::move(neutral), so, to);
+    Rig labelled = with_match_regions(std::move(target), match);
+    ctx.output("deformed", deform_rig(match, labelled));
+    ctx.output("target", std::move(labelled));
+    ctx.output("warp", std::move(match));
+  }
+
+ private:
+  static std::vector<std::string> split_names(const std::string& text) {
+    std::vector<std::string> names;
+    std::string current;
+    for (char c : text + ",") {
+      if (c == ',') {
+        if (!current.empty()) names.push_back(current);
+        current.clear();
+      } else if (c != ' ') {
+        current += c;
+      }
+    }
+    return names;
+  }
+};
+
+class PcaCompare final : public graph::Node {
+ public:
+  PcaCompare() {
+    add_input("warp", "Warp", "from TPS Match");
+    add_input("deformed", "Rig", "the deformed target rig");
+    add_output("spaces", "ExpressionSpace", "per region: axes, ranges, problematic frames");
+    add_param(
+        ParamSpec::real("variance_kept", 0.95)
+            .range(1e-6, 1)
+            .describe("fraction of the deformed target's variance the kept PCA axes explain"));
+  }
+  void compute(ComputeContext& ctx) const override {
+    ExpressionSpaces out;
+    out.variance_kept = ctx.param_as<double>("variance_kept");
+    out.regions = compare_region_spaces(ctx.input_as<ProportionMatch>("warp"),
+                                        ctx.input_as<Rig>("deformed"), out.variance_kept);
+    ctx.output("spaces", std::move(out));
+  }
+};
+
+// Parameters NNLS Solve and Shell Sculpt (whose greedy strategy re-solves) share.
+void declare_solve_params(std::vector<ParamSpec>& specs) {
+  specs.push_back(
+      ParamSpec::real("l2", 1e-6)
+          .range(0, 1e6)
+          .describe("pull of the weights towards 0, relative to the mean diagonal of BᵀB"));
+  specs.push_back(
+      ParamSpec::real("temporal", 0.0)
+          .range(0, 1e6)
+          .describe(
+              "pull towards the previous frame's weights, relative to the mean diagonal of BᵀB"));
+  specs.push_back(ParamSpec::real("shared_region_fraction", 0.25)
+                      .range(0, 1)
+                      .describe("a shape acts in every region holding at least this share of its "
+                                "peak marker energy"));
+}
+
+WeightSolveOptions solve_options(const ComputeContext& ctx) {
+  return {ctx.param_as<double>("l2"), ctx.param_as<double>("temporal")};
+}
+
+class NnlsSolve final : public graph::Node {
+ public:
+  NnlsSolve() {
+    add_input("warp", "Warp", "from TPS Match");
+    add_input("deformed", "Rig", "the deformed target rig (base or augmented)");
+    add_input("target", "Rig", "the target rig (needed by fit = dense)").optional = true;
+    add_output("weights", "Weights", "one row per frame, in [0, 1], named after the rig's shapes");
+    std::vector<ParamSpec> specs;
+    declare_solve_params(specs);
+    for (ParamSpec& s : specs) add_param(std::move(s));
+    add_param(ParamSpec::choice("fit", {"markers", "dense"}, "markers")
+                  .describe("markers: fit the marker motion (the paper); dense: fit every target "
+                            "vertex against the source's motion at its corresponding point"));
+  }
+  void compute(ComputeContext& ctx) const override {
+    const ProportionMatch& match = ctx.input_as<ProportionMatch>("warp");
+    const Rig& deformed = ctx.input_as<Rig>("deformed");
+    Eigen::MatrixXd W;
+    if (ctx.param_as<std::string>("fit") == "dense") {
+      if (!ctx.has_input("target")) throw graph::PortError("target", "fit = dense needs it");
+      W = solve_dense_weights(dense_source(match, ctx.input_as<Rig>("target"), deformed), deformed,
+                              solve_options(ctx));
+    } else {
+      const auto shape_regions =
+          assign_shapes_to_regions(deformed, match.marker_vertices, match.regions,
+                                   ctx.param_as<double>("shared_region_fraction"));
+      W = solve_marker_weights(match, deformed, shape_regions, solve_options(ctx));
+    }
+    ctx.output("weights", make_weights(deformed, match.frame_numbers(), W));
+  }
+};
+
+class ShellSculpt final : public graph::Node {
+ public:
+  ShellSculpt() {
+    add_input("warp", "Warp", "from TPS Match");
+    add_input("target", "Rig", "the target rig with regions (TPS Match.target)");
+    add_input("deformed", "Rig", "its deformed twin (TPS Match.deformed)");
+    add_input("spaces", "ExpressionSpace", "problematic frames (PCA Compare)");
+    add_input("weights", "Weights", "base weights (NNLS Solve on the deformed rig)");
+    add_output("target", "Rig", "the target rig with the supplemental shapes appended");
+    add_output("deformed", "Rig", "its deformed twin, same shape order");
+    add_output("supplement", "Supplement", "the shapes added (for Error Report)");
+    add_param(
+        ParamSpec::choice("strategy", {"none", "per_frame", "greedy", "clustered"}, "per_frame")
+            .describe("none; per_frame: one shape per problematic frame and region (the "
+                      "paper); greedy: the worst (frame, region) repeatedly, re-solving; "
+                      "clustered: problematic residuals grouped by direction"));
+    add_param(ParamSpec::choice("residuals", {"markers", "dense"}, "markers")
+                  .describe("markers: residual at the region's markers, spread by the shell (the "
+                            "paper); dense: at every region vertex (full-mesh sources)"));
+    add_param(ParamSpec::integer("max_new_shapes", 8)
+                  .range(0, 10000)
+                  .describe("greedy: shapes in all; clustered: per region; per_frame: ignored"));
+    add_param(ParamSpec::real("residual_threshold", 0.0)
+                  .range(0, 1e9)
+                  .describe("marker RMS (source units) under which a frame needs no shape"));
+    add_param(
+        ParamSpec::real("min_residual_fraction", 0.1)
+            .range(0, 1e3)
+            .describe(
+                "... or under this fraction of the source's own marker motion in that region"));
+    add_param(
+        ParamSpec::real("shell_ks", 0.01).range(0, 1e6).describe("linear shell stretch stiffness"));
+    add_param(
+        ParamSpec::real("shell_kb", 1.0).range(0, 1e6).describe("linear shell bend stiffness"));
+    add_param(ParamSpec::integer("dense_border_rings", 2)
+                  .range(0, 1000)
+                  .describe("dense: rings at a region's border left to the shell's fade"));
+    add_param(
+        ParamSpec::boolean("dense_fit", true)
+            .describe(
+                "dense: greedy's re-solves fit the whole surface (match NNLS Solve fit = dense)"));
+    add_param(ParamSpec::text("shape_prefix", "supp")
+                  .describe("new shapes are named PREFIX_REGION_fNNNN"));
+    std::vector<ParamSpec> specs;
+    declare_solve_params(specs);
+    for (ParamSpec& s : specs) add_param(std::move(s));
+  }
+  void compute(ComputeContext& ctx) const override {
+    const ProportionMatch& match = ctx.input_as<ProportionMatch>("warp");
+    const Rig& target = ctx.input_as<Rig>("target");
+    const Rig& deformed = ctx.input_as<Rig>("deformed");
+    RetargetOptions o;
+    o.strategy = parse_strategy(ctx.param_as<std::string>("strategy"), "strategy");
+    o.residuals = parse_residual_mode(ctx.param_as<std::string>("residuals"), "residuals");
+    o.max_new_shapes = int_param(ctx, "max_new_shapes");
+    o.residual_threshold = ctx.param_as<double>("residual_threshold");
+    o.min_residual_fraction = ctx.param_as<double>("min_residual_fraction");
+    o.shell.ks = ctx.param_as<double>("shell_ks");
+    o.shell.kb = ctx.param_as<double>("shell_kb");
+    o.dense_border_rings = int_param(ctx, "dense_border_rings");
+    o.dense_fit = ctx.param_as<bool>("dense_fit");
+    o.shape_prefix = ctx.param_as<std::string>("shape_prefix");
+    o.l2 = ctx.param_as<double>("l2");
+    o.temporal = ctx.param_as<double>("temporal");
+    o.shared_region_fraction = ctx.param_as<double>("shared_region_fraction");
+    o.tps.regularization = match.warp.regularization;
+    std::optional<DenseSource> dense;
+    if (o.residuals == ResidualMode::Dense) dense = dense_source(match, target, deformed);
+    const Eigen::MatrixXd W_base =
+        weights_for_rig(ctx.input_as<Weights>("weights"), deformed, "weights");
+    Supplement s = add_supplemental_shapes(
+        match, target, deformed,
+        assign_shapes_to_regions(deformed, match.marker_vertices, match.regions,
+                                 o.shared_region_fraction),
+        ctx.input_as<ExpressionSpaces>("spaces").regions, W_base, o, dense ? &*dense : nullptr);
+    ctx.output("target", std::move(s.target));
+    ctx.output("deformed", std::move(s.deformed));
+    ctx.output("supplement", SupplementInfo{std::move(s.added), o});
+  }
+};
+
+class ApplyWeights final : public graph::Node {
+ public:
+  ApplyWeights() {
+    add_input("rig", "Rig", "the rig to pose");
+    add_input("weights", "Weights", "weights, columns matched to the rig's shapes by name");
+    add_output("animation", "Animation", "one full-mesh frame per weights row");
+    add_param(ParamSpec::real("fps", 30.0).range(1e-3, 1000).describe("frame rate of the result"));
+  }
+  void compute(ComputeContext& ctx) const override {
+    const Rig& rig = ctx.input_as<Rig>("rig");
+    const Weights& w = ctx.input_as<Weights>("weights");
+    const Eigen::MatrixXd W = weights_for_rig(w, rig, "weights");
+    Animation out;
+    out.fps = ctx.param_as<double>("fps");
+    out.frame_numbers = w.frame_numbers;
+    for (Eigen::Index f = 0; f < W.rows(); ++f) {
+      ctx.check_cancelled();
+      out.frames.push_back(rig.evaluate(W.row(f).transpose()));
+    }
+    ctx.output("animation", std::move(out));
+  }
+};
+
+class ErrorReport final : public graph::Node {
+ public:
+  ErrorReport() {
+    add_input("warp", "Warp", "from TPS Match");
+    add_input("target", "Rig", "the final target rig (augmented, or the base one)");
+    add_input("deformed", "Rig", "its deformed twin");
+    add_input("base_weights", "Weights", "weights before (on the base shapes)");
+    add_input("weights", "Weights", "weights after (on the final rig)");
+    add_input("spaces", "ExpressionSpace", "problematic frames, for the report").optional = true;
+    add_input("supplement", "Supplement", "the shapes added, for the report").optional = true;
+    add_input("truth", "Animation",
+              "ground-truth target frames: full-surface errors "
+              "(an empty animation counts as none)")
+        .optional = true;
+    add_output("report", "Report", "per-frame marker (and surface) errors, before and after");
+  }
+  void compute(ComputeContext& ctx) const override {
+    const ProportionMatch& match = ctx.input_as<ProportionMatch>("warp");
+    const Rig& target = ctx.input_as<Rig>("target");
+    const Rig& deformed = ctx.input_as<Rig>("deformed");
+    const Weights& base = ctx.input_as<Weights>("base_weights");
+    const Weights& final_weights = ctx.input_as<Weights>("weights");
+    RetargetReport report;
+    if (ctx.has_input("supplement")) {
+      const SupplementInfo& s = ctx.input_as<SupplementInfo>("supplement");
+      report.options = s.options;
+      report.result.added = s.added;
+    } else {
+      report.options.strategy = SupplementalStrategy::None;
+    }
+    report.options.tps.regularization = match.warp.regularization;
+    if (ctx.has_input("spaces")) {
+      const ExpressionSpaces& spaces = ctx.input_as<ExpressionSpaces>("spaces");
+      report.options.variance_kept = spaces.variance_kept;
+      report.result.spaces = spaces.regions;
+    }
+    const Animation* truth = nullptr;
+    if (ctx.has_input("truth") && ctx.input_as<Animation>("truth").num_frames() > 0)
+      truth = &ctx.input_as<Animation>("truth");
+    const Eigen::MatrixXd W_base = weights_for_rig(base, deformed, "base_weights");
+    const Eigen::MatrixXd W_final = weights_for_rig(final_weights, deformed, "weights");
+    report.result.frames = frame_reports(match, report.result.spaces, target, W_base,
+                                         marker_residuals(match, deformed, W_base), W_final,
+                                         marker_residuals(match, deformed, W_final), truth);
+    report.result.base_weights = base;
+    report.result.weights = final_weights;
+    report.result.has_truth = truth != nullptr;
+    ctx.output("report", std::move(report));
+  }
+};
+
+}  // namespace
+
+void register_retarget_nodes(graph::Registry& registry) {
+  registry.register_node<TpsMatch>(
+      {kTpsMatch, "Retarget", 1,
+       "Kim et al. §3.1: fits a 3D thin plate spline from the target neutral's markers onto the "
+       "source neutral's and warps the target rig to the source's proportions."});
+  registry.register_node<PcaCompare>(
+      {kPcaCompare, "Retarget", 1,
+       "Kim et al. §3.2: per region, PCA of the deformed target's marker deltas; source frames "
+       "outside the target's range on a kept axis are problematic (Fig. 4)."});
+  registry.register_node<NnlsSolve>(
+      {kNnlsSolve, "Retarget", 1,
+       "Per frame, blendshape weights in [0, 1] minimising the marker (or dense) error: a "
+       "bounded least-squares active-set solve, frames in parallel."});
+  registry.register_node<ShellSculpt>(
+      {kShellSculpt, "Retarget", 1,
+       "Kim et al. §3.3: residuals of chosen frames, mapped back by the inverse TPS and spread "
+       "by a linear shell, become new named shapes on the target rig."});
+  registry.register_node<ApplyWeights>(
+      {kApplyWeights, "Retarget", 1, "Poses a rig with weights: one target frame per row."});
+  registry.register_node<ErrorReport>(
+      {kErrorReport, "Retarget", 1,
+       "Marker error before (base weights) and after (final weights) per frame, and the "
+       "full-surface error against a ground truth when one is wired."});
+}
+
+}  // namespace fg::nodes
