@@ -38,6 +38,7 @@ Animation play(const Rig& rig, const Weights& weights, double fps) {
   animation.kind = Animation::Kind::FullMesh;
   animation.fps = fps;
   animation.frame_numbers = weights.frame_numbers;
+  animation.frames.reserve(static_cast<size_t>(weights.num_frames()));
   for (int f = 0; f < weights.num_frames(); ++f)
     animation.frames.push_back(rig.evaluate(weights.W.row(f).transpose()));
   return animation;

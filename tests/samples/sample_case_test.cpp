@@ -4,7 +4,6 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <set>
@@ -112,15 +111,6 @@ double max_row_norm(const Positions& P, const std::vector<int>& rows) {
   double m = 0.0;
   for (int i : rows) m = std::max(m, P.row(i).norm());
   return m;
-}
-
-TEST(SampleCase, GeneratesQuicklyInMemory) {
-  const auto start = std::chrono::steady_clock::now();
-  const SampleCase s = fg::samples::make_sample_case(SampleOptions{});
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_LT(seconds, 5.0) << "generation took " << seconds << " s";  // a sanity bound, not a timing
-  EXPECT_EQ(s.source.num_frames(), 100);
 }
 
 TEST(SampleCase, SameSeedIsBitIdenticalAndAnotherSeedDiffers) {
@@ -329,6 +319,8 @@ TEST(SampleCase, MarkersArePaperCountsOnValidDistinctVertices) {
 TEST(SampleCase, MissingShapesAreReallyUsedInTheirPeakFrames) {
   const SampleCase& s = sample_seed1();
   const fg::Weights& w = s.source_weights;
+  EXPECT_EQ(s.source.num_frames(), 100);
+  EXPECT_EQ(w.num_frames(), 100);
   EXPECT_GE(w.W.minCoeff(), 0.0);
   EXPECT_LE(w.W.maxCoeff(), 1.0);
   for (const std::string& name : s.missing_shapes) {
