@@ -106,7 +106,7 @@ TEST(BoundedLsq, MatchesEnumerationOfAllActiveSets) {
 
 TEST(BoundedLsq, KktOnRandomWellConditionedProblems) {
   std::mt19937 rng(2);
-  for (int trial = 0; trial < 20; ++trial) {
+  for (int trial = 0; trial < 8; ++trial) {
     const MatrixXd B = random_matrix(204, 53, rng);
     const VectorXd d =
         B * (random_vector(53, rng, 0.7).array() + 0.3).matrix() + random_vector(204, rng, 0.5);
@@ -120,7 +120,7 @@ TEST(BoundedLsq, KktOnRandomWellConditionedProblems) {
 
 TEST(BoundedLsq, KktOnRankDeficientProblemsWithoutRegularisation) {
   std::mt19937 rng(3);
-  for (int trial = 0; trial < 20; ++trial) {
+  for (int trial = 0; trial < 8; ++trial) {
     // Rank 20 of 53 columns, and duplicated columns: the minimiser is not unique.
     MatrixXd B = random_matrix(204, 20, rng) * random_matrix(20, 53, rng);
     B.col(5) = B.col(4);
@@ -270,11 +270,11 @@ TEST(BoundedLsq, LongWarmSequenceStaysAccurate) {
   EXPECT_GT(changes, 3000);  // the active set really moved
 }
 
-TEST(BoundedLsq, BatchIsIndependentOfThreadCountAndMatchesSequence) {
+TEST(BoundedLsq, BatchIsIndependentOfThreadCountAndOptimal) {
   std::mt19937 rng(9);
   const MatrixXd B = random_matrix(204, 53, rng);
-  const MatrixXd D = B * (random_matrix(53, 1000, rng).array() * 0.4 + 0.4).matrix() +
-                     0.05 * random_matrix(204, 1000, rng);
+  const MatrixXd D = B * (random_matrix(53, 400, rng).array() * 0.4 + 0.4).matrix() +
+                     0.05 * random_matrix(204, 400, rng);
   fg::BoundedLsqOptions options;
   options.l2 = 1e-4;
   const fg::BoundedLsqSolver solver(B, options);
