@@ -70,8 +70,10 @@ TpsWarp fit_swapped_tps(const TpsWarp& forward);
 //   r  #P×3  displacements in the warped (`to`) space (e.g. residuals at the markers)
 // Returns e #P×3. Starts from the swapped fit (`swapped`, or fitted here when null) and runs
 // damped Newton steps with the analytic Jacobian (a fixed-point step through the swapped fit where
-// the Jacobian is singular). Throws SolveError naming the point whose residual stays above the
-// tolerance after max_iterations (the warp folds there, so no inverse exists).
+// the Jacobian is singular), per point until ‖T(p + e) − (T(p) + r)‖ ≤ tolerance · size (size:
+// RMS spread of the warp's targets) or no step improves it. Throws SolveError naming the point
+// whose residual stays above max(tolerance, 1e-7) · size (the warp folds there, so no inverse
+// exists). Parallel over points (TBB).
 Positions inverse_tps_displacement(const TpsWarp& forward, const Positions& p, const Positions& r,
                                    const TpsInverseOptions& options = {},
                                    const TpsWarp* swapped = nullptr);
