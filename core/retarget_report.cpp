@@ -45,15 +45,15 @@ json options_json(const RetargetOptions& o) {
 std::string format_row(const char* label, const ErrorSummary& markers,
                        const ErrorSummary* surface) {
   char buf[256];
-  if (surface) {
-    std::snprintf(buf, sizeof buf, "%-14s %12.6g %12.6g (f%-5d) %12.6g %12.6g (f%d)\n", label,
-                  markers.mean, markers.worst, markers.worst_frame_number, surface->mean,
-                  surface->worst, surface->worst_frame_number);
-  } else {
-    std::snprintf(buf, sizeof buf, "%-14s %12.6g %12.6g (f%d)\n", label, markers.mean,
-                  markers.worst, markers.worst_frame_number);
+  int n = std::snprintf(buf, sizeof buf, "%-13s %12.6g %12.6g @f%-5d", label, markers.mean,
+                        markers.worst, markers.worst_frame_number);
+  if (surface && n > 0 && n < static_cast<int>(sizeof buf)) {
+    std::snprintf(buf + n, sizeof buf - static_cast<size_t>(n), " %12.6g %12.6g @f%d",
+                  surface->mean, surface->worst, surface->worst_frame_number);
   }
-  return buf;
+  std::string row = buf;
+  row += "\n";
+  return row;
 }
 
 }  // namespace
@@ -137,9 +137,13 @@ void write_retarget_outputs(const std::filesystem::path& out, const RetargetResu
 std::string retarget_summary_table(const RetargetResult& r) {
   std::string out;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%-14s %12s %12s %8s", "", "marker mean", "marker worst", "");
+  std::snprintf(buf, sizeof buf, "%-13s %12s %12s %7s", "", "marker mean", "marker worst", "");
   out += buf;
-  if (r.has_truth) out += "  surface mean  surface worst (vs truth)";
+  if (r.has_truth) {
+    std::snprintf(buf, sizeof buf, " %12s %12s  (surface vs truth)", "surface mean",
+                  "surface worst");
+    out += buf;
+  }
   out += "\n";
   const ErrorSummary sb = r.has_truth ? summarize(r, ErrorKind::SurfaceBase) : ErrorSummary{};
   const ErrorSummary sf = r.has_truth ? summarize(r, ErrorKind::SurfaceFinal) : ErrorSummary{};
@@ -151,7 +155,10 @@ std::string retarget_summary_table(const RetargetResult& r) {
   std::snprintf(buf, sizeof buf, "%d of %zu frames problematic; %zu shapes added", problematic,
                 r.frames.size(), r.added.size());
   out += buf;
-  for (size_t i = 0; i < r.added.size() && i < 8; ++i) out += (i ? ", " : ": ") + r.added[i].name;
+  for (size_t i = 0; i < r.added.size() && i < 8; ++i) {
+    out += i ? ", " : ": ";
+    out += r.added[i].name;
+  }
   if (r.added.size() > 8) out += ", ...";
   out += "\n";
   return out;
