@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -340,6 +341,28 @@ TEST(SampleCase, MissingShapesAreReallyUsedInTheirPeakFrames) {
   // Curves are smooth: no frame-to-frame jump above 0.35.
   for (int f = 1; f < w.num_frames(); ++f)
     EXPECT_LT((w.W.row(f) - w.W.row(f - 1)).cwiseAbs().maxCoeff(), 0.35) << "frame " << f + 1;
+}
+
+TEST(SampleCase, MissingShapesAreOutsideTheSpanOfTheTargetRigAtTheMarkers) {
+  // The paper's premise: what the target lacks cannot be rebuilt from what it has.
+  const SampleCase& s = sample_seed1();
+  const std::vector<int> markers = s.markers.target_vertices();
+  auto at_markers = [&](const Positions& delta) {
+    Eigen::VectorXd out(3 * Eigen::Index(markers.size()));
+    for (size_t m = 0; m < markers.size(); ++m)
+      out.segment<3>(3 * Eigen::Index(m)) = delta.row(markers[m]).transpose();
+    return out;
+  };
+  Eigen::MatrixXd B(3 * Eigen::Index(markers.size()), s.target_rig.num_shapes());
+  for (int k = 0; k < s.target_rig.num_shapes(); ++k)
+    B.col(k) = at_markers(s.target_rig.deltas[size_t(k)]);
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(B);
+  for (const std::string& name : s.missing_shapes) {
+    const Eigen::VectorXd d =
+        at_markers(s.target_truth_rig.deltas[size_t(s.target_truth_rig.find_shape(name))]);
+    const double relative_residual = (B * qr.solve(d) - d).norm() / d.norm();
+    EXPECT_GT(relative_residual, 0.3) << name << " is nearly a combination of the target shapes";
+  }
 }
 
 TEST(SampleCase, GroundTruthIsTargetNeutralPlusWeightedTargetDeltas) {
