@@ -33,6 +33,9 @@ struct GltfWriteOptions {
   // .gltf only: write the buffer as a separate NAME.bin beside the file instead of a base64
   // data URI inside it. (.glb always embeds the buffer in its BIN chunk.)
   bool separate_buffer = false;
+  // Store a morph target as a sparse accessor (only the vertices it moves) when that is smaller:
+  // facial shapes are local, so the ICT rig's .glb shrinks several times.
+  bool sparse_targets = true;
   double fps = 30.0;  // key times are frame / fps
 };
 

@@ -53,6 +53,41 @@ class BufferBuilder {
     return static_cast<int>(accessors_.size()) - 1;
   }
 
+  // A VEC3 float accessor stored sparsely: only the non-zero rows (indices + values), over an
+  // implicit array of zeros. min/max cover the whole array, zeros included.
+  int add_sparse_vec3(const std::vector<float>& values) {
+    const size_t count = values.size() / 3;
+    std::vector<uint32_t> rows;
+    std::vector<float> kept;
+    std::array<float, 3> lo{0, 0, 0};
+    std::array<float, 3> hi{0, 0, 0};
+    for (size_t r = 0; r < count; ++r) {
+      if (values[3 * r] == 0 && values[3 * r + 1] == 0 && values[3 * r + 2] == 0) continue;
+      rows.push_back(static_cast<uint32_t>(r));
+      for (size_t c = 0; c < 3; ++c) {
+        kept.push_back(values[3 * r + c]);
+        lo[c] = std::min(lo[c], values[3 * r + c]);
+        hi[c] = std::max(hi[c], values[3 * r + c]);
+      }
+    }
+    ordered_json accessor = {{"componentType", kFloat},
+                             {"count", count},
+                             {"type", "VEC3"},
+                             {"min", std::vector<double>(lo.begin(), lo.end())},
+                             {"max", std::vector<double>(hi.begin(), hi.end())}};
+    // No rows at all: an accessor without a buffer view is all zeros by definition.
+    if (!rows.empty()) {
+      const int index_view = add_view(rows.data(), rows.size() * sizeof(uint32_t), std::nullopt);
+      const int value_view = add_view(kept.data(), kept.size() * sizeof(float), std::nullopt);
+      accessor["sparse"] = {
+          {"count", rows.size()},
+          {"indices", {{"bufferView", index_view}, {"componentType", kUnsignedInt}}},
+          {"values", {{"bufferView", value_view}}}};
+    }
+    accessors_.push_back(std::move(accessor));
+    return static_cast<int>(accessors_.size()) - 1;
+  }
+
   int add_indices(const std::vector<uint32_t>& indices) {
     const auto [lo, hi] = std::minmax_element(indices.begin(), indices.end());
     const int view =
@@ -210,9 +245,17 @@ void write_gltf(const fs::path& path, const Rig& rig, const Weights* animation,
   ordered_json mesh = {{"name", "face"}};
   if (rig.num_shapes() > 0) {
     ordered_json targets = ordered_json::array();
-    for (const Positions& delta : rig.deltas)
+    for (const Positions& delta : rig.deltas) {
+      const std::vector<float> values = to_float32(delta);
+      // Sparse pays off below ~3/4 moving vertices (16 bytes per stored row against 12 per row).
+      size_t moving = 0;
+      for (size_t r = 0; r < values.size() / 3; ++r)
+        moving += values[3 * r] != 0 || values[3 * r + 1] != 0 || values[3 * r + 2] != 0;
+      const bool sparse = options.sparse_targets && 4 * moving < 3 * (values.size() / 3);
       targets.push_back(
-          {{"POSITION", buffer.add_floats(to_float32(delta), 3, "VEC3", kArrayBuffer, true)}});
+          {{"POSITION", sparse ? buffer.add_sparse_vec3(values)
+                               : buffer.add_floats(values, 3, "VEC3", kArrayBuffer, true)}});
+    }
     primitive["targets"] = std::move(targets);
     mesh["weights"] = std::vector<double>(static_cast<size_t>(rig.num_shapes()), 0.0);
     mesh["extras"] = {{"targetNames", rig.shape_names}};

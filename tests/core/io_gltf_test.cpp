@@ -78,6 +78,23 @@ TEST_P(GltfRoundTrip, RigAndAnimationAreExactToFloat32) {
   EXPECT_TRUE(animation.frames[5].isApprox(back_rig.evaluate(back.W.row(5).transpose()), 1e-12));
 }
 
+TEST(WriteGltf, DenseAndSparseTargetsReadBackTheSame) {
+  Rig rig = testing::grid_rig(4);
+  Positions local = Positions::Zero(rig.num_vertices(), 3);
+  local(7, 1) = 0.3;
+  rig.add_shape_delta("local", local, "test");
+  rig.add_shape_delta("still", Positions::Zero(rig.num_vertices(), 3), "test");
+  TempFolder dir;
+  GltfWriteOptions dense;
+  dense.sparse_targets = false;
+  write_gltf(dir / "dense.gltf", rig, nullptr, dense);
+  write_gltf(dir / "sparse.gltf", rig);
+  EXPECT_EQ(testing::read_text(dir / "dense.gltf").find("\"sparse\""), std::string::npos);
+  EXPECT_NE(testing::read_text(dir / "sparse.gltf").find("\"sparse\""), std::string::npos);
+  expect_rig_matches_float32(read_gltf_rig(dir / "dense.gltf"), rig);
+  expect_rig_matches_float32(read_gltf_rig(dir / "sparse.gltf"), rig);
+}
+
 INSTANTIATE_TEST_SUITE_P(Containers, GltfRoundTrip,
                          ::testing::Values(std::pair{"face.glb", false},
                                            std::pair{"face.gltf", false},
@@ -193,9 +210,15 @@ TEST(WriteGltf, KhronosValidatorReportsNoErrors) {
   options.interpolation = GltfWriteOptions::Interpolation::Step;
   write_gltf(dir / "c.gltf", rig, &weights, options);
   write_gltf(dir / "d.glb", rig);
-  const std::string command = std::string("node '") + script + "' '" + (dir / "a.glb").string() +
-                              "' '" + (dir / "b.gltf").string() + "' '" +
-                              (dir / "c.gltf").string() + "' '" + (dir / "d.glb").string() + "'";
+  Rig local = testing::grid_rig(5);
+  Positions one = Positions::Zero(local.num_vertices(), 3);
+  one(3, 0) = -0.5;
+  local.add_shape_delta("one_vertex", one, "test");
+  local.add_shape_delta("still", Positions::Zero(local.num_vertices(), 3), "test");
+  write_gltf(dir / "e.glb", local);
+  std::string command = std::string("node '") + script + "'";
+  for (const char* file : {"a.glb", "b.gltf", "c.gltf", "d.glb", "e.glb"})
+    command += " '" + (dir / file).string() + "'";
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
 }
 
