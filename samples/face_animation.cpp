@@ -62,6 +62,10 @@ Weights make_sample_weights(const std::vector<SampleExpression>& expressions, in
 }
 
 std::vector<WeightPeak> weight_peaks(const Weights& weights, int shape, double min_weight) {
+  if (shape < 0 || shape >= weights.num_shapes()) {
+    throw InputError("weight_peaks: shape " + std::to_string(shape) + " out of range (there are " +
+                     std::to_string(weights.num_shapes()) + ")");
+  }
   std::vector<WeightPeak> peaks;
   const Eigen::VectorXd w = weights.W.col(shape);
   for (Eigen::Index f = 0; f < w.size(); ++f) {

@@ -21,7 +21,8 @@ struct WeightPeak {
   double weight = 0.0;  // weight there
 };
 
-// The local maxima of column `shape` of `weights` that reach at least `min_weight`.
+// The local maxima of column `shape` of `weights` that reach at least `min_weight`. Throws
+// InputError if `shape` is out of range.
 std::vector<WeightPeak> weight_peaks(const Weights& weights, int shape, double min_weight);
 
 }  // namespace fg::samples
