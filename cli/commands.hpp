@@ -11,5 +11,11 @@ namespace fg::cli {
 
 void add_sample_command(CLI::App& app);
 void add_retarget_command(CLI::App& app);
+void add_graph_commands(CLI::App& app);  // run, validate, nodes
+
+// Thrown by a command that has printed its own message: main() returns `code`.
+struct ExitCode {
+  int code = 1;
+};
 
 }  // namespace fg::cli

@@ -12,10 +12,13 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "facegraph 0.1.0");
   fg::cli::add_sample_command(app);
   fg::cli::add_retarget_command(app);
+  fg::cli::add_graph_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  } catch (const fg::cli::ExitCode& e) {
+    return e.code;
   } catch (const fg::InputError& e) {
     std::cerr << "facegraph: error: " << e.what() << "\n";
     return 2;

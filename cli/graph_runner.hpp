@@ -1,0 +1,45 @@
+// `facegraph run`, `validate` and `nodes` without the command-line parser: the registry of the
+// built-in face nodes (plus plugins), loading and overriding presets, headless evaluation with
+// progress, and the node catalogue as text, JSON and Markdown.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "graph/graph.hpp"
+#include "graph/registry.hpp"
+
+namespace fg::cli {
+
+// Every built-in face node type, then the plugins on FACEGRAPH_PLUGIN_PATH (a plugin that fails
+// to load is reported on stderr and skipped).
+const graph::Registry& face_registry();
+
+struct RunOptions {
+  std::string graph_file;
+  std::vector<std::string> sets;  // NAME=VALUE, NAME an exposed parameter
+  std::string frames;             // frame-number range for every Load Animation ("" keeps)
+  std::string out = ".";          // relative Export paths go here
+  int threads = 0;                // 0: all cores
+  std::string log = "text";       // text | json
+  bool quiet = false;
+};
+
+// Loads the preset, applies --set / --frames / --out, checks the exposed input files and
+// returns the graph ready to evaluate. Throws InputError (exit code 2) naming the file, the
+// parameter or the option.
+std::unique_ptr<graph::Graph> prepare_graph(const RunOptions& options);
+
+// The whole run; returns the exit code: 0 done, 1 evaluation failed (the message names the
+// node), 2 bad command line or graph file.
+int run_graph(const RunOptions& options);
+
+// Loads and checks a preset without evaluating it: 0 valid, 2 not (message on stderr).
+int validate_graph(const std::string& graph_file);
+
+std::string nodes_text(const graph::Registry& registry);
+std::string nodes_json(const graph::Registry& registry);
+std::string nodes_markdown(const graph::Registry& registry);
+
+}  // namespace fg::cli
