@@ -528,7 +528,9 @@ BoundedLsqBatchResult solve_bounded_lsq_batch(const BoundedLsqSolver& solver,
                      std::to_string(options.chunk_frames));
   }
   BoundedLsqBatchResult out;
-  out.W.resize(F, K);
+  // One contiguous column per frame while solving (a row of the #F×#K result is strided across
+  // #K pages); transposed once at the end.
+  Eigen::MatrixXd frame_weights(K, F);
   out.objective.resize(F);
   out.iterations.resize(F);
   // A temporal term chains every frame to the one before: one causal sequence.
@@ -548,13 +550,14 @@ BoundedLsqBatchResult solve_bounded_lsq_batch(const BoundedLsqSolver& solver,
         const BoundedLsqResult r =
             solver.solve_projected(BtD.col(f), D.col(first + f).squaredNorm(), state,
                                    options.priors != nullptr ? &prior : nullptr);
-        out.W.row(first + f) = r.w.transpose();
+        frame_weights.col(first + f) = r.w;
         out.objective[first + f] = r.objective;
         out.iterations[first + f] = r.iterations;
         if (!r.converged) ++unconverged[static_cast<size_t>(c)];
       }
     }
   });
+  out.W = frame_weights.transpose();
   for (int u : unconverged) out.unconverged_frames += u;
   return out;
 }
