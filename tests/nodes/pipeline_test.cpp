@@ -1,0 +1,218 @@
+// Every face node on the procedural sample, through the sample presets: the graph gives what
+// core's retarget() gives, each node does its job, and an edit recomputes only what it must.
+#include <gtest/gtest.h>
+
+#include "core/io_gltf.hpp"
+#include "core/io_weights.hpp"
+#include "core/retarget.hpp"
+#include "core/retarget_case.hpp"
+#include "nodes/face_values.hpp"
+#include "sample_graph.hpp"
+
+namespace fg {
+namespace {
+
+namespace fs = std::filesystem;
+using graph::Plug;
+using testing::load_sample_preset;
+using testing::sample_root;
+
+const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new testing::SampleCaseCleanup);
+
+struct SampleRun {
+  std::unique_ptr<graph::Graph> graph = load_sample_preset("supplemental_retarget.json");
+  graph::Cache cache;
+  graph::Evaluator evaluator{*graph, cache};
+
+  template <class T>
+  const T& get(const std::string& dotted) {
+    last = evaluator.evaluate(graph->plug(dotted));
+    EXPECT_TRUE(last.ok()) << last.error;
+    if (!last.ok()) throw std::runtime_error(last.error);
+    const T* value = graph::value_if<T>(*last.value);
+    if (!value) throw std::runtime_error(dotted + " has type " + std::string(last.value->type()));
+    return *value;
+  }
+  graph::EvalResult last;
+};
+
+TEST(NodesPipeline, GraphReproducesCoreRetarget) {
+  SampleRun run;
+  const auto& report = run.get<nodes::RetargetReport>("Report.report");
+  const Weights& weights = run.get<Weights>("FinalSolve.weights");
+  const Rig& augmented = run.get<Rig>("Sculpt.target");
+
+  const RetargetResult expected = retarget(read_case(sample_root() / "out" / "sample"));
+  EXPECT_EQ(augmented.shape_names, expected.target.shape_names);
+  ASSERT_EQ(weights.W.rows(), expected.weights.W.rows());
+  ASSERT_EQ(weights.W.cols(), expected.weights.W.cols());
+  EXPECT_EQ(weights.W, expected.weights.W);  // the same stages: bit-identical
+  ASSERT_EQ(report.result.frames.size(), expected.frames.size());
+  for (size_t f = 0; f < expected.frames.size(); ++f) {
+    EXPECT_DOUBLE_EQ(report.result.frames[f].marker_final.rms, expected.frames[f].marker_final.rms);
+    EXPECT_DOUBLE_EQ(report.result.frames[f].marker_base.rms, expected.frames[f].marker_base.rms);
+    ASSERT_TRUE(report.result.frames[f].surface_final.has_value());
+    EXPECT_DOUBLE_EQ(report.result.frames[f].surface_final->rms,
+                     expected.frames[f].surface_final->rms);
+  }
+  EXPECT_TRUE(report.result.has_truth);
+  EXPECT_EQ(report.result.added.size(), expected.added.size());
+}
+
+TEST(NodesPipeline, EachNodeOnTheSample) {
+  SampleRun run;
+  const Mesh& neutral = run.get<Mesh>("SourceNeutral.mesh");
+  const Animation& source = run.get<Animation>("SourceAnimation.animation");
+  const Rig& rig = run.get<Rig>("TargetRig.rig");
+  const auto& markers = run.get<nodes::CaseMarkers>("Markers.markers");
+  EXPECT_EQ(source.num_frames(), testing::kSampleFrames);
+  EXPECT_EQ(source.points_per_frame(), neutral.num_vertices());
+  EXPECT_EQ(rig.num_shapes(), 14);
+  EXPECT_EQ(markers.markers.size(), 54);
+  EXPECT_EQ(static_cast<int>(markers.regions.vertex_region.size()), rig.num_vertices());
+
+  const auto& match = run.get<ProportionMatch>("Match.warp");
+  const Rig& deformed = run.get<Rig>("Match.deformed");
+  EXPECT_EQ(match.num_frames(), testing::kSampleFrames);
+  EXPECT_EQ(deformed.shape_names, rig.shape_names);
+  // The warp maps the target's markers onto the source's (λ = 0 interpolates).
+  const Positions warped = apply_tps(match.warp, match.warp.sources());
+  EXPECT_LT((warped - match.source_points.neutral).cwiseAbs().maxCoeff(), 1e-9);
+
+  const auto& spaces = run.get<nodes::ExpressionSpaces>("Compare.spaces");
+  ASSERT_EQ(spaces.regions.size(), 2u);
+  EXPECT_EQ(spaces.regions[0].region, "upper");
+
+  const Weights& base = run.get<Weights>("BaseSolve.weights");
+  EXPECT_EQ(base.num_frames(), testing::kSampleFrames);
+  EXPECT_EQ(base.shape_names, rig.shape_names);
+  EXPECT_GE(base.W.minCoeff(), 0.0);
+  EXPECT_LE(base.W.maxCoeff(), 1.0);
+
+  const Rig& augmented = run.get<Rig>("Sculpt.target");
+  const auto& supplement = run.get<nodes::SupplementInfo>("Sculpt.supplement");
+  EXPECT_EQ(augmented.num_shapes(), rig.num_shapes() + static_cast<int>(supplement.added.size()));
+
+  const auto& report = run.get<nodes::RetargetReport>("Report.report");
+  const ErrorSummary before = summarize(report.result, ErrorKind::MarkerBase);
+  const ErrorSummary after = summarize(report.result, ErrorKind::MarkerFinal);
+  EXPECT_LE(after.mean, before.mean);
+}
+
+TEST(NodesPipeline, ApplyWeightsAndSubdivide) {
+  SampleRun run;
+  const Rig& rig = run.get<Rig>("Sculpt.target");
+  const Weights& weights = run.get<Weights>("FinalSolve.weights");
+  graph::Graph& g = *run.graph;
+  const graph::NodeId apply = g.add_node(nodes::kApplyWeights, "Apply");
+  g.connect(g.plug("Sculpt.target"), {apply, "rig"});
+  g.connect(g.plug("FinalSolve.weights"), {apply, "weights"});
+  const Animation& frames = run.get<Animation>("Apply.animation");
+  ASSERT_EQ(frames.num_frames(), weights.num_frames());
+  EXPECT_EQ(frames.frames[3], rig.evaluate(weights.W.row(3).transpose()));
+
+  const graph::NodeId sub = g.add_node(nodes::kSubdivide, "Sub");
+  g.connect(g.plug("TargetRig.rig"), {sub, "rig"});
+  const Rig& base = run.get<Rig>("TargetRig.rig");
+  const Rig& fine = run.get<Rig>("Sub.rig");
+  EXPECT_GT(fine.num_vertices(), 3 * base.num_vertices());
+  EXPECT_EQ(fine.shape_names, base.shape_names);
+  g.set_param(sub, "levels", std::int64_t{0});
+  EXPECT_EQ(run.get<Rig>("Sub.rig").num_vertices(), base.num_vertices());
+  EXPECT_THROW(g.set_param(sub, "levels", std::int64_t{4}), graph::EditError);
+}
+
+// The incremental promise: after a run, a Shell Sculpt edit recomputes Shell Sculpt and what is
+// downstream of it, nothing upstream.
+TEST(NodesPipeline, SculptEditRecomputesOnlyDownstream) {
+  SampleRun run;
+  const std::vector<Plug> outputs = {run.graph->plug("Report.report"),
+                                     run.graph->plug("FinalSolve.weights")};
+  for (const graph::EvalResult& r : run.evaluator.evaluate(outputs)) ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(run.evaluator.counters().computed, 11u);  // every node but the exports
+
+  run.evaluator.reset_counters();
+  run.graph->set_param(run.graph->id("Sculpt"), "strategy", std::string("greedy"));
+  run.graph->set_param(run.graph->id("Sculpt"), "max_new_shapes", std::int64_t{2});
+  for (const graph::EvalResult& r : run.evaluator.evaluate(outputs)) ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(run.evaluator.counters().computed, 3u);  // Sculpt, FinalSolve, Report
+  EXPECT_EQ(run.get<nodes::SupplementInfo>("Sculpt.supplement").added.size(), 2u);
+
+  // Nothing changed: nothing recomputes.
+  run.evaluator.reset_counters();
+  for (const graph::EvalResult& r : run.evaluator.evaluate(outputs)) ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(run.evaluator.counters().computed, 0u);
+}
+
+TEST(NodesPipeline, LoadAnimationFramesAndOptional) {
+  SampleRun run;
+  graph::Graph& g = *run.graph;
+  g.set_param(g.id("SourceAnimation"), "frames", std::string("5-9"));
+  const Animation& a = run.get<Animation>("SourceAnimation.animation");
+  EXPECT_EQ(a.frame_numbers, (std::vector<int>{5, 6, 7, 8, 9}));
+  g.set_param(g.id("SourceAnimation"), "frames", std::string("9-5"));
+  EXPECT_FALSE(run.evaluator.evaluate(g.plug("SourceAnimation.animation")).ok());
+  g.set_param(g.id("Truth"), "path", std::string("no/such/truth"));
+  EXPECT_EQ(run.get<Animation>("Truth.animation").num_frames(), 0);
+}
+
+TEST(NodesPipeline, FailureNamesTheNode) {
+  SampleRun run;
+  graph::Graph& g = *run.graph;
+  g.set_param(g.id("Markers"), "markers", std::string("missing.json"));
+  const graph::EvalResult r = run.evaluator.evaluate(g.plug("Report.report"));
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.failed_node, "Markers");
+  EXPECT_NE(r.cause.find("missing.json"), std::string::npos) << r.cause;
+  EXPECT_NE(r.error.find("upstream failed"), std::string::npos) << r.error;
+}
+
+TEST(NodesPipeline, ExportedGltfReadsBackAsTheRigAndWeights) {
+  SampleRun run;
+  graph::Graph& g = *run.graph;
+  const fs::path out = sample_root() / "export_gltf";
+  g.set_param(g.id("ExportRig"), "path", (out / "rig.glb").string());
+  g.set_param(g.id("ExportWeights"), "path", (out / "weights.csv").string());
+  const Rig& rig = run.get<Rig>("Sculpt.target");
+  const Weights& weights = run.get<Weights>("FinalSolve.weights");
+  ASSERT_EQ(run.get<std::string>("ExportRig.path"), (out / "rig.glb").string());
+  run.get<std::string>("ExportWeights.path");
+
+  const Rig back = read_gltf_rig(out / "rig.glb");
+  EXPECT_EQ(back.shape_names, rig.shape_names);
+  ASSERT_EQ(back.num_shapes(), rig.num_shapes());
+  // glTF stores float32 and a triangulated, possibly re-indexed neutral: compare the shapes'
+  // largest displacement, which does not depend on vertex order.
+  for (int k = 0; k < rig.num_shapes(); ++k)
+    EXPECT_NEAR(back.deltas[k].rowwise().norm().maxCoeff(),
+                rig.deltas[k].rowwise().norm().maxCoeff(), 1e-5)
+        << rig.shape_names[k];
+  const Weights w = read_gltf_weights(out / "rig.glb", 30.0);
+  EXPECT_EQ(w.shape_names, weights.shape_names);
+  ASSERT_EQ(w.W.rows(), weights.W.rows());
+  EXPECT_LT((w.W - weights.W).cwiseAbs().maxCoeff(), 1e-6);
+  const Weights csv = read_weights_csv(out / "weights.csv");
+  EXPECT_EQ(csv.W, weights.W);
+  // Written atomically: no temporary files are left beside the outputs.
+  for (const auto& entry : fs::directory_iterator(out))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+}
+
+TEST(NodesPipeline, ExportFailureKeepsEarlierFile) {
+  SampleRun run;
+  graph::Graph& g = *run.graph;
+  const fs::path out = sample_root() / "export_fail";
+  g.set_param(g.id("ExportReport"), "path", (out / "report.json").string());
+  run.get<std::string>("ExportReport.path");
+  const std::string before = read_file(out / "report.json");
+  EXPECT_NE(before.find("\"summary\""), std::string::npos);
+  // A folder where the file should go: the rename fails and the folder is left as it was.
+  g.set_param(g.id("ExportReport"), "path", (out / "taken").string());
+  fs::create_directories(out / "taken" / "inside");
+  EXPECT_FALSE(run.evaluator.evaluate(g.plug("ExportReport.path")).ok());
+  EXPECT_TRUE(fs::is_directory(out / "taken" / "inside"));
+  EXPECT_EQ(read_file(out / "report.json"), before);
+}
+
+}  // namespace
+}  // namespace fg
