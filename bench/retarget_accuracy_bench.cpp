@@ -31,7 +31,32 @@ struct Variant {
   fg::ResidualMode residuals;
   fg::SupplementalStrategy strategy;
   int budget = 8;
+  bool mocap = false;  // the source seen as markers only (item 7), neutral from a separate capture
 };
+
+// The case as a marker-only capture of the same performance: the source's marker vertices per
+// frame, the source neutral's markers as the separate neutral capture.
+fg::RetargetCase as_mocap(const fg::RetargetCase& c, Eigen::MatrixXd* neutral_markers) {
+  fg::RetargetCase m = c;
+  m.source_neutral.reset();
+  m.source.kind = fg::Animation::Kind::MarkersOnly;
+  m.source.marker_names.clear();
+  const std::vector<int> rows = c.markers.source_vertices();
+  for (auto& marker : m.markers.markers) {
+    m.source.marker_names.push_back(marker.name);
+    marker.source_marker = marker.name;
+    marker.source_vertex = -1;
+  }
+  auto gather = [&](const fg::Positions& P) {
+    fg::Positions out(static_cast<Eigen::Index>(rows.size()), 3);
+    for (size_t i = 0; i < rows.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = P.row(rows[i]);
+    return out;
+  };
+  for (size_t f = 0; f < m.source.frames.size(); ++f)
+    m.source.frames[f] = gather(c.source.frames[f]);
+  *neutral_markers = gather(c.source_neutral->V);
+  return m;
+}
 
 const std::vector<Variant>& variants() {
   static const std::vector<Variant> v = {
@@ -42,6 +67,8 @@ const std::vector<Variant>& variants() {
       {"dense greedy 16", fg::ResidualMode::Dense, fg::SupplementalStrategy::Greedy, 16},
       {"dense clustered 4/region", fg::ResidualMode::Dense, fg::SupplementalStrategy::Clustered, 4},
       {"markers greedy 16", fg::ResidualMode::Markers, fg::SupplementalStrategy::Greedy, 16},
+      {"mocap source (paper)", fg::ResidualMode::Markers, fg::SupplementalStrategy::PerFrame, 8,
+       true},
   };
   return v;
 }
@@ -86,7 +113,15 @@ void accuracy_table(const std::string& title, const fg::RetargetCase& c,
     o.residuals = v.residuals;
     o.strategy = v.strategy;
     o.max_new_shapes = v.budget;
-    const RetargetResult r = fg::retarget(c, o);
+    RetargetResult r;
+    if (v.mocap) {
+      Eigen::MatrixXd neutral;
+      const fg::RetargetCase mocap = as_mocap(c, &neutral);
+      o.neutral_markers = fg::Positions(neutral);
+      r = fg::retarget(mocap, o);
+    } else {
+      r = fg::retarget(c, o);
+    }
     if (subset.empty()) subset = flagged(r);  // the flagged frames do not depend on the variant
     print_row(
         v.label, r,
