@@ -1,7 +1,10 @@
 // The sample case on disk: written through write_sample_case, read back through fg::read_case,
 // the ground truth still holds and the manifest records the generator and the missing shapes.
+// CTest runs every TEST as its own process, possibly in parallel: each works in a folder of its
+// own (named with its process id).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -22,7 +25,8 @@ namespace fs = std::filesystem;
 class SampleCaseFiles : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(fs::path(FACEGRAPH_BINARY_DIR) / "tests" / "samples_case_files");
+    dir_ = new fs::path(fs::path(FACEGRAPH_BINARY_DIR) / "tests" /
+                        ("samples_case_files_" + std::to_string(getpid())));
     fs::remove_all(*dir_);
     fg::samples::SampleOptions options;
     options.seed = 5;
@@ -127,7 +131,8 @@ TEST_F(SampleCaseFiles, UnwritableFolderIsAnInputErrorNamingIt) {
 }
 
 TEST(SampleCaseRewrite, ReplacesAnEarlierSampleAndRefusesAForeignFolder) {
-  const fs::path dir = fs::path(FACEGRAPH_BINARY_DIR) / "tests" / "samples_case_rewrite";
+  const fs::path dir = fs::path(FACEGRAPH_BINARY_DIR) / "tests" /
+                       ("samples_case_rewrite_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fg::samples::SampleOptions options;
   options.frames = 6;

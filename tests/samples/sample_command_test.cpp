@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -35,7 +36,9 @@ class SampleCommand : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!fs::exists(kProgram)) GTEST_SKIP() << kProgram << " is not built (ninja facegraph)";
-    dir_ = fs::path(FACEGRAPH_BINARY_DIR) / "tests" / "samples_command";
+    // Its own folder: CTest may run the TESTs of this file in parallel processes.
+    dir_ =
+        fs::path(FACEGRAPH_BINARY_DIR) / "tests" / ("samples_command_" + std::to_string(getpid()));
     fs::remove_all(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
