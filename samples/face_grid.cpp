@@ -14,8 +14,10 @@ double CanonicalEllipse::rho(double u, double v) const {
 
 namespace {
 
+// Exactly antisymmetric: the mirror index count-1-index gives the negated value, bit for bit, so
+// the left and right halves of every face are mirror images.
 double grid_coordinate(int index, int count) {
-  return -1.0 + 2.0 * index / (count - 1);
+  return double(2 * index - (count - 1)) / double(count - 1);
 }
 
 // Cells are (i, j) with i < columns-1 along u and j < rows-1 along v; -1 marks a kept cell,
