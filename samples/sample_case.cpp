@@ -17,15 +17,14 @@ namespace fg::samples {
 
 namespace {
 
-// The rig of `character` over the grid: every sample expression, or only those the target has.
+// The rig of `character` over the grid with every sample expression.
 Rig build_rig(const FaceCharacter& character, const FaceGrid& grid, const Regions& regions,
-              bool target_shapes_only, const std::string& context) {
+              const std::string& context) {
   Rig rig;
   rig.neutral = with_positions(grid.topology, character.neutral(grid));
   rig.regions = regions;
   const auto& expressions = sample_expressions();
   for (size_t k = 0; k < expressions.size(); ++k) {
-    if (target_shapes_only && !expressions[k].in_target_rig) continue;
     rig.add_shape_positions(
         expressions[k].name,
         expression_positions(character, grid, rig.neutral.V, static_cast<int>(k)), context);
@@ -65,8 +64,8 @@ SampleCase make_sample_case(const SampleOptions& options) {
   const FaceCharacter target(s.layout, s.target_proportions);
   const Regions regions = sample_regions(s.layout, s.grid);
 
-  s.source_rig = build_rig(source, s.grid, regions, false, "sample source rig");
-  s.target_truth_rig = build_rig(target, s.grid, regions, false, "sample target truth rig");
+  s.source_rig = build_rig(source, s.grid, regions, "sample source rig");
+  s.target_truth_rig = build_rig(target, s.grid, regions, "sample target truth rig");
   // The target rig is the truth rig without the shapes it lacks (same deltas, no recomputation).
   s.target_rig.neutral = s.target_truth_rig.neutral;
   s.target_rig.regions = regions;
