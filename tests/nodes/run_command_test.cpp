@@ -1,0 +1,150 @@
+// `facegraph run / validate / nodes`: runs the real program on the sample presets and checks exit
+// codes, messages and what it writes.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "core/io_weights.hpp"
+#include "sample_graph.hpp"
+
+namespace fg {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::sample_root;
+
+const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new testing::SampleCaseCleanup);
+const fs::path kProgram = fs::path(FACEGRAPH_BINARY_DIR) / "cli" / "facegraph";
+const fs::path kSamples = fs::path(FACEGRAPH_SOURCE_DIR) / "samples";
+
+struct Outcome {
+  int code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Outcome run(const std::string& args) {
+  Outcome o;
+  FILE* p = ::popen((kProgram.string() + " " + args + " 2>&1").c_str(), "r");
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) o.output.append(buf, n);
+  const int status = ::pclose(p);
+  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+std::string case_sets() {
+  const fs::path c = sample_root() / "out" / "sample";
+  return " --set source_neutral=" + (c / "source" / "neutral.obj").string() +
+         " --set source_animation=" + (c / "source" / "frames").string() +
+         " --set target_rig=" + (c / "target").string() +
+         " --set markers=" + (c / "markers.json").string() +
+         " --set regions=" + (c / "regions.json").string() +
+         " --set truth=" + (c / "truth").string();
+}
+
+class RunCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(kProgram)) GTEST_SKIP() << kProgram << " is not built (ninja facegraph)";
+    out_ = sample_root() / ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(out_);
+  }
+  std::string preset(const char* name) const { return "run " + (kSamples / name).string(); }
+  fs::path out_;
+};
+
+TEST_F(RunCommand, SupplementalPresetPrintsTheReportAndWrites) {
+  const Outcome o = run(preset("supplemental_retarget.json") + case_sets() + " --out " +
+                        out_.string() + " --frames 1-20");
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_NE(o.output.find("base"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("supplemental"), std::string::npos) << o.output;
+  for (const char* f :
+       {"rig.glb", "weights.csv", "weights_base.csv", "report.json", "rig/neutral.obj"})
+    EXPECT_TRUE(fs::exists(out_ / f)) << f;
+  const auto report = nlohmann::json::parse(read_file(out_ / "report.json"));
+  EXPECT_EQ(report["summary"]["frames"], 20);  // --frames limits what the analysis sees
+}
+
+TEST_F(RunCommand, ResultsDoNotDependOnThreads) {
+  ASSERT_EQ(run(preset("supplemental_retarget.json") + case_sets() + " --quiet --threads 1 --out " +
+                (out_ / "t1").string())
+                .code,
+            0);
+  ASSERT_EQ(run(preset("supplemental_retarget.json") + case_sets() + " --quiet --threads 2 --out " +
+                (out_ / "t2").string())
+                .code,
+            0);
+  EXPECT_EQ(read_file(out_ / "t1" / "weights.csv"), read_file(out_ / "t2" / "weights.csv"));
+}
+
+TEST_F(RunCommand, MissingSampleNamesTheParameterAndTheCommand) {
+  fs::create_directories(out_ / "samples");
+  fs::copy_file(kSamples / "base_retarget.json", out_ / "samples" / "base_retarget.json");
+  const Outcome o = run("run " + (out_ / "samples" / "base_retarget.json").string());
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("source_neutral"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("facegraph sample --out"), std::string::npos) << o.output;
+}
+
+TEST_F(RunCommand, BadCommandLineIsExitCode2) {
+  Outcome o = run(preset("base_retarget.json") + case_sets() + " --set no_such=1");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("exposes"), std::string::npos) << o.output;
+  o = run(preset("supplemental_retarget.json") + case_sets() + " --set variance_kept=2");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("variance_kept"), std::string::npos) << o.output;
+  o = run(preset("base_retarget.json") + case_sets() + " --frames 9-x");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("--frames"), std::string::npos) << o.output;
+  EXPECT_EQ(run("run --no-such-option x").code, 2);
+}
+
+TEST_F(RunCommand, EvaluationFailureIsExitCode1NamingTheNode) {
+  fs::create_directories(out_ / "empty_rig");
+  const Outcome o = run(preset("base_retarget.json") + case_sets() + " --set target_rig=" +
+                        (out_ / "empty_rig").string() + " --out " + out_.string());
+  EXPECT_EQ(o.code, 1) << o.output;
+  EXPECT_NE(o.output.find("TargetRig"), std::string::npos) << o.output;
+}
+
+TEST_F(RunCommand, MalformedGraphIsExitCode2) {
+  fs::create_directories(out_);
+  write_file_atomically(out_ / "bad.json", std::string("{ \"format_version\": 1, \"nodes\": [ }"));
+  EXPECT_EQ(run("run " + (out_ / "bad.json").string()).code, 2);
+  const Outcome o = run("validate " + (out_ / "bad.json").string());
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.output.find("bad.json"), std::string::npos) << o.output;
+  EXPECT_EQ(run("validate " + (kSamples / "supplemental_retarget.json").string()).code, 0);
+  EXPECT_EQ(run("validate " + (kSamples / "base_retarget.json").string()).code, 0);
+}
+
+TEST_F(RunCommand, NodesCatalogueAndDocsAreInSync) {
+  const Outcome json = run("nodes --json");
+  ASSERT_EQ(json.code, 0);
+  const auto j = nlohmann::json::parse(json.output);
+  std::vector<std::string> names;
+  for (const auto& t : j["node_types"]) names.push_back(t["name"]);
+  for (const char* type :
+       {nodes::kLoadMesh, nodes::kLoadRig, nodes::kLoadAnimation, nodes::kLoadMarkers,
+        nodes::kTpsMatch, nodes::kPcaCompare, nodes::kNnlsSolve, nodes::kShellSculpt,
+        nodes::kApplyWeights, nodes::kErrorReport, nodes::kSubdivide, nodes::kExport})
+    EXPECT_NE(std::find(names.begin(), names.end(), type), names.end()) << type;
+  const Outcome md = run("nodes --markdown");
+  ASSERT_EQ(md.code, 0);
+  EXPECT_EQ(md.output, read_file(fs::path(FACEGRAPH_SOURCE_DIR) / "docs" / "nodes.md"))
+      << "docs/nodes.md is stale: facegraph nodes --markdown > docs/nodes.md";
+}
+
+TEST_F(RunCommand, HelpOnEveryCommand) {
+  for (const char* cmd : {"run", "validate", "nodes"}) {
+    const Outcome o = run(std::string(cmd) + " --help");
+    EXPECT_EQ(o.code, 0) << cmd;
+    EXPECT_NE(o.output.find("Usage"), std::string::npos) << o.output;
+  }
+}
+
+}  // namespace
+}  // namespace fg
