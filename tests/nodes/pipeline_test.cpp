@@ -2,6 +2,8 @@
 // core's retarget() gives, each node does its job, and an edit recomputes only what it must.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include "core/io_gltf.hpp"
 #include "core/io_weights.hpp"
 #include "core/retarget.hpp"
@@ -193,6 +195,13 @@ TEST(NodesPipeline, ExportedGltfReadsBackAsTheRigAndWeights) {
   EXPECT_LT((w.W - weights.W).cwiseAbs().maxCoeff(), 1e-6);
   const Weights csv = read_weights_csv(out / "weights.csv");
   EXPECT_EQ(csv.W, weights.W);
+  // The Khronos validator (npm gltf-validator), when FACEGRAPH_GLTF_VALIDATOR names a node script
+  // such as tests/core/gltf_validate.js with the package installed beside it.
+  if (const char* script = std::getenv("FACEGRAPH_GLTF_VALIDATOR"); script && *script) {
+    const std::string command =
+        "node '" + std::string(script) + "' '" + (out / "rig.glb").string() + "'";
+    EXPECT_EQ(std::system(command.c_str()), 0) << command;
+  }
   // Written atomically: no temporary files are left beside the outputs.
   for (const auto& entry : fs::directory_iterator(out))
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
