@@ -23,7 +23,7 @@ struct RetargetCase {
   Animation source;                    // FullMesh frames (#V_src×3) or MarkersOnly (#M×3)
   Rig target;                          // neutral + shapes; target.regions from regions.json
   MarkerSet markers;
-  std::optional<Animation> truth;      // FullMesh frames of the target (#V_tgt×3), if known
+  std::optional<Animation> truth;  // FullMesh frames of the target (#V_tgt×3), if known
 };
 
 // Reads a case folder laid out as above (exactly one source animation form; fps from case.json,
