@@ -104,7 +104,9 @@ struct Sculpting {
       residual = marker_rows(R.col(f), m.regions.markers[static_cast<size_t>(r)]);
     } else {
       Positions predicted = Positions::Zero(out.deformed.num_vertices(), 3);
-      for (int k = 0; k < out.deformed.num_shapes(); ++k)
+      // W may predate shapes added since (per_frame and clustered build every shape from the
+      // base solve): only its own columns take part.
+      for (int k = 0; k < static_cast<int>(W.cols()); ++k)
         if (W(f, k) != 0.0) predicted += W(f, k) * out.deformed.deltas[static_cast<size_t>(k)];
       const Positions source_delta =
           m.source->frames[static_cast<size_t>(f)] - m.source_points.neutral_mesh;

@@ -158,7 +158,12 @@ void ValueTraits<fg::nodes::SupplementInfo>::hash(Hasher& h, const fg::nodes::Su
   h.u64(s.added.size());
   for (const fg::AddedShape& a : s.added)
     h.string(a.name).string(a.region).i64(a.frame).i64(a.frame_number).f64(a.residual_rms);
-  // The options only label the report; the report's hash covers them.
+  // The options a downstream solve follows (NNLS Solve fit = auto) and the report prints.
+  const fg::RetargetOptions& o = s.options;
+  h.string(fg::to_string(o.strategy)).string(fg::to_string(o.residuals)).boolean(o.dense_fit);
+  h.i64(o.max_new_shapes).f64(o.residual_threshold).f64(o.min_residual_fraction);
+  h.f64(o.shell.ks).f64(o.shell.kb).i64(o.dense_border_rings).string(o.shape_prefix);
+  h.f64(o.l2).f64(o.temporal).f64(o.shared_region_fraction).f64(o.tps.regularization);
 }
 std::size_t ValueTraits<fg::nodes::SupplementInfo>::byte_size(const fg::nodes::SupplementInfo& s) {
   return s.added.size() * (sizeof(fg::AddedShape) + 32);

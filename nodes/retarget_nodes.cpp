@@ -145,20 +145,24 @@ class NnlsSolve final : public graph::Node {
   NnlsSolve() {
     add_input("warp", "Warp", "from TPS Match");
     add_input("deformed", "Rig", "the deformed target rig (base or augmented)");
-    add_input("target", "Rig", "the target rig (needed by fit = dense)").optional = true;
+    add_input("target", "Rig", "the target rig (needed by a dense fit)").optional = true;
+    add_input("supplement", "Supplement", "Shell Sculpt's result: fit = auto follows its options")
+        .optional = true;
     add_output("weights", "Weights", "one row per frame, in [0, 1], named after the rig's shapes");
     std::vector<ParamSpec> specs;
     declare_solve_params(specs);
     for (ParamSpec& s : specs) add_param(std::move(s));
-    add_param(ParamSpec::choice("fit", {"markers", "dense"}, "markers")
+    add_param(ParamSpec::choice("fit", {"auto", "markers", "dense"}, "auto")
                   .describe("markers: fit the marker motion (the paper); dense: fit every target "
-                            "vertex against the source's motion at its corresponding point"));
+                            "vertex against the source's motion at its corresponding point; auto: "
+                            "dense after a Shell Sculpt with dense residuals and dense_fit, else "
+                            "markers (as core's retarget())"));
   }
   void compute(ComputeContext& ctx) const override {
     const ProportionMatch& match = ctx.input_as<ProportionMatch>("warp");
     const Rig& deformed = ctx.input_as<Rig>("deformed");
     Eigen::MatrixXd W;
-    if (ctx.param_as<std::string>("fit") == "dense") {
+    if (dense_fit(ctx)) {
       if (!ctx.has_input("target")) throw graph::PortError("target", "fit = dense needs it");
       W = solve_dense_weights(dense_source(match, ctx.input_as<Rig>("target"), deformed), deformed,
                               solve_options(ctx));
@@ -169,6 +173,15 @@ class NnlsSolve final : public graph::Node {
       W = solve_marker_weights(match, deformed, shape_regions, solve_options(ctx));
     }
     ctx.output("weights", make_weights(deformed, match.frame_numbers(), W));
+  }
+
+ private:
+  static bool dense_fit(const ComputeContext& ctx) {
+    const std::string& fit = ctx.param_as<std::string>("fit");
+    if (fit != "auto") return fit == "dense";
+    if (!ctx.has_input("supplement")) return false;
+    const RetargetOptions& o = ctx.input_as<SupplementInfo>("supplement").options;
+    return o.residuals == ResidualMode::Dense && o.dense_fit;
   }
 };
 

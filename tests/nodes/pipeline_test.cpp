@@ -61,6 +61,17 @@ TEST(NodesPipeline, GraphReproducesCoreRetarget) {
   EXPECT_EQ(report.result.added.size(), expected.added.size());
 }
 
+TEST(NodesPipeline, DenseGraphReproducesCoreRetarget) {
+  SampleRun run;
+  run.graph->set_exposed("residuals", std::string("dense"));
+  const Weights& weights = run.get<Weights>("FinalSolve.weights");
+  RetargetOptions o;
+  o.residuals = ResidualMode::Dense;
+  const RetargetResult expected = retarget(read_case(sample_root() / "out" / "sample"), o);
+  EXPECT_EQ(weights.shape_names, expected.weights.shape_names);
+  EXPECT_EQ(weights.W, expected.weights.W);
+}
+
 TEST(NodesPipeline, EachNodeOnTheSample) {
   SampleRun run;
   const Mesh& neutral = run.get<Mesh>("SourceNeutral.mesh");
