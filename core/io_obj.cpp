@@ -23,6 +23,15 @@ struct ObjScan {
   std::vector<int> face_sizes;      // #F corner counts
 };
 
+// The next run of non-blank characters of `line` from `pos` (empty at the end); advances `pos`.
+std::string_view next_token(std::string_view line, size_t& pos) {
+  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  while (pos < line.size() && blank(line[pos])) ++pos;
+  const size_t start = pos;
+  while (pos < line.size() && !blank(line[pos])) ++pos;
+  return line.substr(start, pos - start);
+}
+
 ObjScan scan_obj_text(std::string_view text, const std::filesystem::path& path) {
   ObjScan scan;
   scan.coordinates.reserve(text.size() / 12);
@@ -36,38 +45,50 @@ ObjScan scan_obj_text(std::string_view text, const std::filesystem::path& path) 
     ++line_number;
     while (!line.empty() && (line.front() == ' ' || line.front() == '\t')) line.remove_prefix(1);
     if (line.size() < 2 || (line[1] != ' ' && line[1] != '\t')) continue;
+    size_t pos = 2;
     if (line[0] == 'v') {
-      const std::vector<std::string_view> tokens = split_whitespace(line.substr(2));
       // x y z, optionally w or r g b (vertex colours): only the position is kept.
-      if (tokens.size() < 3) {
-        throw InputError(file_line(path, line_number) + ": a vertex needs 3 coordinates, found " +
-                         std::to_string(tokens.size()));
-      }
-      for (size_t i = 0; i < tokens.size(); ++i) {
+      int count = 0;
+      for (std::string_view token = next_token(line, pos); !token.empty();
+           token = next_token(line, pos), ++count) {
         double value = 0.0;
-        if (!parse_double(tokens[i], value)) {
-          throw InputError(file_line(path, line_number) + ": cannot read '" +
-                           std::string(tokens[i]) + "' as a number");
+        if (!parse_double(token, value)) {
+          throw InputError(file_line(path, line_number) + ": cannot read '" + std::string(token) +
+                           "' as a number");
         }
         if (!std::isfinite(value)) {
           throw InputError(file_line(path, line_number) + ": vertex " +
                            std::to_string(scan.coordinates.size() / 3) +
                            " has a NaN or infinite coordinate");
         }
-        if (i < 3) scan.coordinates.push_back(value);
+        if (count < 3) scan.coordinates.push_back(value);
+      }
+      if (count < 3) {
+        throw InputError(file_line(path, line_number) + ": a vertex needs 3 coordinates, found " +
+                         std::to_string(count));
       }
     } else if (line[0] == 'f') {
-      const size_t corners = split_whitespace(line.substr(2)).size();
+      int corners = 0;
+      while (!next_token(line, pos).empty()) ++corners;
       if (corners < 3) {
         throw InputError(file_line(path, line_number) +
                          ": a face needs at least 3 corners, found " + std::to_string(corners));
       }
       scan.face_lines.push_back(line_number);
-      scan.face_sizes.push_back(static_cast<int>(corners));
+      scan.face_sizes.push_back(corners);
     }
   }
   return scan;
 }
+
+// An istream over text already in memory (tinyobjloader reads streams; no second copy).
+class TextStreamBuffer : public std::streambuf {
+ public:
+  explicit TextStreamBuffer(const std::string& text) {
+    char* begin = const_cast<char*>(text.data());  // read-only: only the get area is used
+    setg(begin, begin, begin + text.size());
+  }
+};
 
 }  // namespace
 
@@ -98,7 +119,8 @@ Mesh read_obj(const std::filesystem::path& path) {
   faces.raw_indices.reserve(scan.face_sizes.size() * 4);
   std::string warnings;
   std::string errors;
-  std::istringstream stream(text);
+  TextStreamBuffer buffer(text);
+  std::istream stream(&buffer);
   // No material reader: an OBJ's mtllib is irrelevant here and must not be searched for.
   if (!tinyobj::LoadObjWithCallback(stream, callback, &faces, nullptr, &warnings, &errors)) {
     while (!errors.empty() && errors.back() == '\n') errors.pop_back();
