@@ -31,9 +31,6 @@ std::vector<std::string_view> split_lines(std::string_view text);
 // Double-quoted fields (CSV) are unquoted; quotes inside are not supported.
 std::vector<std::string_view> split_fields(std::string_view line, char separator);
 
-// Splits at runs of spaces and tabs (OBJ, TRC data rows).
-std::vector<std::string_view> split_whitespace(std::string_view line);
-
 // True if the line is empty or holds only spaces, tabs and a CR.
 bool is_blank(std::string_view line);
 
