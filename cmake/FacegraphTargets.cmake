@@ -26,8 +26,15 @@ function(facegraph_add_test name)
   endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
-    PROPERTIES LABELS "${_labels}"
+    TEST_LIST ${name}_TESTS
     DISCOVERY_TIMEOUT 60)
+  # gtest_discover_tests flattens list-valued PROPERTIES (LABELS "slow;data" would become a
+  # property named "data"), so the labels are set by a script CTest runs after the discovered
+  # tests are defined.
+  set(_label_script "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+  file(GENERATE OUTPUT "${_label_script}" CONTENT
+    "if(DEFINED ${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${_labels}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${_label_script}")
 endfunction()
 
 # facegraph_add_bench(NAME SOURCES src... LIBS lib...)
