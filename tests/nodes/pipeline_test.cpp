@@ -72,6 +72,22 @@ TEST(NodesPipeline, DenseGraphReproducesCoreRetarget) {
   EXPECT_EQ(weights.W, expected.weights.W);
 }
 
+TEST(NodesPipeline, EveryStrategyReproducesCoreRetarget) {
+  const RetargetCase c = read_case(sample_root() / "out" / "sample");
+  for (const char* strategy : {"none", "greedy", "clustered"}) {
+    SampleRun run;
+    run.graph->set_exposed("strategy", std::string(strategy));
+    run.graph->set_exposed("max_new_shapes", std::int64_t{3});
+    RetargetOptions o;
+    o.strategy = parse_strategy(strategy, "strategy");
+    o.max_new_shapes = 3;
+    const RetargetResult expected = retarget(c, o);
+    const Weights& weights = run.get<Weights>("FinalSolve.weights");
+    EXPECT_EQ(weights.shape_names, expected.weights.shape_names) << strategy;
+    EXPECT_EQ(weights.W, expected.weights.W) << strategy;
+  }
+}
+
 TEST(NodesPipeline, EachNodeOnTheSample) {
   SampleRun run;
   const Mesh& neutral = run.get<Mesh>("SourceNeutral.mesh");
