@@ -4,7 +4,9 @@
 
 #include <cstdlib>
 
+#include "core/io_animation.hpp"
 #include "core/io_gltf.hpp"
+#include "core/io_rig.hpp"
 #include "core/io_weights.hpp"
 #include "core/retarget.hpp"
 #include "core/retarget_case.hpp"
@@ -139,6 +141,21 @@ TEST(NodesPipeline, ApplyWeightsAndSubdivide) {
   const Animation& frames = run.get<Animation>("Apply.animation");
   ASSERT_EQ(frames.num_frames(), weights.num_frames());
   EXPECT_EQ(frames.frames[3], rig.evaluate(weights.W.row(3).transpose()));
+
+  // Export per frame and per shape: OBJs that read back exactly.
+  const fs::path out = sample_root() / "export_obj";
+  const graph::NodeId per_frame = g.add_node(nodes::kExport, "ExportFrames");
+  g.set_param(per_frame, "format", std::string("obj_frames"));
+  g.set_param(per_frame, "path", (out / "frames").string());
+  g.connect(g.plug("Sculpt.target"), {per_frame, "rig"});
+  g.connect(g.plug("Apply.animation"), {per_frame, "animation"});
+  run.get<std::string>("ExportFrames.path");
+  const Animation back = read_obj_sequence(out / "frames");
+  EXPECT_EQ(back.frame_numbers, frames.frame_numbers);
+  EXPECT_EQ(back.frames[3], frames.frames[3]);
+  g.set_param(g.id("ExportShapes"), "path", (out / "rig").string());
+  run.get<std::string>("ExportShapes.path");
+  EXPECT_EQ(read_rig(out / "rig").shape_names.size(), rig.shape_names.size());
 
   const graph::NodeId sub = g.add_node(nodes::kSubdivide, "Sub");
   g.connect(g.plug("TargetRig.rig"), {sub, "rig"});
