@@ -83,6 +83,10 @@ void add_retarget_command(CLI::App& app) {
   cmd->add_option("--min-residual-fraction", o.min_residual_fraction,
                   "...or under this fraction of the source's own marker motion there")
       ->capture_default_str();
+  cmd->add_option("--min-excursion-fraction", o.min_excursion_fraction,
+                  "...or a flagged frame out of the target's range by at most this fraction of "
+                  "its reach from the neutral (0: every flagged frame, the paper)")
+      ->capture_default_str();
   cmd->add_option("--tps-lambda", o.tps.regularization, "TPS regularisation (0 interpolates)")
       ->capture_default_str();
   cmd->add_option("--l2", o.l2, "Bounded solve: L2 pull to zero, relative to mean diag(BᵀB)")
@@ -101,6 +105,10 @@ void add_retarget_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("!--marker-fit", o.dense_fit,
                 "Dense mode: solve the final weights at the markers, not on the whole surface");
+  cmd->add_option("--dense-marker-slack", o.dense_marker_slack,
+                  "Dense fit: per frame, marker RMS at most this fraction above the marker fit's "
+                  "(inf: no limit)")
+      ->capture_default_str();
   cmd->add_option("--shape-prefix", o.shape_prefix, "Name prefix of the new shapes")
       ->capture_default_str();
   cmd->add_option("--neutral-frame", o.neutral_frame,

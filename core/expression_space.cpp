@@ -1,7 +1,9 @@
 #include "core/expression_space.hpp"
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "core/error.hpp"
@@ -153,6 +155,24 @@ Eigen::MatrixXd frame_marker_deltas(const std::vector<Positions>& frames, const 
           frames[f].row(rows[m]) - neutral.row(rows[m]);
   }
   return data;
+}
+
+double relative_excursion(const RegionExpressionSpace& space, const AxisExcursion& excursion) {
+  if (excursion.axis < 0 || excursion.axis >= space.num_axes() ||
+      space.target_projections.rows() == 0)
+    throw InputError("relative_excursion: axis " + std::to_string(excursion.axis) +
+                     " is not one of the space's " + std::to_string(space.num_axes()) + " axes");
+  const double neutral = space.target_projections(0, excursion.axis);
+  const double reach = std::abs(excursion.limit - neutral);
+  const double beyond = std::abs(excursion.value - excursion.limit);
+  if (reach <= 0) return beyond > 0 ? std::numeric_limits<double>::infinity() : 0.0;
+  return beyond / reach;
+}
+
+double relative_excursion(const RegionExpressionSpace& space, const ProblematicFrame& frame) {
+  double out = 0;
+  for (const AxisExcursion& e : frame.reasons) out = std::max(out, relative_excursion(space, e));
+  return out;
 }
 
 }  // namespace fg

@@ -77,6 +77,16 @@ RegionExpressionSpace compare_expression_space(const Eigen::MatrixXd& target_dat
                                                const Eigen::MatrixXd& source_data,
                                                const ExpressionSpaceOptions& options = {});
 
+// How far a flagged frame leaves the target's range on its axis, relative to how far the target's
+// extreme on that axis lies from the neutral: |value − limit| / |limit − neutral projection|
+// (row 0 of target_projections). +inf when the extreme is the neutral itself (the source moves
+// where no target shape goes). A few percent means the source performs an expression the target
+// has, a little more strongly than the deformed target's version of it (the warp is only exact
+// at the markers' rest positions), rather than one the target lacks.
+double relative_excursion(const RegionExpressionSpace& space, const AxisExcursion& excursion);
+// The largest relative_excursion over the frame's reasons (0 when it has none).
+double relative_excursion(const RegionExpressionSpace& space, const ProblematicFrame& frame);
+
 // #K×3M: row k = rig.deltas[k] at `vertices` (M indices), xyz per vertex. Throws InputError
 // naming "vertices" on an index out of range.
 Eigen::MatrixXd shape_marker_deltas(const Rig& rig, const std::vector<int>& vertices);

@@ -284,7 +284,9 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& o) {
   if (o.max_new_shapes < 0) throw InputError("max_new_shapes must be ≥ 0");
   if (!(o.residual_threshold >= 0)) throw InputError("residual_threshold must be ≥ 0");
   if (!(o.min_residual_fraction >= 0)) throw InputError("min_residual_fraction must be ≥ 0");
+  if (!(o.min_excursion_fraction >= 0)) throw InputError("min_excursion_fraction must be ≥ 0");
   if (o.dense_border_rings < 0) throw InputError("dense_border_rings must be ≥ 0");
+  if (!(o.dense_marker_slack >= 0)) throw InputError("dense_marker_slack must be ≥ 0");
   if (!(o.l2 >= 0) || !(o.temporal >= 0)) throw InputError("l2 and temporal must be ≥ 0");
   c.target.validate("target");
   c.source.validate("source");
@@ -385,7 +387,8 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& o) {
     for (int k = 0; k < res.deformed.num_shapes(); ++k)
       B.col(k) = Eigen::Map<const Eigen::VectorXd>(
           res.deformed.deltas[static_cast<size_t>(k)].data(), rows);
-    return solve_all_frames(B, D_dense, o);
+    return limit_marker_error(marker_basis(res.deformed, ctx.marker_vertices, ctx.regions), ctx.D,
+                              solve(), solve_all_frames(B, D_dense, o), o.dense_marker_slack);
   };
   auto region_rms = [&](const Eigen::MatrixXd& Rm, int f, int r) {
     return marker_error_stats(Rm.col(f), ctx.regions.markers[static_cast<size_t>(r)]).rms;
@@ -395,6 +398,12 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& o) {
     const double motion = region_rms(ctx.D, f, r);
     return region_rms(Rm, f, r) > std::max(o.residual_threshold, o.min_residual_fraction * motion);
   };
+  // A problematic frame: also whether it leaves the target's range by enough
+  // (min_excursion_fraction).
+  auto flagged_needs_shape = [&](const ProblematicFrame& p, int r) {
+    return relative_excursion(res.spaces[static_cast<size_t>(r)], p) > o.min_excursion_fraction &&
+           needs_shape(R_base, p.frame, r);
+  };
   Eigen::MatrixXd W = W_base;
   switch (o.strategy) {
     case SupplementalStrategy::None:
@@ -402,14 +411,14 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& o) {
     case SupplementalStrategy::PerFrame:
       for (int r = 0; r < R; ++r)
         for (const ProblematicFrame& p : res.spaces[static_cast<size_t>(r)].problematic)
-          if (needs_shape(R_base, p.frame, r))
+          if (flagged_needs_shape(p, r))
             add_supplemental_shape(ctx, res, W_base, R_base, p.frame, r);
       break;
     case SupplementalStrategy::Clustered:
       for (int r = 0; r < R; ++r) {
         std::set<int> candidates;
         for (const ProblematicFrame& p : res.spaces[static_cast<size_t>(r)].problematic)
-          if (needs_shape(R_base, p.frame, r)) candidates.insert(p.frame);
+          if (flagged_needs_shape(p, r)) candidates.insert(p.frame);
         if (o.residual_threshold > 0)
           for (int f = 0; f < F; ++f)
             if (needs_shape(R_base, f, r)) candidates.insert(f);

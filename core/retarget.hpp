@@ -30,7 +30,8 @@ namespace fg {
 enum class ResidualMode {
   Markers,  // the paper: at the region's markers only, spread by the shell
   Dense,    // every region vertex (full-mesh sources only), the shell only fades the border;
-            // the final solve then fits the whole surface (RetargetOptions::dense_fit)
+            // the final solve then fits the whole surface (RetargetOptions::dense_fit) without
+            // letting a frame's marker error exceed the marker fit's (dense_marker_slack)
 };
 
 // Which (frame, region) pairs get a new shape.
@@ -70,6 +71,12 @@ struct RetargetOptions {
   // (RMS of frame − neutral), it needs none either: a flagged frame whose residual is a few
   // percent of its motion is noise of the warp, and a shape made from it only overfits markers.
   double min_residual_fraction = 0.1;
+  // ... and a problematic frame needs none when it leaves the target's range by at most this
+  // fraction of the range's reach from the neutral on every axis that flagged it
+  // (relative_excursion): it performs an expression the target has, a little more strongly, and a
+  // shape made from it would replace the target's own version of that expression by the source's
+  // on every frame that uses it. 0: every flagged frame (the paper). Per_frame and clustered.
+  double min_excursion_fraction = 0.1;
   ShellOptions shell;
   // Dense mode: region vertices within this many rings of the region's border are left to the
   // shell (a smooth fade to the still part of the face) instead of taking the residual.
@@ -78,6 +85,11 @@ struct RetargetOptions {
   // expression delta at its corresponding point) instead of the markers only, so a new shape is
   // used where it matches the whole surface, not merely where it helps the markers.
   bool dense_fit = true;
+  // Dense fit: per frame, the marker RMS may exceed that of the marker fit on the same rig by at
+  // most this fraction. Where the dense weights would, the frame takes the point nearest them on
+  // the segment from the marker-fit weights (limit_marker_error): the surface fit then gives way
+  // only as far as the markers — the one thing measured on the target — require. +inf: no limit.
+  double dense_marker_slack = 0.0;
   std::string shape_prefix = "supp";  // new shapes are named <prefix>_<region>_f<frame number>
 
   // Marker-only sources.

@@ -32,10 +32,12 @@ json options_json(const RetargetOptions& o) {
             {"max_new_shapes", o.max_new_shapes},
             {"residual_threshold", o.residual_threshold},
             {"min_residual_fraction", o.min_residual_fraction},
+            {"min_excursion_fraction", o.min_excursion_fraction},
             {"shell_ks", o.shell.ks},
             {"shell_kb", o.shell.kb},
             {"dense_border_rings", o.dense_border_rings},
             {"dense_fit", o.dense_fit},
+            {"dense_marker_slack", o.dense_marker_slack},  // +inf (no limit) is written as null
             {"neutral_frame", o.neutral_frame},
             {"separate_neutral_capture", o.neutral_markers.has_value()},
             {"stable_markers", o.stable_markers}};

@@ -139,7 +139,8 @@ struct Sculpting {
   // The solve after the base one: the dense fit when asked for, else at the markers.
   Eigen::MatrixXd solve() const {
     if (o.residuals == ResidualMode::Dense && o.dense_fit)
-      return solve_dense_weights(*dense, out.deformed, weight_solve_options(o));
+      return solve_dense_weights(*dense, m, out.deformed, out.shape_regions,
+                                 weight_solve_options(o), o.dense_marker_slack);
     return solve_marker_weights(m, out.deformed, out.shape_regions, weight_solve_options(o));
   }
 };
@@ -322,6 +323,15 @@ Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const Rig& deforme
   return solve_all_frames(B, dense.D, options);
 }
 
+Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const ProportionMatch& m,
+                                    const Rig& deformed,
+                                    const std::vector<std::vector<int>>& shape_regions,
+                                    const WeightSolveOptions& options, double marker_slack) {
+  return limit_marker_error(marker_basis(deformed, m.marker_vertices, m.regions), m.D,
+                            solve_marker_weights(m, deformed, shape_regions, options),
+                            solve_dense_weights(dense, deformed, options), marker_slack);
+}
+
 Eigen::MatrixXd marker_residuals(const ProportionMatch& m, const Rig& deformed,
                                  const Eigen::MatrixXd& W) {
   return m.D - marker_basis(deformed, m.marker_vertices, m.regions) * W.transpose();
@@ -344,7 +354,9 @@ Supplement add_supplemental_shapes(const ProportionMatch& m, const Rig& target, 
   if (o.max_new_shapes < 0) throw InputError("max_new_shapes must be ≥ 0");
   if (!(o.residual_threshold >= 0)) throw InputError("residual_threshold must be ≥ 0");
   if (!(o.min_residual_fraction >= 0)) throw InputError("min_residual_fraction must be ≥ 0");
+  if (!(o.min_excursion_fraction >= 0)) throw InputError("min_excursion_fraction must be ≥ 0");
   if (o.dense_border_rings < 0) throw InputError("dense_border_rings must be ≥ 0");
+  if (!(o.dense_marker_slack >= 0)) throw InputError("dense_marker_slack must be ≥ 0");
   if (o.residuals == ResidualMode::Dense && !dense)
     throw InputError("residuals=dense: no dense source was given");
   const int F = m.num_frames();
@@ -368,19 +380,25 @@ Supplement add_supplemental_shapes(const ProportionMatch& m, const Rig& target, 
     const double motion = region_rms(m.D, f, r);
     return region_rms(Rm, f, r) > std::max(o.residual_threshold, o.min_residual_fraction * motion);
   };
+  // A problematic frame: also whether it leaves the target's range by enough
+  // (min_excursion_fraction).
+  auto flagged_needs_shape = [&](const ProblematicFrame& p, int r) {
+    return relative_excursion(spaces[static_cast<size_t>(r)], p) > o.min_excursion_fraction &&
+           needs_shape(R_base, p.frame, r);
+  };
   switch (o.strategy) {
     case SupplementalStrategy::None:
       break;
     case SupplementalStrategy::PerFrame:
       for (int r = 0; r < R; ++r)
         for (const ProblematicFrame& p : spaces[static_cast<size_t>(r)].problematic)
-          if (needs_shape(R_base, p.frame, r)) s.add_shape(W_base, R_base, p.frame, r);
+          if (flagged_needs_shape(p, r)) s.add_shape(W_base, R_base, p.frame, r);
       break;
     case SupplementalStrategy::Clustered:
       for (int r = 0; r < R; ++r) {
         std::set<int> candidates;
         for (const ProblematicFrame& p : spaces[static_cast<size_t>(r)].problematic)
-          if (needs_shape(R_base, p.frame, r)) candidates.insert(p.frame);
+          if (flagged_needs_shape(p, r)) candidates.insert(p.frame);
         if (o.residual_threshold > 0)
           for (int f = 0; f < F; ++f)
             if (needs_shape(R_base, f, r)) candidates.insert(f);

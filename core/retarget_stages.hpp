@@ -98,6 +98,13 @@ struct DenseSource {
 DenseSource dense_source(const ProportionMatch& match, const Rig& target, const Rig& deformed);
 Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const Rig& deformed,
                                     const WeightSolveOptions& options);
+// The same with its marker error limited, frame by frame, to (1 + marker_slack) × that of the
+// marker fit on the same rig (solve_marker_weights with shape_regions, #K lists), by
+// limit_marker_error (RetargetOptions::dense_marker_slack; +inf: the plain dense fit).
+Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const ProportionMatch& match,
+                                    const Rig& deformed,
+                                    const std::vector<std::vector<int>>& shape_regions,
+                                    const WeightSolveOptions& options, double marker_slack);
 
 // R #3M×#F: source marker deltas minus the deformed rig's prediction with W (#F×#K).
 Eigen::MatrixXd marker_residuals(const ProportionMatch& match, const Rig& deformed,

@@ -162,14 +162,19 @@ class NnlsSolve final : public graph::Node {
     const ProportionMatch& match = ctx.input_as<ProportionMatch>("warp");
     const Rig& deformed = ctx.input_as<Rig>("deformed");
     Eigen::MatrixXd W;
+    const auto shape_regions =
+        assign_shapes_to_regions(deformed, match.marker_vertices, match.regions,
+                                 ctx.param_as<double>("shared_region_fraction"));
     if (dense_fit(ctx)) {
       if (!ctx.has_input("target")) throw graph::PortError("target", "fit = dense needs it");
-      W = solve_dense_weights(dense_source(match, ctx.input_as<Rig>("target"), deformed), deformed,
-                              solve_options(ctx));
+      // The marker error stays within Shell Sculpt's dense_marker_slack of the marker fit's.
+      const double slack =
+          ctx.has_input("supplement")
+              ? ctx.input_as<SupplementInfo>("supplement").options.dense_marker_slack
+              : RetargetOptions{}.dense_marker_slack;
+      W = solve_dense_weights(dense_source(match, ctx.input_as<Rig>("target"), deformed), match,
+                              deformed, shape_regions, solve_options(ctx), slack);
     } else {
-      const auto shape_regions =
-          assign_shapes_to_regions(deformed, match.marker_vertices, match.regions,
-                                   ctx.param_as<double>("shared_region_fraction"));
       W = solve_marker_weights(match, deformed, shape_regions, solve_options(ctx));
     }
     ctx.output("weights", make_weights(deformed, match.frame_numbers(), W));

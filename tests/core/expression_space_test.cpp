@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -107,6 +108,29 @@ TEST(ExpressionSpace, FlagsOnlyThePerAxisExtremesOutsideTheTargetRange) {
   EXPECT_NEAR(space.problematic[1].reasons[0].value, -1.5, 1e-12);
   const std::vector<bool> expected{false, false, true, false, true, false};
   EXPECT_EQ(space.is_problematic, expected);
+}
+
+TEST(ExpressionSpace, RelativeExcursionIsMeasuredFromTheNeutral) {
+  Eigen::MatrixXd source(2, 9);
+  source << 5 * unit(9, 0) + 2 * unit(9, 4),  // out on axes 0 and 1
+      3.3 * unit(9, 0);                       // inside: the axis-0 max is frame 0's
+  const RegionExpressionSpace space = compare_expression_space(cross_target(), source, {1.0});
+  ASSERT_EQ(space.problematic.size(), 1u);
+  const ProblematicFrame& p = space.problematic[0];
+  ASSERT_EQ(p.reasons.size(), 2u);
+  double expected = 0;
+  for (const AxisExcursion& e : p.reasons) {
+    const double reach = std::abs(e.limit - space.target_projections(0, e.axis));
+    EXPECT_NEAR(relative_excursion(space, e), std::abs(e.value - e.limit) / reach, 1e-12);
+    expected = std::max(expected, std::abs(e.value - e.limit) / reach);
+  }
+  EXPECT_NEAR(relative_excursion(space, p), expected, 1e-12);
+  // An extreme at the neutral itself: the source goes where no target shape goes.
+  AxisExcursion at_neutral = p.reasons[0];
+  at_neutral.limit = space.target_projections(0, at_neutral.axis);
+  EXPECT_TRUE(std::isinf(relative_excursion(space, at_neutral)));
+  at_neutral.axis = space.num_axes();
+  EXPECT_THROW(relative_excursion(space, at_neutral), InputError);
 }
 
 TEST(ExpressionSpace, SourceEqualToTargetShapesIsNotProblematic) {

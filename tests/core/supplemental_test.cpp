@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "core/error.hpp"
@@ -106,6 +107,42 @@ TEST(Supplemental, ErrorStatsAndDeltaColumns) {
   EXPECT_EQ(D.col(1).norm(), 0.0);
   EXPECT_EQ(marker_rows(D.col(0), {1}).row(0), Eigen::RowVector3d(1, 2, 3));
   EXPECT_INPUT_ERROR(marker_delta_columns({Positions::Zero(3, 3)}, n), "frame 0");
+}
+
+TEST(Supplemental, LimitMarkerErrorStopsOnTheSegmentWhereTheSlackRunsOut) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::Index rows = 12, K = 4, F = 30;
+  Eigen::MatrixXd B(rows, K), D(rows, F), W_anchor(F, K), W_fit(F, K);
+  for (Eigen::Index i = 0; i < B.size(); ++i) B.data()[i] = u(rng) - 0.5;
+  for (Eigen::Index i = 0; i < D.size(); ++i) D.data()[i] = u(rng) - 0.5;
+  for (Eigen::Index i = 0; i < W_anchor.size(); ++i) W_anchor.data()[i] = u(rng);
+  for (Eigen::Index i = 0; i < W_fit.size(); ++i) W_fit.data()[i] = u(rng);
+  const double slack = 0.05;
+  const Eigen::MatrixXd W = limit_marker_error(B, D, W_anchor, W_fit, slack);
+  int limited = 0;
+  for (Eigen::Index f = 0; f < F; ++f) {
+    const double e0 = (D.col(f) - B * W_anchor.row(f).transpose()).norm();
+    const double e_fit = (D.col(f) - B * W_fit.row(f).transpose()).norm();
+    const double e = (D.col(f) - B * W.row(f).transpose()).norm();
+    if (e_fit <= (1 + slack) * e0) {
+      EXPECT_EQ(W.row(f), W_fit.row(f)) << "frame " << f;
+      continue;
+    }
+    ++limited;
+    // On the segment, and exactly at the limit.
+    const Eigen::RowVectorXd step = W_fit.row(f) - W_anchor.row(f);
+    const double t = (W.row(f) - W_anchor.row(f)).dot(step) / step.squaredNorm();
+    EXPECT_GE(t, 0.0);
+    EXPECT_LT(t, 1.0);
+    EXPECT_NEAR((W.row(f) - (W_anchor.row(f) + t * step)).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(e, (1 + slack) * e0, 1e-10) << "frame " << f;
+  }
+  EXPECT_GT(limited, 0);
+  EXPECT_EQ(limit_marker_error(B, D, W_anchor, W_fit, std::numeric_limits<double>::infinity()),
+            W_fit);
+  EXPECT_THROW(limit_marker_error(B, D, W_anchor, W_fit, -1), InputError);
+  EXPECT_THROW(limit_marker_error(B, D, W_anchor.topRows(3), W_fit, slack), InputError);
 }
 
 TEST(Supplemental, ClustersByDirectionAndPicksTheLargestMember) {

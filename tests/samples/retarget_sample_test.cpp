@@ -1,7 +1,8 @@
 // The retarget pipeline on the procedural sample (issue 3, Accuracy): the frames where the
 // generator's missing shapes peak are flagged; on the flagged frames marker RMS drops ≥ 50% and,
 // with dense residuals, full-surface RMS against the ground truth drops ≥ 30% versus base NNLS;
-// no frame's marker RMS gets more than 5% worse (the paper's mode).
+// no frame gets more than 5% worse: marker RMS in the paper's mode, marker and surface RMS with
+// dense residuals.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -54,10 +55,14 @@ std::vector<std::string> missing_shapes_flagged(const samples::SampleCase& sampl
   return out;
 }
 
-void expect_no_frame_worse(const RetargetResult& r) {
+void expect_no_frame_worse(const RetargetResult& r, bool surface) {
   for (const FrameReport& fr : r.frames) {
     EXPECT_LE(fr.marker_final.rms, 1.05 * fr.marker_base.rms + 1e-9)
         << "marker RMS of frame " << fr.frame_number;
+    if (surface) {
+      EXPECT_LE(fr.surface_final->rms, 1.05 * fr.surface_base->rms + 1e-9)
+          << "surface RMS of frame " << fr.frame_number;
+    }
   }
 }
 
@@ -80,7 +85,7 @@ TEST_F(RetargetSample, SupplementalShapesHalveMarkerErrorOnFlaggedFrames) {
   ASSERT_FALSE(r.added.empty());
   EXPECT_LE(summarize(r, ErrorKind::MarkerFinal, flagged).mean,
             0.5 * summarize(r, ErrorKind::MarkerBase, flagged).mean);
-  expect_no_frame_worse(r);
+  expect_no_frame_worse(r, false);
 }
 
 TEST_F(RetargetSample, DenseResidualsCutSurfaceErrorOnFlaggedFrames) {
@@ -94,10 +99,15 @@ TEST_F(RetargetSample, DenseResidualsCutSurfaceErrorOnFlaggedFrames) {
   EXPECT_LE(summarize(r, ErrorKind::SurfaceFinal, flagged).mean,
             0.7 * summarize(r, ErrorKind::SurfaceBase, flagged).mean);
   EXPECT_LT(summarize(r, ErrorKind::SurfaceFinal).mean, summarize(r, ErrorKind::SurfaceBase).mean);
-  // Not asserted here: every frame within 5% of the base. The sample's truth is the target's own
-  // version of each expression, and where the source's differs (its jawOpen at frame 97, flagged),
-  // following the source moves frames nearby away from that truth; bench_retarget_accuracy
-  // counts those frames. The ICT case, where expressions agree, asserts it.
+  // Every frame within 5% of the base, at the markers and on the surface against the truth. The
+  // sample's truth is the target's own version of each expression; frame 97 is flagged for
+  // jawOpen, which the target has, a little further open (2.8% beyond the target's range,
+  // min_excursion_fraction), and a shape made from it would replace the target's jaw by the
+  // source's on every jaw frame; and the dense fit keeps each frame's marker error within that of
+  // the marker fit (dense_marker_slack).
+  expect_no_frame_worse(r, true);
+  EXPECT_TRUE(std::none_of(r.added.begin(), r.added.end(),
+                           [](const AddedShape& a) { return a.frame_number == 97; }));
 }
 
 }  // namespace
