@@ -162,6 +162,7 @@ void ValueTraits<fg::nodes::SupplementInfo>::hash(Hasher& h, const fg::nodes::Su
   const fg::RetargetOptions& o = s.options;
   h.string(fg::to_string(o.strategy)).string(fg::to_string(o.residuals)).boolean(o.dense_fit);
   h.i64(o.max_new_shapes).f64(o.residual_threshold).f64(o.min_residual_fraction);
+  h.f64(o.min_excursion_fraction).f64(o.dense_marker_slack);
   h.f64(o.shell.ks).f64(o.shell.kb).i64(o.dense_border_rings).string(o.shape_prefix);
   h.f64(o.l2).f64(o.temporal).f64(o.shared_region_fraction).f64(o.tps.regularization);
 }

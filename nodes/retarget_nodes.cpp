@@ -221,6 +221,16 @@ class ShellSculpt final : public graph::Node {
             .describe(
                 "... or under this fraction of the source's own marker motion in that region"));
     add_param(
+        ParamSpec::real("min_excursion_fraction", 0.1)
+            .range(0, 1e3)
+            .describe("per_frame / clustered: no shape from a flagged frame beyond the target's "
+                      "range by at most "
+                      "this fraction of the range's reach (0: every flagged frame, the paper)"));
+    add_param(ParamSpec::real("dense_marker_slack", 0.0)
+                  .range(0, 1e9)
+                  .describe("dense fit: a frame's marker RMS may exceed the marker fit's by at "
+                            "most this fraction"));
+    add_param(
         ParamSpec::real("shell_ks", 0.01).range(0, 1e6).describe("linear shell stretch stiffness"));
     add_param(
         ParamSpec::real("shell_kb", 1.0).range(0, 1e6).describe("linear shell bend stiffness"));
@@ -247,6 +257,8 @@ class ShellSculpt final : public graph::Node {
     o.max_new_shapes = int_param(ctx, "max_new_shapes");
     o.residual_threshold = ctx.param_as<double>("residual_threshold");
     o.min_residual_fraction = ctx.param_as<double>("min_residual_fraction");
+    o.min_excursion_fraction = ctx.param_as<double>("min_excursion_fraction");
+    o.dense_marker_slack = ctx.param_as<double>("dense_marker_slack");
     o.shell.ks = ctx.param_as<double>("shell_ks");
     o.shell.kb = ctx.param_as<double>("shell_kb");
     o.dense_border_rings = int_param(ctx, "dense_border_rings");
