@@ -12,29 +12,15 @@
 
 #include "core/error.hpp"
 #include "core/rigid_fit.hpp"
+#include "retarget_expectations.hpp"
 #include "synthetic_retarget_case.hpp"
 #include "temp_folder.hpp"
 
 namespace fg {
 namespace {
 
-std::vector<int> flagged_frames(const RetargetResult& r) {
-  std::vector<int> out;
-  for (size_t f = 0; f < r.frames.size(); ++f)
-    if (!r.frames[f].problematic_regions.empty()) out.push_back(static_cast<int>(f));
-  return out;
-}
-
-void expect_no_frame_worse(const RetargetResult& r, bool surface) {
-  for (const FrameReport& fr : r.frames) {
-    EXPECT_LE(fr.marker_final.rms, 1.05 * fr.marker_base.rms + 1e-9)
-        << "marker RMS of frame " << fr.frame_number;
-    if (surface) {
-      EXPECT_LE(fr.surface_final->rms, 1.05 * fr.surface_base->rms + 1e-9)
-          << "surface RMS of frame " << fr.frame_number;
-    }
-  }
-}
+using testing::expect_no_frame_worse;
+using testing::flagged_frames;
 
 class RetargetSynthetic : public ::testing::Test {
  protected:

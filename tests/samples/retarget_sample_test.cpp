@@ -12,9 +12,13 @@
 #include "samples/face_animation.hpp"
 #include "samples/sample_case.hpp"
 #include "samples/sample_manifest.hpp"
+#include "tests/core/retarget_expectations.hpp"
 
 namespace fg {
 namespace {
+
+using testing::expect_no_frame_worse;
+using testing::flagged_frames;
 
 class RetargetSample : public ::testing::Test {
  protected:
@@ -32,13 +36,6 @@ class RetargetSample : public ::testing::Test {
 samples::SampleCase* RetargetSample::sample_ = nullptr;
 RetargetCase* RetargetSample::c_ = nullptr;
 
-std::vector<int> flagged_frames(const RetargetResult& r) {
-  std::vector<int> out;
-  for (size_t f = 0; f < r.frames.size(); ++f)
-    if (!r.frames[f].problematic_regions.empty()) out.push_back(static_cast<int>(f));
-  return out;
-}
-
 // For each missing shape: is one of its peaks (weight ≥ 0.8) within 2 frames of a flagged frame?
 std::vector<std::string> missing_shapes_flagged(const samples::SampleCase& sample,
                                                 const RetargetResult& r) {
@@ -53,17 +50,6 @@ std::vector<std::string> missing_shapes_flagged(const samples::SampleCase& sampl
     if (hit) out.push_back(name);
   }
   return out;
-}
-
-void expect_no_frame_worse(const RetargetResult& r, bool surface) {
-  for (const FrameReport& fr : r.frames) {
-    EXPECT_LE(fr.marker_final.rms, 1.05 * fr.marker_base.rms + 1e-9)
-        << "marker RMS of frame " << fr.frame_number;
-    if (surface) {
-      EXPECT_LE(fr.surface_final->rms, 1.05 * fr.surface_base->rms + 1e-9)
-          << "surface RMS of frame " << fr.frame_number;
-    }
-  }
 }
 
 TEST_F(RetargetSample, FlagsTheFramesWhereMissingShapesPeak) {
