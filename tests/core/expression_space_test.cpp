@@ -2,10 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include "temp_folder.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <random>
 #include <string>
 
@@ -171,27 +172,16 @@ TEST(ExpressionSpace, NoSourceFramesIsValid) {
   EXPECT_TRUE(space.is_problematic.empty());
 }
 
-void expect_input_error(const std::function<void()>& call, const std::string& needle) {
-  try {
-    call();
-    ADD_FAILURE() << "no InputError (expected one naming " << needle << ")";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
-
 TEST(ExpressionSpace, BadInputsNameTheParameter) {
   const Eigen::MatrixXd target = cross_target(), source = Eigen::MatrixXd::Zero(2, 9);
   for (const double kept : {0.0, -0.1, 1.5, std::nan("")})
-    expect_input_error([&] { compare_expression_space(target, source, {kept}); }, "variance_kept");
-  expect_input_error([&] { compare_expression_space(target, Eigen::MatrixXd::Zero(2, 6)); },
-                     "source_data");
-  expect_input_error(
-      [&] { compare_expression_space(Eigen::MatrixXd(3, 0), Eigen::MatrixXd(1, 0)); },
-      "target_data");
+    EXPECT_INPUT_ERROR(compare_expression_space(target, source, {kept}), "variance_kept");
+  EXPECT_INPUT_ERROR(compare_expression_space(target, Eigen::MatrixXd::Zero(2, 6)), "source_data");
+  EXPECT_INPUT_ERROR(compare_expression_space(Eigen::MatrixXd(3, 0), Eigen::MatrixXd(1, 0)),
+                     "target_data");
   Eigen::MatrixXd bad = source;
   bad(1, 2) = INFINITY;
-  expect_input_error([&] { compare_expression_space(target, bad); }, "source_data(1,2)");
+  EXPECT_INPUT_ERROR(compare_expression_space(target, bad), "source_data(1,2)");
 }
 
 TEST(ExpressionSpace, MarkerDeltaMatricesInterleaveXyzPerMarker) {
@@ -212,8 +202,8 @@ TEST(ExpressionSpace, MarkerDeltaMatricesInterleaveXyzPerMarker) {
   Eigen::MatrixXd expected_frame(1, 3);
   expected_frame << 1, 2, 3;
   EXPECT_EQ(frame_marker_deltas({frame}, neutral, {3}), expected_frame);
-  expect_input_error([&] { shape_marker_deltas(rig, {4}); }, "vertices[0]");
-  expect_input_error([&] { frame_marker_deltas({frame}, neutral, {1, -1}); }, "rows[1]");
+  EXPECT_INPUT_ERROR(shape_marker_deltas(rig, {4}), "vertices[0]");
+  EXPECT_INPUT_ERROR(frame_marker_deltas({frame}, neutral, {1, -1}), "rows[1]");
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "temp_folder.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -292,28 +294,19 @@ TEST(LinearShell, IctLowerFaceIsStationaryAndScaleFree) {
   EXPECT_LT(max_abs(d_scaled - 10.0 * d), 1e-11 * max_abs(d_scaled));
 }
 
-void expect_input_error(const std::function<void()>& call, const std::string& needle) {
-  try {
-    call();
-    ADD_FAILURE() << "no InputError (expected one naming " << needle << ")";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
-
 TEST(LinearShell, BadInputsNameTheParameter) {
   const Mesh mesh = testing::grid_mesh(4, 4);
   const std::vector<int> region{6, 7, 8, 11, 12, 13};
-  expect_input_error([&] { LinearShell(mesh, region, {12, 12}); }, "constrained_vertices[1]");
-  expect_input_error([&] { LinearShell(mesh, region, {99}); }, "constrained_vertices[0]");
-  expect_input_error([&] { LinearShell(mesh, {6, -1}, {12}); }, "region_vertices[1]");
-  expect_input_error([&] { LinearShell(mesh, region, {12}, stiffness(-1, 1)); }, "ks");
-  expect_input_error([&] { LinearShell(mesh, region, {12}, stiffness(0, 0)); }, "kb");
+  EXPECT_INPUT_ERROR(LinearShell(mesh, region, {12, 12}), "constrained_vertices[1]");
+  EXPECT_INPUT_ERROR(LinearShell(mesh, region, {99}), "constrained_vertices[0]");
+  EXPECT_INPUT_ERROR(LinearShell(mesh, {6, -1}, {12}), "region_vertices[1]");
+  EXPECT_INPUT_ERROR(LinearShell(mesh, region, {12}, stiffness(-1, 1)), "ks");
+  EXPECT_INPUT_ERROR(LinearShell(mesh, region, {12}, stiffness(0, 0)), "kb");
   const LinearShell shell(mesh, region, {12});
-  expect_input_error([&] { shell.solve(Positions::Zero(2, 3)); }, "constrained_displacements");
+  EXPECT_INPUT_ERROR(shell.solve(Positions::Zero(2, 3)), "constrained_displacements");
   Positions nan_row = Positions::Zero(1, 3);
   nan_row(0, 1) = std::nan("");
-  expect_input_error([&] { shell.solve(nan_row); }, "constrained_displacements");
+  EXPECT_INPUT_ERROR(shell.solve(nan_row), "constrained_displacements");
 }
 
 }  // namespace
