@@ -1,8 +1,13 @@
 # cli/: the headless `facegraph` program. Never depends on Qt.
+# facegraph_runner is the part of it other front ends reuse (the editor, the Python module, the
+# farm batch runner): the face registry, preset loading with --set / --frames / --out, and the run.
+add_library(facegraph_runner STATIC "${CMAKE_CURRENT_SOURCE_DIR}/graph_runner.cpp")
+target_include_directories(facegraph_runner PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(facegraph_runner PUBLIC facegraph_nodes facegraph_graph facegraph_core
+                      PRIVATE nlohmann_json::nlohmann_json TBB::tbb facegraph_warnings)
+
 file(GLOB FACEGRAPH_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+list(REMOVE_ITEM FACEGRAPH_CLI_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/graph_runner.cpp")
 add_executable(facegraph ${FACEGRAPH_CLI_SOURCES})
-target_link_libraries(facegraph PRIVATE facegraph_core facegraph_samples CLI11::CLI11
-                      nlohmann_json::nlohmann_json facegraph_warnings)
-if(TARGET facegraph_nodes)
-  target_link_libraries(facegraph PRIVATE facegraph_nodes facegraph_graph TBB::tbb)
-endif()
+target_link_libraries(facegraph PRIVATE facegraph_runner facegraph_core facegraph_samples
+                      CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb facegraph_warnings)

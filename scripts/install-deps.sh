@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Installs the Debian packages in scripts/debian-packages.txt that are not installed yet.
+# Installs the Debian packages that are not installed yet: scripts/debian-packages.txt (build and
+# test the core) and scripts/packages.d/*.txt (one list per feature: editor, farm, Blender, fuzz).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-mapfile -t wanted < <(grep -Ev '^\s*(#|$)' "$here/debian-packages.txt")
+mapfile -t wanted < <(cat "$here/debian-packages.txt" "$here"/packages.d/*.txt 2>/dev/null |
+  grep -Ev '^\s*(#|$)' | sed 's/\s*#.*//' | sort -u)
 missing=()
 for pkg in "${wanted[@]}"; do
   dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q 'install ok installed' || missing+=("$pkg")

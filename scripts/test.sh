@@ -1,24 +1,32 @@
 #!/usr/bin/env bash
 # Install what is missing, build, and run every test through CTest:
-#   1. the Release build: every test (labels fast, slow, data, threads, ...);
-#   2. a ThreadSanitizer build of the graph engine: the tests labelled `threads`.
-# Extra arguments go to the first ctest run (e.g. -L fast, -R tps).
+#   1. the Release build: every test (labels fast, slow, data, threads, ui, farm, blender, ...);
+#   2. every stage in scripts/stages/*.sh in name order (sanitizer builds, fuzzing), each given
+#      the Release build folder as FACEGRAPH_BUILD_DIR.
+# Extra arguments go to the Release ctest run (e.g. -L fast, -R tps).
+# FACEGRAPH_STAGES="tsan fuzz" runs only the stages whose file names contain one of the words.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${FACEGRAPH_BUILD_DIR:-$root/build}"
 jobs="$(nproc)"
 "$root/scripts/install-deps.sh"
 
+start=$SECONDS
 echo "== Release build and tests ($build)"
 "$root/scripts/build.sh"
 ctest --test-dir "$build" --output-on-failure --parallel "$jobs" "$@"
+echo "== Release stage took $((SECONDS - start)) s"
 
-tsan="${build}-tsan"
-echo "== ThreadSanitizer build of the graph engine and its threading tests ($tsan)"
-if [ ! -f "$tsan/build.ninja" ]; then
-  cmake -S "$root" -B "$tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DFACEGRAPH_SANITIZE=thread -DFACEGRAPH_BUILD_UI=OFF -DFACEGRAPH_BUILD_BENCH=OFF >/dev/null
-fi
-cmake --build "$tsan" --target tests_graph --parallel "$jobs"
-TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 ${TSAN_OPTIONS:-}" \
-  ctest --test-dir "$tsan" --output-on-failure --parallel "$jobs" -L threads
+for stage in "$root"/scripts/stages/*.sh; do
+  [ -e "$stage" ] || continue
+  name="$(basename "$stage" .sh)"
+  if [ -n "${FACEGRAPH_STAGES:-}" ]; then
+    selected=0
+    for word in $FACEGRAPH_STAGES; do [[ "$name" == *"$word"* ]] && selected=1; done
+    [ "$selected" -eq 1 ] || continue
+  fi
+  start=$SECONDS
+  echo "== stage $name"
+  FACEGRAPH_BUILD_DIR="$build" bash "$stage"
+  echo "== stage $name took $((SECONDS - start)) s"
+done
