@@ -1,0 +1,110 @@
+// What each fuzz target does with one input, shared with tests/reliability/fuzz_regressions_test
+// (which runs every kept crash input through the same calls in the Release build). A clean
+// fg::InputError (graph::PresetError for presets) is a correct answer to bad bytes; any other
+// exception, a sanitizer report or a crash is a finding. Inputs go through files (see
+// fuzz_input.hpp) because the readers take paths.
+#pragma once
+
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cli/graph_runner.hpp"
+#include "core/error.hpp"
+#include "core/io_case.hpp"
+#include "core/io_gltf.hpp"
+#include "core/io_mocap.hpp"
+#include "core/io_obj.hpp"
+#include "core/io_weights.hpp"
+#include "fuzz/fuzz_input.hpp"
+#include "graph/error.hpp"
+#include "graph/preset.hpp"
+
+namespace fg::fuzz {
+
+// Calls `read`, treating InputError as the expected answer to bad input.
+template <class Read>
+void expect_input_error_or_success(Read&& read) {
+  try {
+    read();
+  } catch (const InputError&) {
+  }
+}
+
+// read_marker_csv, with the frame rate from the file and given explicitly.
+inline void read_marker_csv_input(const uint8_t* data, size_t size) {
+  const std::filesystem::path path = input_file(data, size, "input.csv");
+  expect_input_error_or_success([&] { read_marker_csv(path); });
+  expect_input_error_or_success([&] { read_marker_csv(path, 24.0); });
+}
+
+// The TRC reader, through read_mocap's dispatch by extension.
+inline void read_trc_input(const uint8_t* data, size_t size) {
+  const std::filesystem::path path = input_file(data, size, "input.trc");
+  expect_input_error_or_success([&] { read_mocap(path); });
+}
+
+// The weights CSV, the capture CSV (ARKit / Live Link Face) mapped onto a rig's shape names, and
+// the name-mapping file in its CSV and JSON forms, all on the same bytes.
+inline void read_weights_csv_input(const uint8_t* data, size_t size) {
+  static const std::vector<std::string> rig_shapes = {
+      "jawOpen", "mouthSmile_L", "mouthSmile_R", "browInnerUp_L", "browInnerUp_R", "eyeBlink_L"};
+  const std::filesystem::path csv = input_file(data, size, "input.csv");
+  expect_input_error_or_success([&] { read_weights_csv(csv); });
+  NameMapping mapping;
+  expect_input_error_or_success([&] { mapping = read_name_mapping(csv); });
+  const std::filesystem::path json = input_file(data, size, "input.json");
+  expect_input_error_or_success([&] { read_name_mapping(json); });
+  expect_input_error_or_success(
+      [&] { map_weights_to_rig(read_capture_csv(csv).weights, rig_shapes, mapping, "fuzz"); });
+}
+
+// markers.json and regions.json on the same bytes, plus the validation a case load runs.
+inline void read_case_json_input(const uint8_t* data, size_t size) {
+  const std::filesystem::path path = input_file(data, size, "input.json");
+  expect_input_error_or_success([&] { read_markers_json(path).validate("fuzz", 100, 100); });
+  expect_input_error_or_success([&] { read_regions_json(path); });
+}
+
+// read_obj (our exact-number pass and the tinyobjloader wrapper that must agree with it). A mesh
+// that reads must write and read back unchanged.
+inline void read_obj_input(const uint8_t* data, size_t size) {
+  Mesh mesh;
+  try {
+    mesh = read_obj(input_file(data, size, "input.obj"));
+  } catch (const InputError&) {
+    return;
+  }
+  const std::string text = obj_text(mesh);
+  const Mesh again =
+      read_obj(input_file(reinterpret_cast<const uint8_t*>(text.data()), text.size(), "again.obj"));
+  if (again.V != mesh.V || again.face_vertices != mesh.face_vertices ||
+      again.face_sizes != mesh.face_sizes)
+    throw std::logic_error("obj_text -> read_obj does not give the mesh back");
+}
+
+// Our glTF layer over tinygltf: inputs starting with the binary magic "glTF" go through the
+// .glb path, others through .gltf.
+inline void read_gltf_input(const uint8_t* data, size_t size) {
+  const bool binary = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
+  const std::filesystem::path path = input_file(data, size, binary ? "input.glb" : "input.gltf");
+  expect_input_error_or_success([&] { read_gltf_rig(path); });
+  expect_input_error_or_success([&] { read_gltf_animation(path); });
+}
+
+// The graph-preset loader with every face node type registered. A preset that loads must save,
+// and what it saves must load again (the round trip docs/graph.md promises).
+inline void read_preset_input(const uint8_t* data, size_t size) {
+  const graph::Registry& registry = cli::face_registry();
+  const std::string base_dir = scratch_folder().string();
+  std::unique_ptr<graph::Graph> graph;
+  try {
+    graph = graph::load_preset(registry, as_text(data, size), "fuzz.json", base_dir);
+  } catch (const graph::PresetError&) {
+    return;
+  }
+  graph::load_preset(registry, graph::save_preset(*graph), "saved.json", base_dir);
+}
+
+}  // namespace fg::fuzz
