@@ -12,6 +12,7 @@ namespace fg::cli {
 void add_sample_command(CLI::App& app);
 void add_retarget_command(CLI::App& app);
 void add_graph_commands(CLI::App& app);  // run, validate, nodes
+void add_batch_command(CLI::App& app);   // batch (docs/farm.md)
 
 // Thrown by a command that has printed its own message: main() returns `code`.
 struct ExitCode {

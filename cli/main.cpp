@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   fg::cli::add_sample_command(app);
   fg::cli::add_retarget_command(app);
   fg::cli::add_graph_commands(app);
+  fg::cli::add_batch_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,136 @@
+#include "cli/batch_slurm.hpp"
+
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "cli/batch_process.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace fg::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Single quotes for bash; a quote inside becomes '\''.
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string first_line(const std::string& text) {
+  return text.substr(0, text.find('\n'));
+}
+
+// sbatch's own message, with what the option behind it was.
+[[noreturn]] void throw_sbatch_error(const CommandResult& r, const SlurmOptions& o) {
+  const std::string said = r.err.empty() ? r.out : r.err;
+  const auto mentions = [&](const char* text) { return said.find(text) != std::string::npos; };
+  std::string message = "sbatch failed (exit " + std::to_string(r.exit_code) + "): " + said;
+  while (!message.empty() && message.back() == '\n') message.pop_back();
+  if (mentions("nvalid partition"))
+    throw InputError("--partition " + o.partition +
+                     ": the cluster has no such partition (`sinfo -s` lists them); " + message);
+  if (mentions("nvalid time limit"))
+    throw InputError("--time " + o.time + ": Slurm rejects this time limit (e.g. 30, 2:00:00, " +
+                     "1-00:00:00); " + message);
+  if (mentions("emory") && !o.mem.empty()) throw InputError("--mem " + o.mem + ": " + message);
+  if (mentions("establish a configuration source"))
+    throw std::runtime_error(message + " (this machine has no Slurm configuration: set " +
+                             "SLURM_CONF or install /etc/slurm/slurm.conf)");
+  if (mentions("nable to contact slurm controller") || mentions("onnection refused"))
+    throw std::runtime_error(message + " (is slurmctld up? SLURM_CONF=" +
+                             (std::getenv("SLURM_CONF") ? std::getenv("SLURM_CONF") : "default") +
+                             ")");
+  throw std::runtime_error(message);
+}
+
+}  // namespace
+
+std::string sbatch_script(const BatchManifest& manifest, const SlurmOptions& o,
+                          const std::string& binary) {
+  const fs::path dir = fs::absolute(o.batch_dir).lexically_normal();
+  const size_t count = manifest.shots.size();
+  std::ostringstream s;
+  s << "#!/bin/bash\n"
+    << "# facegraph batch: one array task per shot of " << manifest.manifest_file.string() << "\n"
+    << "# Task N runs row N (0-based) of the manifest; its log and record are in the row's out\n"
+    << "# folder, this task's own output in logs/task-N.out.\n"
+    << "#SBATCH --job-name=facegraph-" << manifest.manifest_file.stem().string() << "\n"
+    << "#SBATCH --array=0-" << count - 1;
+  if (o.max_parallel > 0) s << "%" << o.max_parallel;
+  s << "\n#SBATCH --output=" << (dir / "logs" / "task-%a.out").string() << "\n"
+    << "#SBATCH --chdir=" << dir.string() << "\n";
+  if (o.threads > 0) s << "#SBATCH --cpus-per-task=" << o.threads << "\n";
+  if (!o.partition.empty()) s << "#SBATCH --partition=" << o.partition << "\n";
+  if (!o.time.empty()) s << "#SBATCH --time=" << o.time << "\n";
+  if (!o.mem.empty()) s << "#SBATCH --mem=" << o.mem << "\n";
+  for (const std::string& arg : o.sbatch_args) s << "#SBATCH " << arg << "\n";
+  s << "set -euo pipefail\n"
+    << "exec " << shell_quote(binary) << " batch " << shell_quote(manifest.graph_file.string())
+    << " \\\n  --manifest " << shell_quote(manifest.manifest_file.string())
+    << " \\\n  --task \"$SLURM_ARRAY_TASK_ID\" --threads \"${SLURM_CPUS_PER_TASK:-1}\""
+    << (o.force ? " --force" : "") << "\n";
+  return s.str();
+}
+
+BatchState submit_slurm(const BatchManifest& manifest, const SlurmOptions& o) {
+  const fs::path dir = fs::absolute(o.batch_dir).lexically_normal();
+  fs::create_directories(dir / "logs");
+  const fs::path script = dir / "batch.sbatch";
+  write_file_atomically(script, sbatch_script(manifest, o, self_executable()));
+  const CommandResult r = run_command({"sbatch", "--parsable", script.string()});
+  if (r.exit_code != 0) throw_sbatch_error(r, o);
+  // --parsable prints "JOBID" or "JOBID;CLUSTER".
+  std::string job = first_line(r.out);
+  job = job.substr(0, job.find(';'));
+  if (job.empty() || job.find_first_not_of("0123456789") != std::string::npos)
+    throw std::runtime_error("sbatch printed no job id: " + r.out + r.err);
+  BatchState state = make_batch_state(manifest, "slurm", job);
+  write_batch_state(dir, state);
+  return state;
+}
+
+std::map<size_t, std::string> queued_tasks(const std::string& job) {
+  // -r lists every array task on its own line: "INDEX STATE"; a pending range shows as its
+  // tasks too. %K is the array index.
+  const CommandResult r = run_command({"squeue", "-h", "-r", "-j", job, "-o", "%K %t"});
+  std::map<size_t, std::string> tasks;
+  if (r.exit_code != 0) {
+    // The controller forgets finished jobs after MinJobAge: then the job is simply not queued.
+    if (r.err.find("nvalid job id") != std::string::npos) return tasks;
+    throw std::runtime_error("squeue -j " + job + " failed (exit " + std::to_string(r.exit_code) +
+                             "): " + r.err);
+  }
+  std::istringstream lines(r.out);
+  std::string index, state;
+  while (lines >> index >> state)
+    if (index.find_first_not_of("0123456789") == std::string::npos)
+      tasks[std::stoul(index)] = state;
+  return tasks;
+}
+
+std::vector<ShotOutcome> wait_slurm(const BatchState& state, const fs::path& dir) {
+  std::string last;
+  for (;;) {
+    const std::map<size_t, std::string> queued = queued_tasks(state.job);
+    if (queued.empty()) break;
+    size_t pending = 0;
+    for (const auto& [index, code] : queued) pending += code == "PD";
+    const std::string line = "facegraph batch: job " + state.job + ": " +
+                             std::to_string(queued.size() - pending) + " running, " +
+                             std::to_string(pending) + " pending, " +
+                             std::to_string(state.shots.size() - queued.size()) + " finished";
+    if (line != last) std::cerr << line << "\n";
+    last = line;
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+  }
+  return batch_outcomes(state, dir);
+}
+
+}  // namespace fg::cli
