@@ -5,6 +5,7 @@
 #pragma once
 
 #include <QWidget>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,10 +16,11 @@ namespace fg::ui {
 class ViewportWidget;
 class PcaPlotWidget;
 class ErrorPlotWidget;
+class TimelineWidget;
 
 struct InspectedPort {
-  std::string name;      // port name, e.g. "deformed"
-  std::string type;      // wire type name, e.g. "Animation"
+  std::string name;       // port name, e.g. "deformed"
+  std::string type;       // wire type name, e.g. "Animation"
   graph::ValuePtr value;  // null when not evaluated (or failed)
 };
 
@@ -41,6 +43,11 @@ class InspectorPanel : public QWidget {
   ViewportWidget* viewport() const;
   PcaPlotWidget* pca_plot() const;
   ErrorPlotWidget* error_plot() const;
+  TimelineWidget* timeline() const;
+
+ private:
+  struct Parts;
+  std::unique_ptr<Parts> parts_;
 };
 
 }  // namespace fg::ui

@@ -1,0 +1,113 @@
+#include "ui/views/error_plot_widget.hpp"
+
+#include <QChart>
+#include <QChartView>
+#include <QLineSeries>
+#include <QVBoxLayout>
+#include <QValueAxis>
+#include <algorithm>
+
+namespace fg::ui {
+
+namespace {
+
+QLineSeries* curve(const QString& name, QColor color, Qt::PenStyle style) {
+  auto* series = new QLineSeries;
+  series->setName(name);
+  QPen pen(color);
+  pen.setWidthF(2);
+  pen.setStyle(style);
+  series->setPen(pen);
+  return series;
+}
+
+void fill(QLineSeries* series, const std::vector<QPointF>& points) {
+  series->replace(QList<QPointF>(points.begin(), points.end()));
+}
+
+}  // namespace
+
+ErrorCurves error_curves(const RetargetResult& result) {
+  ErrorCurves out;
+  for (const FrameReport& frame : result.frames) {
+    const double x = frame.frame_number;
+    out.marker_base.emplace_back(x, frame.marker_base.rms);
+    out.marker_final.emplace_back(x, frame.marker_final.rms);
+    if (frame.surface_base) out.surface_base.emplace_back(x, frame.surface_base->rms);
+    if (frame.surface_final) out.surface_final.emplace_back(x, frame.surface_final->rms);
+  }
+  return out;
+}
+
+ErrorPlotWidget::ErrorPlotWidget(QWidget* parent)
+    : QWidget(parent),
+      view_(new QChartView(this)),
+      marker_base_(curve(tr("marker RMS, base rig"), QColor(220, 80, 40), Qt::SolidLine)),
+      marker_final_(
+          curve(tr("marker RMS, with supplemental shapes"), QColor(40, 110, 220), Qt::SolidLine)),
+      surface_base_(curve(tr("surface RMS vs truth, base"), QColor(220, 80, 40), Qt::DashLine)),
+      surface_final_(
+          curve(tr("surface RMS vs truth, supplemental"), QColor(40, 110, 220), Qt::DashLine)),
+      cursor_(curve(tr("current frame"), QColor(90, 90, 90), Qt::DotLine)) {
+  auto* chart = new QChart;
+  for (QLineSeries* series : {marker_base_, marker_final_, surface_base_, surface_final_, cursor_})
+    chart->addSeries(series);
+  chart->createDefaultAxes();
+  chart->legend()->setAlignment(Qt::AlignBottom);
+  chart->setMargins(QMargins(4, 4, 4, 4));
+  view_->setChart(chart);
+  view_->setRenderHint(QPainter::Antialiasing);
+  view_->setMinimumSize(320, 200);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(view_);
+}
+
+void ErrorPlotWidget::set_report(std::shared_ptr<const nodes::RetargetReport> report) {
+  report_ = std::move(report);
+  const ErrorCurves curves = report_ ? error_curves(report_->result) : ErrorCurves{};
+  fill(marker_base_, curves.marker_base);
+  fill(marker_final_, curves.marker_final);
+  fill(surface_base_, curves.surface_base);
+  fill(surface_final_, curves.surface_final);
+  surface_base_->setVisible(!curves.surface_base.empty());
+  surface_final_->setVisible(!curves.surface_final.empty());
+
+  double x0 = 0, x1 = 1;
+  y_max_ = 0;
+  if (!curves.marker_base.empty()) {
+    x0 = curves.marker_base.front().x();
+    x1 = std::max(curves.marker_base.back().x(), x0 + 1);
+  }
+  for (const auto* points :
+       {&curves.marker_base, &curves.marker_final, &curves.surface_base, &curves.surface_final})
+    for (const QPointF& p : *points) y_max_ = std::max(y_max_, p.y());
+  y_max_ = y_max_ > 0 ? 1.08 * y_max_ : 1;
+  QChart* chart = view_->chart();
+  const auto axes_x = chart->axes(Qt::Horizontal), axes_y = chart->axes(Qt::Vertical);
+  if (!axes_x.isEmpty() && !axes_y.isEmpty()) {
+    axes_x.front()->setRange(x0, x1);
+    axes_y.front()->setRange(0, y_max_);
+    axes_x.front()->setTitleText(tr("frame"));
+    axes_y.front()->setTitleText(tr("RMS error (source units)"));
+  }
+  chart->setTitle(
+      report_
+          ? tr("Per-frame error before / after (%1 shapes added)").arg(report_->result.added.size())
+          : tr("Error Report: no report"));
+  set_current_frame(0);
+}
+
+void ErrorPlotWidget::clear() {
+  set_report(nullptr);
+}
+
+void ErrorPlotWidget::set_current_frame(int frame) {
+  cursor_->clear();
+  if (!report_ || frame < 0 || frame >= int(report_->result.frames.size())) return;
+  const double x = report_->result.frames[frame].frame_number;
+  cursor_->append(x, 0);
+  cursor_->append(x, y_max_);
+}
+
+}  // namespace fg::ui

@@ -1,0 +1,46 @@
+// Error Report's per-frame errors: marker RMS before (base weights) and after (supplemental
+// shapes), and the full-surface RMS against the truth when the report has it; the timeline's
+// current frame is a vertical line.
+#pragma once
+
+#include <QPointF>
+#include <QWidget>
+#include <memory>
+#include <vector>
+
+#include "nodes/face_values.hpp"
+
+class QChartView;
+class QLineSeries;
+
+namespace fg::ui {
+
+// One curve per figure, x = frame number, y = RMS; surface curves empty without truth.
+struct ErrorCurves {
+  std::vector<QPointF> marker_base, marker_final, surface_base, surface_final;
+};
+ErrorCurves error_curves(const RetargetResult& result);
+
+class ErrorPlotWidget : public QWidget {
+  Q_OBJECT
+ public:
+  explicit ErrorPlotWidget(QWidget* parent = nullptr);
+
+  void set_report(std::shared_ptr<const nodes::RetargetReport> report);
+  void clear();
+  void set_current_frame(int frame);  // frame index
+
+  QChartView* chart_view() const { return view_; }
+  QLineSeries* marker_base_series() const { return marker_base_; }
+  QLineSeries* marker_final_series() const { return marker_final_; }
+  QLineSeries* surface_base_series() const { return surface_base_; }
+  QLineSeries* surface_final_series() const { return surface_final_; }
+
+ private:
+  std::shared_ptr<const nodes::RetargetReport> report_;
+  QChartView* view_;
+  QLineSeries *marker_base_, *marker_final_, *surface_base_, *surface_final_, *cursor_;
+  double y_max_ = 1;
+};
+
+}  // namespace fg::ui
