@@ -1,0 +1,237 @@
+#include "ui/commands.hpp"
+
+#include "graph/error.hpp"
+#include "ui/graph_document.hpp"
+#include "ui/graph_fragment.hpp"
+
+namespace fg::ui {
+
+GraphCommand::GraphCommand(GraphDocument& document, const QString& text) : document_(document) {
+  setText(text);
+}
+
+void GraphCommand::redo() {
+  if (applied_) {
+    applied_ = false;  // the document applied it before the push
+    return;
+  }
+  apply();
+}
+
+graph::Graph& GraphCommand::graph() const {
+  return document_.graph();
+}
+
+graph::Plug GraphCommand::plug(const NamedPlug& p) const {
+  return graph::Plug{graph().id(p.node), p.port};
+}
+
+namespace {
+QString quoted(const std::string& name) {
+  return "'" + QString::fromStdString(name) + "'";
+}
+}  // namespace
+
+AddNodeCommand::AddNodeCommand(GraphDocument& document, std::string type, QPointF position)
+    : GraphCommand(document, "Add " + QString::fromStdString(type)),
+      type_(std::move(type)),
+      position_(position) {}
+
+void AddNodeCommand::apply() {
+  const graph::NodeId id = graph().add_node(type_, name_);
+  name_ = graph().name(id);
+  graph().set_position(id, position_.x(), position_.y());
+  document_.notify_moved(id);
+}
+
+void AddNodeCommand::revert() {
+  graph().remove_node(graph().id(name_));
+}
+
+void SnapshotCommand::apply() {
+  before_ = document_.preset_text();
+  const graph::Hash128 structure = graph().structure_hash();
+  try {
+    change();
+  } catch (...) {
+    // Validation comes before any change; should a later step still fail, nothing stays half
+    // done.
+    if (graph().structure_hash() != structure) document_.restore(before_);
+    throw;
+  }
+}
+
+void SnapshotCommand::revert() {
+  document_.restore(before_);
+}
+
+RemoveNodesCommand::RemoveNodesCommand(GraphDocument& document, std::vector<std::string> names)
+    : SnapshotCommand(document, names.size() == 1 ? "Delete " + quoted(names[0])
+                                                  : QString("Delete %1 nodes").arg(names.size())),
+      names_(std::move(names)) {}
+
+void RemoveNodesCommand::change() {
+  std::vector<graph::NodeId> ids;
+  for (const std::string& name : names_) ids.push_back(graph().id(name));  // all known first
+  for (graph::NodeId id : ids) graph().remove_node(id);
+}
+
+GroupCommand::GroupCommand(GraphDocument& document, std::vector<std::string> names)
+    : SnapshotCommand(document, QString("Group %1 nodes").arg(names.size())),
+      names_(std::move(names)) {}
+
+void GroupCommand::change() {
+  group_name_ = group_nodes(graph(), names_, group_name_);
+}
+
+ConnectCommand::ConnectCommand(GraphDocument& document, NamedPlug from, NamedPlug to)
+    : GraphCommand(document, "Connect " + QString::fromStdString(from.node + "." + from.port) +
+                                 " to " + QString::fromStdString(to.node + "." + to.port)),
+      from_(std::move(from)),
+      to_(std::move(to)) {}
+
+void ConnectCommand::apply() {
+  const graph::Plug from = plug(from_), to = plug(to_);
+  replaced_.reset();
+  const std::optional<graph::Plug> old = graph().source(to);
+  if (old) {
+    if (*old == from)
+      throw graph::EditError("'" + from_.node + "." + from_.port + "' is already wired to '" +
+                             to_.node + "." + to_.port + "'");
+    replaced_ = NamedPlug{graph().name(old->node), old->port};
+    graph().disconnect(to);
+  }
+  try {
+    graph().connect(from, to);
+  } catch (...) {
+    if (old) graph().connect(*old, to);
+    throw;
+  }
+}
+
+void ConnectCommand::revert() {
+  const graph::Plug to = plug(to_);
+  graph().disconnect(to);
+  if (replaced_) graph().connect(plug(*replaced_), to);
+}
+
+DisconnectCommand::DisconnectCommand(GraphDocument& document, NamedPlug to)
+    : GraphCommand(document, "Disconnect " + QString::fromStdString(to.node + "." + to.port)),
+      to_(std::move(to)) {}
+
+void DisconnectCommand::apply() {
+  const graph::Plug to = plug(to_);
+  const std::optional<graph::Plug> from = graph().source(to);
+  if (!from) throw graph::EditError("input '" + to_.node + "." + to_.port + "' is not wired");
+  from_ = NamedPlug{graph().name(from->node), from->port};
+  graph().disconnect(to);
+}
+
+void DisconnectCommand::revert() {
+  graph().connect(plug(from_), plug(to_));
+}
+
+MoveNodesCommand::MoveNodesCommand(GraphDocument& document,
+                                   std::map<std::string, QPointF> positions)
+    : GraphCommand(document, positions.size() == 1
+                                 ? "Move " + quoted(positions.begin()->first)
+                                 : QString("Move %1 nodes").arg(positions.size())),
+      after_(std::move(positions)) {
+  for (const auto& [name, xy] : after_) {
+    const auto old = graph().position(graph().id(name));
+    before_[name] = old ? QPointF((*old)[0], (*old)[1]) : xy;
+  }
+}
+
+void MoveNodesCommand::place(const std::map<std::string, QPointF>& positions) {
+  std::vector<graph::NodeId> ids;
+  for (const auto& [name, xy] : positions) ids.push_back(graph().id(name));
+  auto id = ids.begin();
+  for (const auto& [name, xy] : positions) {
+    graph().set_position(*id, xy.x(), xy.y());
+    document_.notify_moved(*id++);
+  }
+}
+
+void MoveNodesCommand::apply() {
+  place(after_);
+}
+void MoveNodesCommand::revert() {
+  place(before_);
+}
+
+RenameCommand::RenameCommand(GraphDocument& document, std::string name, std::string new_name)
+    : GraphCommand(document, "Rename " + quoted(name) + " to " + quoted(new_name)),
+      old_(std::move(name)),
+      new_(std::move(new_name)) {}
+
+void RenameCommand::apply() {
+  const graph::NodeId id = graph().id(old_);
+  if (graph().find(new_) == id) throw graph::EditError("the node is already named '" + new_ + "'");
+  graph().rename_node(id, new_);
+}
+
+void RenameCommand::revert() {
+  graph().rename_node(graph().id(new_), old_);
+}
+
+SetParamCommand::SetParamCommand(GraphDocument& document, std::string node, std::string param,
+                                 graph::ParamValue value, bool merge)
+    : GraphCommand(document, "Set " + QString::fromStdString(node + "." + param)),
+      node_(std::move(node)),
+      param_(std::move(param)),
+      after_(std::move(value)),
+      merge_(merge) {
+  before_ = graph().param(graph().id(node_), param_);
+}
+
+void SetParamCommand::apply() {
+  const graph::NodeId id = graph().id(node_);
+  graph().set_param(id, param_, after_);
+  after_ = graph().param(id, param_);  // as coerced by the engine, so undo/redo compare equal
+  if (after_ == before_)
+    throw graph::EditError("node '" + node_ + "' parameter '" + param_ +
+                           "' already has this value");
+}
+
+void SetParamCommand::revert() {
+  graph().set_param(graph().id(node_), param_, before_);
+}
+
+bool SetParamCommand::mergeWith(const QUndoCommand* other) {
+  const auto* next = dynamic_cast<const SetParamCommand*>(other);
+  if (!next || !next->merge_ || next->node_ != node_ || next->param_ != param_) return false;
+  after_ = next->after_;
+  return true;
+}
+
+SetEnabledCommand::SetEnabledCommand(GraphDocument& document, std::string node, bool enabled)
+    : GraphCommand(document, (enabled ? "Enable " : "Bypass ") + quoted(node)),
+      node_(std::move(node)),
+      enabled_(enabled) {}
+
+void SetEnabledCommand::apply() {
+  const graph::NodeId id = graph().id(node_);
+  if (graph().enabled(id) == enabled_)
+    throw graph::EditError("node '" + node_ + "' is already " +
+                           (enabled_ ? "enabled" : "bypassed"));
+  graph().set_enabled(id, enabled_);
+}
+
+void SetEnabledCommand::revert() {
+  graph().set_enabled(graph().id(node_), !enabled_);
+}
+
+PasteCommand::PasteCommand(GraphDocument& document, std::string fragment, QPointF offset)
+    : GraphCommand(document, "Paste"), fragment_(std::move(fragment)), offset_(offset) {}
+
+void PasteCommand::apply() {
+  pasted_ = paste_fragment(graph(), fragment_, offset_.x(), offset_.y());
+  for (const std::string& name : pasted_) document_.notify_moved(graph().id(name));
+}
+
+void PasteCommand::revert() {
+  for (auto it = pasted_.rbegin(); it != pasted_.rend(); ++it) graph().remove_node(graph().id(*it));
+}
+
+}  // namespace fg::ui

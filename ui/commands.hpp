@@ -1,0 +1,178 @@
+// Every edit of the editor is one of these QUndoCommands. Each applies a validated engine edit
+// (graph::Graph throws EditError and changes nothing) and names nodes by name, never by NodeId:
+// undoing a structural edit rebuilds the graph, and names stay stable across undo/redo.
+// The engine has no "insert at position" edit, so commands that remove nodes (remove, group)
+// undo by restoring the preset text from before: node order, and with it structure_hash(), is
+// then exactly as it was.
+#pragma once
+
+#include <QPointF>
+#include <QUndoCommand>
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "graph/graph.hpp"
+
+namespace fg::ui {
+
+class GraphDocument;
+
+struct NamedPlug {
+  std::string node, port;
+};
+
+class GraphCommand : public QUndoCommand {
+ public:
+  GraphCommand(GraphDocument& document, const QString& text);
+  // Applies the edit, throwing (and changing nothing) if the engine refuses it. The document
+  // calls this once before pushing; QUndoStack's first redo() then does nothing.
+  virtual void apply() = 0;
+  virtual void revert() = 0;
+  void mark_applied() { applied_ = true; }
+  void redo() final;
+  void undo() final { revert(); }
+
+ protected:
+  graph::Graph& graph() const;
+  graph::Plug plug(const NamedPlug& p) const;
+  GraphDocument& document_;
+
+ private:
+  bool applied_ = false;
+};
+
+class AddNodeCommand : public GraphCommand {
+ public:
+  AddNodeCommand(GraphDocument& document, std::string type, QPointF position);
+  void apply() override;
+  void revert() override;
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string type_, name_;  // name_ is chosen by the engine on the first apply
+  QPointF position_;
+};
+
+// Undone by restoring the preset text from before (see the file comment).
+class SnapshotCommand : public GraphCommand {
+ public:
+  using GraphCommand::GraphCommand;
+  void apply() final;
+  void revert() final;
+
+ protected:
+  virtual void change() = 0;
+
+ private:
+  std::string before_;
+};
+
+class RemoveNodesCommand : public SnapshotCommand {
+ public:
+  RemoveNodesCommand(GraphDocument& document, std::vector<std::string> names);
+
+ protected:
+  void change() override;
+
+ private:
+  std::vector<std::string> names_;
+};
+
+class GroupCommand : public SnapshotCommand {
+ public:
+  GroupCommand(GraphDocument& document, std::vector<std::string> names);
+  const std::string& group_name() const { return group_name_; }
+
+ protected:
+  void change() override;
+
+ private:
+  std::vector<std::string> names_;
+  std::string group_name_;  // chosen on the first apply, reused by redo
+};
+
+class ConnectCommand : public GraphCommand {
+ public:
+  ConnectCommand(GraphDocument& document, NamedPlug from, NamedPlug to);
+  void apply() override;
+  void revert() override;
+
+ private:
+  NamedPlug from_, to_;
+  std::optional<NamedPlug> replaced_;  // the wire that was on `to` before
+};
+
+class DisconnectCommand : public GraphCommand {
+ public:
+  DisconnectCommand(GraphDocument& document, NamedPlug to);
+  void apply() override;
+  void revert() override;
+
+ private:
+  NamedPlug to_, from_;
+};
+
+class MoveNodesCommand : public GraphCommand {
+ public:
+  MoveNodesCommand(GraphDocument& document, std::map<std::string, QPointF> positions);
+  void apply() override;
+  void revert() override;
+
+ private:
+  void place(const std::map<std::string, QPointF>& positions);
+  std::map<std::string, QPointF> after_, before_;
+};
+
+class RenameCommand : public GraphCommand {
+ public:
+  RenameCommand(GraphDocument& document, std::string name, std::string new_name);
+  void apply() override;
+  void revert() override;
+
+ private:
+  std::string old_, new_;
+};
+
+class SetParamCommand : public GraphCommand {
+ public:
+  SetParamCommand(GraphDocument& document, std::string node, std::string param,
+                  graph::ParamValue value, bool merge);
+  void apply() override;
+  void revert() override;
+  int id() const override { return merge_ ? 1 : -1; }
+  bool mergeWith(const QUndoCommand* other) override;
+
+ private:
+  std::string node_, param_;
+  graph::ParamValue before_, after_;
+  bool merge_;
+};
+
+class SetEnabledCommand : public GraphCommand {
+ public:
+  SetEnabledCommand(GraphDocument& document, std::string node, bool enabled);
+  void apply() override;
+  void revert() override;
+
+ private:
+  std::string node_;
+  bool enabled_;
+};
+
+class PasteCommand : public GraphCommand {
+ public:
+  PasteCommand(GraphDocument& document, std::string fragment, QPointF offset);
+  void apply() override;
+  void revert() override;
+  const std::vector<std::string>& pasted() const { return pasted_; }
+
+ private:
+  std::string fragment_;
+  QPointF offset_;
+  std::vector<std::string> pasted_;
+};
+
+}  // namespace fg::ui

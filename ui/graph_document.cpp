@@ -1,0 +1,306 @@
+#include "ui/graph_document.hpp"
+
+#include <QFileInfo>
+#include <QMetaObject>
+#include <QThread>
+
+#include "core/atomic_file.hpp"
+#include "graph/error.hpp"
+#include "graph/preset.hpp"
+#include "ui/autosave.hpp"
+#include "ui/commands.hpp"
+#include "ui/evaluation_worker.hpp"
+#include "ui/graph_fragment.hpp"
+
+namespace fg::ui {
+
+namespace {
+constexpr int kDefaultAutosaveMs = 30000;
+
+std::vector<std::string> to_std(const QStringList& names) {
+  std::vector<std::string> out;
+  for (const QString& n : names) out.push_back(n.toStdString());
+  return out;
+}
+}  // namespace
+
+// Forwards the engine's callbacks as the document's signals, on the document's thread. Edits
+// made on the GUI thread notify synchronously (views update before the edit call returns);
+// evaluation callbacks from workers are queued and dropped if the graph was replaced since.
+class GraphDocument::Observer final : public graph::GraphObserver {
+ public:
+  Observer(GraphDocument& document, std::uint64_t generation)
+      : document_(document), generation_(generation) {}
+  void node_added(graph::NodeId id) override {
+    post([id](GraphDocument& d) { emit d.node_added(id); });
+  }
+  void node_removed(graph::NodeId id, const std::string&) override {
+    post([id](GraphDocument& d) { emit d.node_removed(id); });
+  }
+  void node_renamed(graph::NodeId id, const std::string&) override {
+    post([id](GraphDocument& d) { emit d.node_renamed(id); });
+  }
+  void wire_changed(const graph::Wire& w, bool connected) override {
+    post([w, connected](GraphDocument& d) {
+      emit d.wire_changed(w.from.node, QString::fromStdString(w.from.port), w.to.node,
+                          QString::fromStdString(w.to.port), connected);
+    });
+  }
+  void param_changed(graph::NodeId id, const std::string& param) override {
+    post(
+        [id, p = QString::fromStdString(param)](GraphDocument& d) { emit d.param_changed(id, p); });
+  }
+  void evaluation_state_changed(graph::NodeId id, graph::NodeState state) override {
+    post([id, state](GraphDocument& d) { emit d.state_changed(id, static_cast<int>(state)); });
+  }
+  void node_progress(graph::NodeId id, double fraction) override {
+    post([id, fraction](GraphDocument& d) { emit d.progress_changed(id, fraction); });
+  }
+
+ private:
+  template <class Emit>
+  void post(Emit emit_signal) {
+    if (QThread::currentThread() == document_.thread()) {
+      emit_signal(document_);
+      return;
+    }
+    QMetaObject::invokeMethod(
+        &document_,
+        [d = &document_, generation = generation_, emit_signal] {
+          if (d->generation_ == generation) emit_signal(*d);
+        },
+        Qt::QueuedConnection);
+  }
+  GraphDocument& document_;
+  std::uint64_t generation_;
+};
+
+// The graph with its observer: destroyed together, graph first, when the last user (the
+// document or a worker still evaluating it) lets go.
+struct GraphDocument::Holder {
+  std::unique_ptr<Observer> observer;
+  std::unique_ptr<graph::Graph> graph;
+  ~Holder() { graph.reset(); }
+};
+
+GraphDocument::GraphDocument(const graph::Registry& registry, QObject* parent)
+    : QObject(parent),
+      registry_(registry),
+      undo_stack_(new QUndoStack(this)),
+      worker_(std::make_unique<EvaluationWorker>(cache_)) {
+  install(std::make_unique<graph::Graph>(registry_));
+  connect(undo_stack_, &QUndoStack::cleanChanged, this,
+          [this](bool clean) { emit modified_changed(!clean); });
+  connect(&autosave_timer_, &QTimer::timeout, this, &GraphDocument::autosave_now);
+  bool ok = false;
+  const int interval = qEnvironmentVariableIntValue("FACEGRAPH_EDITOR_AUTOSAVE_MS", &ok);
+  set_autosave_interval(ok ? interval : kDefaultAutosaveMs);
+}
+
+GraphDocument::~GraphDocument() {
+  worker_.reset();  // no worker thread may outlive the document its callbacks post to
+  undo_stack_->clear();
+}
+
+graph::Graph& GraphDocument::graph() const {
+  return *holder_->graph;
+}
+
+std::shared_ptr<graph::Graph> GraphDocument::shared_graph() const {
+  return std::shared_ptr<graph::Graph>(holder_, holder_->graph.get());
+}
+
+void GraphDocument::install(std::unique_ptr<graph::Graph> graph) {
+  if (holder_) holder_->graph->cancel_evaluations();
+  auto holder = std::make_shared<Holder>();
+  holder->observer = std::make_unique<Observer>(*this, ++generation_);
+  holder->graph = std::move(graph);
+  holder->graph->add_observer(holder->observer.get());
+  holder_ = std::move(holder);
+  emit graph_reset();
+}
+
+void GraphDocument::set_file_path(const QString& path) {
+  if (path == file_path_) return;
+  file_path_ = path;
+  emit file_path_changed(path);
+}
+
+void GraphDocument::new_document() {
+  install(std::make_unique<graph::Graph>(registry_));
+  undo_stack_->clear();
+  set_file_path({});
+  autosaved_once_ = false;
+}
+
+void GraphDocument::open(const QString& path) {
+  auto graph = graph::load_preset_file(registry_, path.toStdString());
+  install(std::move(graph));
+  undo_stack_->clear();
+  set_file_path(QFileInfo(path).absoluteFilePath());
+  autosaved_once_ = false;
+}
+
+void GraphDocument::save_as(const QString& path) {
+  const QString absolute = QFileInfo(path).absoluteFilePath();
+  const std::string folder = QFileInfo(absolute).absolutePath().toStdString();
+  // Relative paths in the preset mean "beside the preset", as when it is loaded again.
+  if (graph().base_dir() != folder && !file_path_.isEmpty()) graph().set_base_dir(folder);
+  graph::save_preset_file(graph(), absolute.toStdString());
+  const QString old = file_path_;
+  set_file_path(absolute);
+  undo_stack_->setClean();
+  discard_recovery_of(old);
+  discard_recovery();
+}
+
+void GraphDocument::save() {
+  if (file_path_.isEmpty()) throw graph::EditError("the document has no file yet: use Save As");
+  save_as(file_path_);
+}
+
+std::string GraphDocument::preset_text() const {
+  return graph::save_preset(graph());
+}
+
+void GraphDocument::restore(const std::string& preset_text) {
+  install(graph::load_preset(registry_, preset_text,
+                             file_path_.isEmpty() ? "<document>" : file_path_.toStdString(),
+                             graph().base_dir()));
+}
+
+void GraphDocument::autosave_now() {
+  if (!is_modified()) return;
+  if (autosaved_once_ && autosaved_index_ == undo_stack_->index()) return;
+  try {
+    write_recovery(file_path_, preset_text());
+  } catch (const std::exception& e) {
+    emit edit_failed(QString("autosave: ") + e.what());
+    return;
+  }
+  autosaved_once_ = true;
+  autosaved_index_ = undo_stack_->index();
+  emit autosaved(recovery_file(file_path_));
+}
+
+void GraphDocument::set_autosave_interval(int milliseconds) {
+  autosave_timer_.stop();
+  if (milliseconds > 0) autosave_timer_.start(milliseconds);
+}
+
+void GraphDocument::recover(const QString& path) {
+  const QString recovery = recovery_file(path);
+  const std::string base_dir =
+      path.isEmpty() ? std::string() : QFileInfo(path).absolutePath().toStdString();
+  install(graph::load_preset(registry_, read_file(recovery.toStdString()), recovery.toStdString(),
+                             base_dir));
+  undo_stack_->clear();
+  set_file_path(path.isEmpty() ? QString() : QFileInfo(path).absoluteFilePath());
+  undo_stack_->resetClean();  // modified: the recovered edits are not in the preset yet
+  emit modified_changed(true);
+  autosaved_once_ = false;
+}
+
+void GraphDocument::discard_recovery() {
+  discard_recovery_of(file_path_);
+}
+
+void GraphDocument::discard_recovery_of(const QString& path) {
+  ui::discard_recovery(path);
+}
+
+template <class Command>
+bool GraphDocument::push(std::unique_ptr<Command> command) {
+  try {
+    command->apply();
+  } catch (const std::exception& e) {
+    emit edit_failed(QString::fromUtf8(e.what()));
+    return false;
+  }
+  command->mark_applied();
+  undo_stack_->push(command.release());
+  return true;
+}
+
+// Commands that read old values in their constructors throw there for an unknown node.
+template <class Command, class... Args>
+bool GraphDocument::make_and_push(Args&&... args) {
+  std::unique_ptr<Command> command;
+  try {
+    command = std::make_unique<Command>(*this, std::forward<Args>(args)...);
+  } catch (const std::exception& e) {
+    emit edit_failed(QString::fromUtf8(e.what()));
+    return false;
+  }
+  return push(std::move(command));
+}
+
+bool GraphDocument::add_node(const QString& type, QPointF position, QString* created) {
+  auto command = std::make_unique<AddNodeCommand>(*this, type.toStdString(), position);
+  AddNodeCommand* raw = command.get();
+  if (!push(std::move(command))) return false;
+  if (created) *created = QString::fromStdString(raw->name());
+  return true;
+}
+
+bool GraphDocument::remove_nodes(const QStringList& names) {
+  if (names.isEmpty()) return false;
+  return push(std::make_unique<RemoveNodesCommand>(*this, to_std(names)));
+}
+
+bool GraphDocument::connect_ports(const QString& from_node, const QString& from_port,
+                                  const QString& to_node, const QString& to_port) {
+  return push(std::make_unique<ConnectCommand>(
+      *this, NamedPlug{from_node.toStdString(), from_port.toStdString()},
+      NamedPlug{to_node.toStdString(), to_port.toStdString()}));
+}
+
+bool GraphDocument::disconnect_port(const QString& to_node, const QString& to_port) {
+  return push(std::make_unique<DisconnectCommand>(
+      *this, NamedPlug{to_node.toStdString(), to_port.toStdString()}));
+}
+
+bool GraphDocument::move_nodes(const std::map<QString, QPointF>& positions) {
+  if (positions.empty()) return false;
+  std::map<std::string, QPointF> named;
+  for (const auto& [name, xy] : positions) named[name.toStdString()] = xy;
+  return make_and_push<MoveNodesCommand>(std::move(named));
+}
+
+bool GraphDocument::rename_node(const QString& name, const QString& new_name) {
+  return push(std::make_unique<RenameCommand>(*this, name.toStdString(), new_name.toStdString()));
+}
+
+bool GraphDocument::set_param(const QString& node, const QString& param,
+                              const graph::ParamValue& value, bool merge) {
+  return make_and_push<SetParamCommand>(node.toStdString(), param.toStdString(), value, merge);
+}
+
+bool GraphDocument::set_enabled(const QString& node, bool enabled) {
+  return push(std::make_unique<SetEnabledCommand>(*this, node.toStdString(), enabled));
+}
+
+bool GraphDocument::paste(const QString& fragment, QPointF offset, QStringList* pasted) {
+  auto command = std::make_unique<PasteCommand>(*this, fragment.toStdString(), offset);
+  PasteCommand* raw = command.get();
+  if (!push(std::move(command))) return false;
+  if (pasted) {
+    pasted->clear();
+    for (const std::string& name : raw->pasted()) pasted->push_back(QString::fromStdString(name));
+  }
+  return true;
+}
+
+bool GraphDocument::group(const QStringList& names, QString* group_name) {
+  auto command = std::make_unique<GroupCommand>(*this, to_std(names));
+  GroupCommand* raw = command.get();
+  if (!push(std::move(command))) return false;
+  if (group_name) *group_name = QString::fromStdString(raw->group_name());
+  return true;
+}
+
+QString GraphDocument::copy(const QStringList& names) const {
+  return QString::fromStdString(copy_fragment(graph(), to_std(names)));
+}
+
+}  // namespace fg::ui
