@@ -1,0 +1,27 @@
+# Real Blender, headless, on the procedural sample: the add-on (installed from its zip) and the
+# import of the exported glTF. Without blender on PATH the tests report why and are skipped.
+find_program(FACEGRAPH_BLENDER blender)
+set(_frames 12)  # few frames keep each Blender run to seconds; the sample still adds shapes
+
+function(facegraph_add_blender_test name script)
+  if(FACEGRAPH_BLENDER)
+    set(_command "${FACEGRAPH_BLENDER}" -b --factory-startup --python-exit-code 1
+                 --python "${CMAKE_CURRENT_SOURCE_DIR}/${script}" -- ${ARGN})
+  else()
+    set(_command "${CMAKE_COMMAND}" -E echo "SKIP ${name}: blender is not installed (apt-get install blender)")
+  endif()
+  add_test(NAME ${name} COMMAND ${_command})
+  # The add-on is installed into a scratch user folder, never the user's Blender config.
+  set(_user "${CMAKE_CURRENT_BINARY_DIR}/${name}_user")
+  set_tests_properties(${name} PROPERTIES
+    LABELS "blender;slow"
+    TIMEOUT 600
+    SKIP_REGULAR_EXPRESSION "^SKIP "
+    ENVIRONMENT "BLENDER_USER_SCRIPTS=${_user}/scripts;BLENDER_USER_CONFIG=${_user}/config")
+endfunction()
+
+if(TARGET blender_addon_zip)
+  facegraph_add_blender_test(blender_addon_test addon_test.py
+    --facegraph "$<TARGET_FILE:facegraph>"
+    --zip "${PROJECT_BINARY_DIR}/blender/facegraph_blender.zip" --frames ${_frames})
+endif()
