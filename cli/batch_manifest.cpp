@@ -166,12 +166,16 @@ BatchManifest read_manifest(const fs::path& graph_file, const fs::path& manifest
     if (const auto [it, fresh] = outs.emplace(shot.out.string(), record.line); !fresh)
       throw InputError(at + ": column 'out': '" + shot.out.string() +
                        "' is already the output folder of line " + std::to_string(it->second));
-    try {
-      if (check_inputs) prepare_graph(shot_run_options(manifest, shot, 1));
-    } catch (const InputError& e) {
-      throw InputError(at + ": shot '" + shot.name + "': " + e.what());
-    }
     manifest.shots.push_back(std::move(shot));
+  }
+  // Input files last, so that a manifest's own mistakes are reported first.
+  for (const BatchShot& shot : manifest.shots) {
+    if (!check_inputs) break;
+    try {
+      prepare_graph(shot_run_options(manifest, shot, 1));
+    } catch (const InputError& e) {
+      throw InputError(file_line(path, shot.line) + ": shot '" + shot.name + "': " + e.what());
+    }
   }
   return manifest;
 }
