@@ -25,3 +25,7 @@ if(TARGET blender_addon_zip)
     --facegraph "$<TARGET_FILE:facegraph>"
     --zip "${PROJECT_BINARY_DIR}/blender/facegraph_blender.zip" --frames ${_frames})
 endif()
+if(TARGET facegraph)
+  facegraph_add_blender_test(blender_gltf_import_test gltf_import_test.py
+    --facegraph "$<TARGET_FILE:facegraph>" --frames ${_frames})
+endif()
