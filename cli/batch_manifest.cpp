@@ -154,9 +154,9 @@ BatchManifest read_manifest(const fs::path& graph_file, const fs::path& manifest
       if (spec.kind == graph::ParamKind::Path && fs::path(value).is_relative())
         text = (folder / value).lexically_normal().string();
       try {
-        graph::parse_param(spec, text, "value");
+        graph::parse_param(spec, text, where);
       } catch (const graph::EditError& e) {
-        throw InputError(where + ": " + e.what());
+        throw InputError(e.what());
       }
       shot.sets.emplace_back(column, text);
     }

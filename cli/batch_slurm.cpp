@@ -36,7 +36,7 @@ std::string first_line(const std::string& text) {
   if (mentions("nvalid partition"))
     throw InputError("--partition " + o.partition +
                      ": the cluster has no such partition (`sinfo -s` lists them); " + message);
-  if (mentions("nvalid time limit"))
+  if (mentions("nvalid time limit") || mentions("nvalid --time"))
     throw InputError("--time " + o.time + ": Slurm rejects this time limit (e.g. 30, 2:00:00, " +
                      "1-00:00:00); " + message);
   if (mentions("emory") && !o.mem.empty()) throw InputError("--mem " + o.mem + ": " + message);
