@@ -1,5 +1,7 @@
 #include "ui/views/render_geometry.hpp"
 
+#include <Eigen/Geometry>
+
 namespace fg::ui {
 
 Positions vertex_normals(const Mesh& topology, const Positions& V) {

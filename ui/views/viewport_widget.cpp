@@ -113,6 +113,17 @@ void ViewportWidget::update_geometry() {
         }
       }
     }
+    const bool has_faces = pane.topology && state.drawn.rows() == pane.topology->num_vertices();
+    if (has_faces && state.refinement) {
+      state.surface = state.refinement->refine(state.drawn);
+      state.refined = true;
+    } else if (has_faces) {
+      state.surface = with_positions(*pane.topology, state.drawn);
+      state.refined = false;
+    } else {
+      state.surface = Mesh();
+      state.refined = false;
+    }
     state.dirty = true;
   }
   update();
@@ -120,15 +131,11 @@ void ViewportWidget::update_geometry() {
 
 void ViewportWidget::upload(PaneState& state) {
   const ViewPane& pane = state.pane;
-  const bool has_faces = pane.topology && state.drawn.rows() == pane.topology->num_vertices();
-  RenderGeometry geometry;
-  if (has_faces && state.refinement) {
-    const Mesh fine = state.refinement->refine(state.drawn);
-    geometry = build_render_geometry(fine, fine.V, state.refined_region);
-  } else if (has_faces) {
-    geometry = build_render_geometry(*pane.topology, state.drawn, pane.vertex_region);
-  }
-  state.renderer->upload(geometry);
+  const bool has_faces = state.surface.num_faces() > 0;
+  state.renderer->upload(
+      has_faces ? build_render_geometry(state.surface, state.surface.V,
+                                        state.refined ? state.refined_region : pane.vertex_region)
+                : RenderGeometry{});
 
   // Markers at their vertices; without faces every position is a point.
   std::vector<MarkerPoint> points;

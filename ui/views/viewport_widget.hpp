@@ -60,8 +60,10 @@ class ViewportWidget : public QOpenGLWidget {
   // pixels of the widget.
   QRect pane_rect(int p) const;
   QRect projected_bounds(int p) const;
-  // Positions drawn for pane p at the current frame (the refined ones in smooth preview).
+  // Pane p's positions at the current frame (the cage), and the surface drawn from them (its
+  // OpenSubdiv refinement in smooth preview; no faces when the pane is a point cloud).
   const Positions& drawn_positions(int p) const { return panes_[p].drawn; }
+  const Mesh& shown_surface(int p) const { return panes_[p].surface; }
 
  signals:
   void frame_shown(int frame);
@@ -81,6 +83,8 @@ class ViewportWidget : public QOpenGLWidget {
     std::optional<SubdivisionOperator> refinement;  // for smooth preview, built on demand
     std::vector<int> refined_region;                // the refined vertices' regions
     Positions drawn;                                // positions at the current frame
+    Mesh surface;                                   // what is shaded: cage or refinement
+    bool refined = false;                           // surface is the refinement
     std::unique_ptr<MeshRenderer> renderer;         // created with the GL context
     bool dirty = true;                              // geometry to (re)upload
   };
