@@ -121,9 +121,24 @@ void PcaPlotWidget::set_spaces(std::shared_ptr<const nodes::ExpressionSpaces> sp
                                  .arg(space.num_axes())
                                  .arg(space.problematic.size()));
   }
+  // Start where Fig. 4 has something to show: the first region with problematic frames, the
+  // axis that flagged its first one against the strongest other axis.
   region_ = 0;
   axis_x_ = 0;
   axis_y_ = 1;
+  if (spaces_)
+    for (int r = 0; r < int(spaces_->regions.size()); ++r) {
+      const auto& space = spaces_->regions[r];
+      if (space.problematic.empty() || space.problematic.front().reasons.empty()) continue;
+      region_ = r;
+      axis_x_ = space.problematic.front().reasons.front().axis;
+      axis_y_ = axis_x_ == 0 ? 1 : 0;
+      break;
+    }
+  {
+    const QSignalBlocker block(region_box_);
+    region_box_->setCurrentIndex(region_);
+  }
   fill_axis_choosers();
   rebuild();
 }

@@ -73,6 +73,7 @@ void ViewportWidget::set_panes(std::vector<ViewPane> panes) {
   frame_ = 0;
   update_geometry();
   frame_all();
+  user_moved_view_ = false;
 }
 
 void ViewportWidget::clear() {
@@ -193,17 +194,19 @@ QRect ViewportWidget::projected_bounds(int p) const {
       .intersected(rect);
 }
 
+void ViewportWidget::resizeGL(int, int) {
+  // Until the user turns the view, it keeps the content framed as the layout settles.
+  if (!user_moved_view_) frame_all();
+}
+
 void ViewportWidget::initializeGL() {
   gl_ready_ = true;
   // The context is recreated when the widget moves to another window: resources are rebuilt.
-  connect(
-      context(), &QOpenGLContext::aboutToBeDestroyed, this,
-      [this] {
-        makeCurrent();
-        release_gl();
-        doneCurrent();
-      },
-      Qt::UniqueConnection);
+  connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, [this] {
+    makeCurrent();
+    release_gl();
+    doneCurrent();
+  });
 }
 
 void ViewportWidget::paintGL() {
@@ -255,6 +258,7 @@ void ViewportWidget::mouseMoveEvent(QMouseEvent* event) {
   const QPoint now = event->position().toPoint();
   const QPoint d = now - last_mouse_;
   last_mouse_ = now;
+  user_moved_view_ = true;
   const double h = std::max(height(), 1);
   const bool pan =
       (event->buttons() & Qt::MiddleButton) ||
@@ -271,6 +275,7 @@ void ViewportWidget::mouseMoveEvent(QMouseEvent* event) {
 void ViewportWidget::wheelEvent(QWheelEvent* event) {
   const double steps = event->angleDelta().y() / 120.0;
   for (auto& state : panes_) state.camera.zoom(std::pow(0.85, steps));
+  user_moved_view_ = true;
   update();
 }
 

@@ -71,6 +71,7 @@ class ViewportWidget : public QOpenGLWidget {
  protected:
   void initializeGL() override;
   void paintGL() override;
+  void resizeGL(int width, int height) override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
   void wheelEvent(QWheelEvent* event) override;
@@ -98,6 +99,7 @@ class ViewportWidget : public QOpenGLWidget {
   int smooth_levels_ = 0;
   DrawOptions options_;
   bool gl_ready_ = false;
+  bool user_moved_view_ = false;
   QPoint last_mouse_;
 };
 
