@@ -82,6 +82,7 @@ GroupCommand::GroupCommand(GraphDocument& document, std::vector<std::string> nam
 
 void GroupCommand::change() {
   group_name_ = group_nodes(graph(), names_, group_name_);
+  document_.notify_moved(graph().id(group_name_));
 }
 
 ConnectCommand::ConnectCommand(GraphDocument& document, NamedPlug from, NamedPlug to)

@@ -1,0 +1,227 @@
+// The node editor scene and view: items mirror the model (also after undo), wires are dragged
+// with the mouse between compatible ports (the others greyed), nodes move as one undo step,
+// Tab searches and adds, Delete / B / Ctrl+D act on the selection, and state badges follow
+// evaluation.
+#include <gtest/gtest.h>
+
+#include <QAction>
+#include <QLineEdit>
+#include <QMouseEvent>
+#include <QTest>
+#include <QUndoStack>
+
+#include "graph/evaluator.hpp"
+#include "test_nodes.hpp"
+#include "ui/evaluation_worker.hpp"
+#include "ui/graph_document.hpp"
+#include "ui/graph_scene.hpp"
+#include "ui/graph_view.hpp"
+#include "ui/node_item.hpp"
+#include "ui/node_search.hpp"
+#include "ui/port_item.hpp"
+#include "ui/wire_item.hpp"
+
+namespace fg::ui {
+namespace {
+
+using ui::testing::test_registry;
+
+class UiScene : public ::testing::Test {
+ protected:
+  UiScene() : scene(doc), view(&scene) {
+    view.resize(1000, 700);
+    view.show();
+    EXPECT_TRUE(QTest::qWaitForWindowExposed(&view));
+    EXPECT_TRUE(doc.add_node("Number", {0, 0}));
+    EXPECT_TRUE(doc.add_node("Number", {0, 150}));
+    EXPECT_TRUE(doc.add_node("Add", {300, 60}));
+    EXPECT_TRUE(doc.add_node("Knobs", {300, 300}));
+    EXPECT_TRUE(doc.connect_ports("Number1", "out", "Add1", "a"));
+    view.centerOn(200, 150);
+  }
+
+  // The viewport position of a port's dot.
+  QPoint at(PortItem* port) { return view.mapFromScene(port->centre()); }
+  QPoint at(NodeItem* node, QPointF offset) { return view.mapFromScene(node->pos() + offset); }
+  PortItem* port(const char* node, const char* name, bool input) {
+    return scene.node_item(QString(node))->port(name, input);
+  }
+  // A drag with the left button held on the way (QTest's mouseMove does not hold buttons).
+  void drag(QPoint from, QPoint to) {
+    QTest::mousePress(view.viewport(), Qt::LeftButton, {}, from);
+    for (int i = 1; i <= 4; ++i) move_held(from + (to - from) * i / 4);
+    QTest::mouseRelease(view.viewport(), Qt::LeftButton, {}, to);
+  }
+  void move_held(QPoint pos) {
+    QMouseEvent move(QEvent::MouseMove, pos, view.viewport()->mapToGlobal(pos), Qt::NoButton,
+                     Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(view.viewport(), &move);
+  }
+  void expect_scene_matches_model() {
+    const graph::Graph& g = doc.graph();
+    ASSERT_EQ(scene.node_items().size(), g.nodes().size());
+    ASSERT_EQ(scene.wire_items().size(), g.wires().size());
+    for (const graph::Wire& w : g.wires()) {
+      WireItem* wire = scene.wire_into(QString::fromStdString(g.name(w.to.node)),
+                                       QString::fromStdString(w.to.port));
+      ASSERT_NE(wire, nullptr);
+      EXPECT_EQ(wire->from()->node()->id(), w.from.node);
+      EXPECT_EQ(wire->from()->name(), w.from.port);
+      EXPECT_EQ(wire->path().pointAtPercent(0), wire->from()->centre());
+      EXPECT_EQ(wire->path().pointAtPercent(1), wire->to()->centre());
+    }
+    for (NodeItem* item : scene.node_items()) {
+      EXPECT_EQ(item->name().toStdString(), g.name(item->id()));
+      EXPECT_EQ(item->enabled(), g.enabled(item->id()));
+      const auto xy = g.position(item->id());
+      ASSERT_TRUE(xy);
+      EXPECT_EQ(item->pos(), QPointF((*xy)[0], (*xy)[1]));
+    }
+  }
+
+  GraphDocument doc{test_registry()};
+  GraphScene scene;
+  GraphView view;
+};
+
+TEST_F(UiScene, ItemsFollowTheModelThroughUndo) {
+  expect_scene_matches_model();
+  ASSERT_TRUE(doc.remove_nodes({"Number1", "Add1"}));
+  expect_scene_matches_model();
+  EXPECT_EQ(scene.node_items().size(), 2u);
+  doc.undo_stack()->undo();
+  expect_scene_matches_model();
+  EXPECT_EQ(scene.wire_items().size(), 1u);
+  ASSERT_TRUE(doc.group({"Number1", "Add1"}));
+  expect_scene_matches_model();
+  doc.undo_stack()->undo();
+  expect_scene_matches_model();
+  ASSERT_TRUE(doc.rename_node("Add1", "Sum"));
+  ASSERT_TRUE(doc.set_enabled("Sum", false));
+  expect_scene_matches_model();
+  doc.undo_stack()->undo();
+  doc.undo_stack()->undo();
+  expect_scene_matches_model();
+}
+
+TEST_F(UiScene, DraggingFromAPortWiresAndGreysIncompatiblePorts) {
+  PortItem* from = port("Number2", "out", false);
+  PortItem* to = port("Add1", "b", true);
+  QTest::mousePress(view.viewport(), Qt::LeftButton, {}, at(from));
+  move_held(at(from) + QPoint(40, 10));
+  ASSERT_EQ(scene.wire_drag_source(), from);
+  EXPECT_FALSE(to->dimmed());
+  EXPECT_FALSE(port("Add1", "a", true)->dimmed());       // occupied inputs may be replaced
+  EXPECT_TRUE(port("Number1", "out", false)->dimmed());  // output to output
+  EXPECT_FALSE(from->dimmed());
+  move_held(at(to));
+  QTest::mouseRelease(view.viewport(), Qt::LeftButton, {}, at(to));
+  EXPECT_EQ(scene.wire_drag_source(), nullptr);
+  EXPECT_FALSE(port("Number1", "out", false)->dimmed());
+  ASSERT_NE(scene.wire_into("Add1", "b"), nullptr);
+  EXPECT_EQ(doc.graph().source(doc.graph().plug("Add1.b")), doc.graph().plug("Number2.out"));
+  // Dragging from an input to an output works too, and replaces the wire there.
+  drag(at(port("Add1", "a", true)), at(port("Number2", "out", false)));
+  EXPECT_EQ(doc.graph().source(doc.graph().plug("Add1.a")), doc.graph().plug("Number2.out"));
+  doc.undo_stack()->undo();
+  EXPECT_EQ(doc.graph().source(doc.graph().plug("Add1.a")), doc.graph().plug("Number1.out"));
+  expect_scene_matches_model();
+  // Dropping on empty canvas connects nothing.
+  const std::size_t wires = doc.graph().wires().size();
+  drag(at(port("Knobs1", "out", false)), at(port("Knobs1", "out", false)) + QPoint(150, 0));
+  EXPECT_EQ(doc.graph().wires().size(), wires);
+}
+
+TEST_F(UiScene, MovingNodesWithTheMouseIsOneUndoStep) {
+  NodeItem* add = scene.node_item(QString("Add1"));
+  const QPointF start = add->pos();
+  const int index = doc.undo_stack()->index();
+  drag(at(add, {60, 10}), at(add, {60, 10}) + QPoint(120, 40));
+  EXPECT_EQ(doc.undo_stack()->index(), index + 1);
+  const auto xy = *doc.graph().position(add->id());
+  EXPECT_NE(QPointF(xy[0], xy[1]), start);
+  EXPECT_EQ(add->pos(), QPointF(xy[0], xy[1]));
+  // The wire into it followed.
+  EXPECT_EQ(scene.wire_into("Add1", "a")->path().pointAtPercent(1), add->port("a", true)->centre());
+  doc.undo_stack()->undo();
+  EXPECT_EQ(add->pos(), start);
+}
+
+TEST_F(UiScene, RubberBandSelectsAndKeysActOnTheSelection) {
+  // A rubber band around the two numbers.
+  const QPoint corner = view.mapFromScene(QPointF(-30, -30));
+  const QPoint other = view.mapFromScene(QPointF(NodeItem::kWidth + 30, 250));
+  drag(corner, other);
+  EXPECT_EQ(scene.selected_names(), (QStringList{"Number1", "Number2"}));
+  view.setFocus();
+  QTest::keyClick(&view, Qt::Key_D, Qt::ControlModifier);  // duplicate
+  EXPECT_EQ(scene.selected_names(), (QStringList{"Number3", "Number4"}));
+  EXPECT_EQ(scene.node_items().size(), 6u);
+  QTest::keyClick(&view, Qt::Key_Delete);
+  EXPECT_EQ(scene.node_items().size(), 4u);
+  scene.select_nodes({"Add1"});
+  QTest::keyClick(&view, Qt::Key_B);
+  EXPECT_FALSE(doc.graph().enabled(doc.graph().id("Add1")));
+  EXPECT_FALSE(scene.node_item(QString("Add1"))->enabled());
+  QTest::keyClick(&view, Qt::Key_Z, Qt::ControlModifier);
+  expect_scene_matches_model();
+  // A selected wire is disconnected by Delete.
+  scene.clearSelection();
+  scene.wire_into("Add1", "a")->setSelected(true);
+  QTest::keyClick(&view, Qt::Key_Delete);
+  EXPECT_FALSE(doc.graph().source(doc.graph().plug("Add1.a")));
+  EXPECT_TRUE(scene.wire_items().empty());
+}
+
+TEST_F(UiScene, TabSearchesAndAddsANodeAtTheCursor) {
+  view.setFocus();
+  QCursor::setPos(view.viewport()->mapToGlobal(QPoint(500, 400)));
+  QTest::keyClick(&view, Qt::Key_Tab);
+  NodeSearch* search = view.node_search();
+  ASSERT_TRUE(search->isVisible());
+  QTest::keyClicks(search->filter(), "slo");
+  EXPECT_EQ(search->visible_types(), QStringList{"Slow"});
+  QTest::keyClick(search->filter(), Qt::Key_Return);
+  EXPECT_FALSE(search->isVisible());
+  ASSERT_NE(doc.graph().find("Slow1"), graph::kNoNode);
+  EXPECT_EQ(scene.selected_names(), QStringList{"Slow1"});
+  doc.undo_stack()->undo();
+  EXPECT_EQ(scene.node_items().size(), 4u);
+}
+
+TEST_F(UiScene, FramingAndZoom) {
+  view.zoom(0.2);
+  view.frame_all();
+  const QRectF visible = view.mapToScene(view.viewport()->rect()).boundingRect();
+  for (NodeItem* item : scene.node_items())
+    EXPECT_TRUE(visible.contains(item->sceneBoundingRect())) << item->name().toStdString();
+  scene.select_nodes({"Knobs1"});
+  QTest::keyClick(&view, Qt::Key_F);
+  EXPECT_LE(view.zoom_level(), 1.5 + 1e-9);
+  EXPECT_TRUE(view.mapToScene(view.viewport()->rect())
+                  .boundingRect()
+                  .contains(scene.node_item(QString("Knobs1"))->sceneBoundingRect()));
+}
+
+TEST_F(UiScene, BadgesFollowEvaluation) {
+  const auto add = scene.node_item(QString("Add1"));
+  EXPECT_EQ(add->state(), graph::NodeState::Dirty);
+  bool done = false;
+  doc.worker().submit(doc.shared_graph(), {doc.graph().plug("Add1.sum")},
+                      [&](const std::vector<graph::EvalResult>&) { done = true; });
+  ASSERT_TRUE(QTest::qWaitFor([&] { return done; }, 10000));
+  EXPECT_EQ(add->state(), graph::NodeState::Clean);
+  EXPECT_EQ(scene.node_item(QString("Number1"))->state(), graph::NodeState::Clean);
+  // An unwired required input fails: red badge, the message in the tooltip.
+  ASSERT_TRUE(doc.disconnect_port("Add1", "a"));
+  EXPECT_EQ(add->state(), graph::NodeState::Dirty);
+  done = false;
+  doc.worker().submit(doc.shared_graph(), {doc.graph().plug("Add1.sum")},
+                      [&](const std::vector<graph::EvalResult>&) { done = true; });
+  ASSERT_TRUE(QTest::qWaitFor([&] { return done; }, 10000));
+  EXPECT_EQ(add->state(), graph::NodeState::Failed);
+  EXPECT_NE(add->toolTip().indexOf("Add1.a"), -1) << add->toolTip().toStdString();
+}
+
+}  // namespace
+}  // namespace fg::ui

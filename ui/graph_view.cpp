@@ -1,0 +1,175 @@
+#include "ui/graph_view.hpp"
+
+#include <QAction>
+#include <QApplication>
+#include <QClipboard>
+#include <QKeyEvent>
+#include <QScrollBar>
+#include <QWheelEvent>
+#include <algorithm>
+#include <cmath>
+
+#include "ui/graph_document.hpp"
+#include "ui/graph_scene.hpp"
+#include "ui/node_item.hpp"
+#include "ui/node_search.hpp"
+
+namespace fg::ui {
+namespace {
+constexpr double kMinZoom = 0.1, kMaxZoom = 3.0, kGrid = 20.0;
+}
+
+GraphView::GraphView(GraphScene* scene, QWidget* parent)
+    : QGraphicsView(scene, parent),
+      scene_(scene),
+      search_(new NodeSearch(scene->document().registry(), this)) {
+  setRenderHints(QPainter::Antialiasing | QPainter::TextAntialiasing);
+  setDragMode(QGraphicsView::RubberBandDrag);
+  setTransformationAnchor(QGraphicsView::AnchorUnderMouse);
+  setViewportUpdateMode(QGraphicsView::BoundingRectViewportUpdate);
+  setSceneRect(-20000, -20000, 40000, 40000);
+  setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  setFocusPolicy(Qt::StrongFocus);
+
+  delete_ = make_action("Delete", QKeySequence::Delete);
+  delete_->setShortcuts({QKeySequence::Delete, QKeySequence(Qt::Key_Backspace)});
+  duplicate_ = make_action("Duplicate", QKeySequence(Qt::CTRL | Qt::Key_D));
+  copy_ = make_action("Copy", QKeySequence::Copy);
+  paste_ = make_action("Paste", QKeySequence::Paste);
+  bypass_ = make_action("Toggle Bypass", QKeySequence(Qt::Key_B));
+  group_ = make_action("Group Selection", QKeySequence(Qt::CTRL | Qt::Key_G));
+  frame_selected_ = make_action("Frame Selected", QKeySequence(Qt::Key_F));
+  frame_all_ = make_action("Frame All", QKeySequence(Qt::Key_A));
+  connect(delete_, &QAction::triggered, scene_, &GraphScene::delete_selection);
+  connect(duplicate_, &QAction::triggered, scene_, &GraphScene::duplicate_selection);
+  connect(copy_, &QAction::triggered, scene_, &GraphScene::copy_selection);
+  connect(paste_, &QAction::triggered, this,
+          [this] { scene_->paste(QApplication::clipboard()->text(), cursor_scene_pos()); });
+  connect(bypass_, &QAction::triggered, scene_, &GraphScene::toggle_bypass);
+  connect(group_, &QAction::triggered, scene_, &GraphScene::group_selection);
+  connect(frame_selected_, &QAction::triggered, this, &GraphView::frame_selected);
+  connect(frame_all_, &QAction::triggered, this, &GraphView::frame_all);
+  connect(search_, &NodeSearch::type_chosen, this, [this](const QString& type) {
+    QString created;
+    if (scene_->document().add_node(type, search_at_, &created)) scene_->select_nodes({created});
+    setFocus();
+  });
+}
+
+QAction* GraphView::make_action(const QString& text, const QKeySequence& key) {
+  auto* action = new QAction(text, this);
+  action->setShortcut(key);
+  // Single-key shortcuts (F, A, B) must not fire while typing in the attribute editor.
+  action->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+  addAction(action);
+  return action;
+}
+
+QPointF GraphView::cursor_scene_pos() const {
+  const QPoint local = mapFromGlobal(QCursor::pos());
+  return mapToScene(rect().contains(local) ? local : viewport()->rect().center());
+}
+
+void GraphView::frame(const QRectF& rect) {
+  if (rect.isEmpty()) return;
+  fitInView(rect.adjusted(-40, -40, 40, 40), Qt::KeepAspectRatio);
+  const double level = zoom_level();
+  if (level > 1.5) zoom(1.5 / level);  // framing one small node should not blow it up
+  centerOn(rect.center());             // zoom() anchors under the mouse
+}
+
+void GraphView::frame_selected() {
+  QRectF box;
+  for (NodeItem* item : scene_->node_items())
+    if (item->isSelected()) box |= item->sceneBoundingRect();
+  if (box.isEmpty())
+    frame_all();
+  else
+    frame(box);
+}
+
+void GraphView::frame_all() {
+  QRectF box;
+  for (NodeItem* item : scene_->node_items()) box |= item->sceneBoundingRect();
+  frame(box);
+}
+
+double GraphView::zoom_level() const {
+  return transform().m11();
+}
+
+void GraphView::zoom(double factor) {
+  const double level = zoom_level();
+  factor = std::clamp(level * factor, kMinZoom, kMaxZoom) / level;
+  scale(factor, factor);
+}
+
+void GraphView::open_node_search(QPoint view_pos) {
+  search_at_ = mapToScene(view_pos);
+  search_->popup(mapToGlobal(view_pos));
+}
+
+bool GraphView::event(QEvent* event) {
+  if (event->type() == QEvent::KeyPress && static_cast<QKeyEvent*>(event)->key() == Qt::Key_Tab) {
+    const QPoint local = mapFromGlobal(QCursor::pos());
+    open_node_search(rect().contains(local) ? local : viewport()->rect().center());
+    return true;
+  }
+  return QGraphicsView::event(event);
+}
+
+void GraphView::wheelEvent(QWheelEvent* event) {
+  zoom(std::pow(1.0015, event->angleDelta().y()));
+  event->accept();
+}
+
+void GraphView::mousePressEvent(QMouseEvent* event) {
+  if (event->button() == Qt::MiddleButton ||
+      (event->button() == Qt::LeftButton && event->modifiers() & Qt::AltModifier)) {
+    panning_ = true;
+    pan_from_ = event->pos();
+    setCursor(Qt::ClosedHandCursor);
+    event->accept();
+    return;
+  }
+  QGraphicsView::mousePressEvent(event);
+}
+
+void GraphView::mouseMoveEvent(QMouseEvent* event) {
+  if (panning_) {
+    const QPoint delta = event->pos() - pan_from_;
+    pan_from_ = event->pos();
+    horizontalScrollBar()->setValue(horizontalScrollBar()->value() - delta.x());
+    verticalScrollBar()->setValue(verticalScrollBar()->value() - delta.y());
+    event->accept();
+    return;
+  }
+  QGraphicsView::mouseMoveEvent(event);
+}
+
+void GraphView::mouseReleaseEvent(QMouseEvent* event) {
+  if (panning_) {
+    panning_ = false;
+    unsetCursor();
+    event->accept();
+    return;
+  }
+  QGraphicsView::mouseReleaseEvent(event);
+}
+
+void GraphView::drawBackground(QPainter* painter, const QRectF& rect) {
+  QGraphicsView::drawBackground(painter, rect);
+  if (zoom_level() < 0.35) return;  // a grid too fine to see only costs time
+  painter->setPen(QPen(QColor(52, 52, 52), 0));
+  const double left = std::floor(rect.left() / kGrid) * kGrid;
+  const double top = std::floor(rect.top() / kGrid) * kGrid;
+  QVector<QLineF> lines;
+  for (double x = left; x < rect.right(); x += kGrid)
+    lines.append(QLineF(x, rect.top(), x, rect.bottom()));
+  for (double y = top; y < rect.bottom(); y += kGrid)
+    lines.append(QLineF(rect.left(), y, rect.right(), y));
+  painter->drawLines(lines);
+}
+
+}  // namespace fg::ui

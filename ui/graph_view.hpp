@@ -1,0 +1,60 @@
+// The node editor's view: zoom (wheel, around the cursor), pan (middle button or Alt+drag),
+// rubber-band selection, F / A to frame the selection / everything, Tab for the node search at
+// the cursor, and the editing actions (delete, duplicate, copy, paste, bypass, group), which
+// the main window also puts in its menus.
+#pragma once
+
+#include <QGraphicsView>
+
+class QAction;
+
+namespace fg::ui {
+
+class GraphScene;
+class NodeSearch;
+
+class GraphView : public QGraphicsView {
+  Q_OBJECT
+ public:
+  explicit GraphView(GraphScene* scene, QWidget* parent = nullptr);
+  GraphScene* graph_scene() const { return scene_; }
+  NodeSearch* node_search() const { return search_; }
+
+  void frame_selected();  // or everything when nothing is selected
+  void frame_all();
+  void zoom(double factor);
+  double zoom_level() const;
+  // Opens the node search; the chosen type is added at `view_pos`.
+  void open_node_search(QPoint view_pos);
+
+  QAction* delete_action() const { return delete_; }
+  QAction* duplicate_action() const { return duplicate_; }
+  QAction* copy_action() const { return copy_; }
+  QAction* paste_action() const { return paste_; }
+  QAction* bypass_action() const { return bypass_; }
+  QAction* group_action() const { return group_; }
+  QAction* frame_selected_action() const { return frame_selected_; }
+  QAction* frame_all_action() const { return frame_all_; }
+
+ protected:
+  bool event(QEvent* event) override;  // Tab is a focus key unless caught first
+  void wheelEvent(QWheelEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void drawBackground(QPainter* painter, const QRectF& rect) override;
+
+ private:
+  QAction* make_action(const QString& text, const QKeySequence& key);
+  void frame(const QRectF& rect);
+  QPointF cursor_scene_pos() const;
+
+  GraphScene* scene_;
+  NodeSearch* search_;
+  QPointF search_at_;  // scene position where the searched node goes
+  QPoint pan_from_;
+  bool panning_ = false;
+  QAction *delete_, *duplicate_, *copy_, *paste_, *bypass_, *group_, *frame_selected_, *frame_all_;
+};
+
+}  // namespace fg::ui
