@@ -251,10 +251,12 @@ void InspectorPanel::inspect(const Inspection& inspection) {
       with_source(std::move(target));
     }
   } else if (const auto weights = port_value<Weights>(out)) {
+    // The target's own proportions when wired (FinalSolve), else the deformed twin (BaseSolve).
+    std::string label = "target";
     auto rig = port_value<Rig>(in, "target");
-    if (!rig) rig = port_value<Rig>(in, "deformed");
+    if (!rig && (rig = port_value<Rig>(in, "deformed"))) label = "deformed target";
     if (!rig) rig = port_value<Rig>(in);
-    if (rig) with_source(posed_pane("target", rig, weights));
+    if (rig) with_source(posed_pane(label, rig, weights));
   } else if (const auto animation = port_value<Animation>(out)) {
     std::shared_ptr<const Mesh> topology;
     if (const auto rig = port_value<Rig>(in))
