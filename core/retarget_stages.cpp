@@ -151,6 +151,23 @@ SourceMarkerOptions source_marker_options(const RetargetOptions& o) {
   return {o.neutral_frame, o.neutral_markers, o.stable_markers};
 }
 
+Positions neutral_capture_markers(const Animation& capture, const MarkerSet& markers,
+                                  const std::string& source) {
+  if (capture.kind != Animation::Kind::MarkersOnly)
+    throw InputError(source + ": a neutral capture must be a marker capture (.csv / .trc)");
+  if (capture.frames.empty()) throw InputError(source + ": the neutral capture has no frames");
+  Positions out(markers.size(), 3);
+  for (int m = 0; m < markers.size(); ++m) {
+    const Marker& marker = markers.markers[static_cast<size_t>(m)];
+    const int row = capture.find_marker(marker.source_marker);
+    if (row < 0)
+      throw InputError(source + ": the neutral capture has no marker '" + marker.source_marker +
+                       "' (marker '" + marker.name + "' of markers.json)");
+    out.row(m) = capture.frames[0].row(row);
+  }
+  return out;
+}
+
 WeightSolveOptions weight_solve_options(const RetargetOptions& o) {
   return {o.l2, o.temporal};
 }

@@ -29,6 +29,11 @@ struct SourceMarkerOptions {
 
 SourceMarkerOptions source_marker_options(const RetargetOptions& options);
 
+// A separate neutral capture of a marker-only source: its first frame, rows in `markers` order
+// (#M×3). `source` names the capture in messages; throws InputError naming a missing marker.
+Positions neutral_capture_markers(const Animation& capture, const MarkerSet& markers,
+                                  const std::string& source);
+
 // The source side at the markers, in MarkerSet order.
 struct SourceMarkers {
   std::vector<Positions> frames;  // #F, each #M×3

@@ -1,5 +1,6 @@
 #include "graph/evaluator.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <unordered_map>
 
@@ -47,17 +48,35 @@ std::string node_blame(const Task& t) {
   return outs.size() == 1 ? blame(t, outs[0].name) : t.name;
 }
 
-// Size and modification time of a tracked input file (nothing if it does not exist: the node
-// will report that itself).
+// Size and modification time of a tracked input file, or of every file under a tracked folder
+// (an OBJ sequence, a rig folder), in path order. Nothing for a path that does not exist: the node
+// reports that itself.
 void hash_file_stamp(Hasher& h, const ParamValue& value) {
+  namespace fs = std::filesystem;
   const auto* path = std::get_if<std::string>(&value);
   if (!path || path->empty()) return;
+  const auto stamp = [&h](const fs::path& file) {
+    std::error_code ec;
+    const auto size = fs::file_size(file, ec);
+    if (ec) return;
+    const auto time = fs::last_write_time(file, ec);
+    if (ec) return;
+    h.u64(size).i64(static_cast<std::int64_t>(time.time_since_epoch().count()));
+  };
   std::error_code ec;
-  const auto size = std::filesystem::file_size(*path, ec);
-  if (ec) return;
-  const auto time = std::filesystem::last_write_time(*path, ec);
-  if (ec) return;
-  h.u64(size).i64(static_cast<std::int64_t>(time.time_since_epoch().count()));
+  if (!fs::is_directory(*path, ec)) {
+    stamp(*path);
+    return;
+  }
+  std::vector<fs::path> files;
+  for (fs::recursive_directory_iterator it(*path, ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_regular_file(ec)) files.push_back(it->path());
+  std::sort(files.begin(), files.end());
+  h.u64(files.size());
+  for (const fs::path& file : files) {
+    h.string(file.lexically_relative(*path).generic_string());
+    stamp(file);
+  }
 }
 
 ParamValue resolve_path(const ParamValue& value, const std::string& base_dir) {

@@ -32,7 +32,7 @@ class LoadMesh final : public graph::Node {
  public:
   LoadMesh() {
     add_output("mesh", "Mesh", "the mesh, faces as in the file");
-    add_param(ParamSpec::path("path", "").describe("OBJ file").hint("file:*.obj"));
+    add_param(ParamSpec::path("path", "").describe("OBJ file").hint("file:*.obj").track_file());
   }
   void compute(ComputeContext& ctx) const override {
     ctx.output("mesh", read_obj(required_path(ctx, "path")));
@@ -46,7 +46,8 @@ class LoadRig final : public graph::Node {
     add_param(ParamSpec::path("path", "")
                   .describe("a folder (neutral.obj + shapes/NAME.obj), a .gltf/.glb with morph "
                             "targets, or an .fbx/.dae with blendshapes")
-                  .hint("file:*.gltf *.glb *.fbx *.dae|folder"));
+                  .hint("file:*.gltf *.glb *.fbx *.dae|folder")
+                  .track_file());
   }
   void compute(ComputeContext& ctx) const override {
     ctx.output("rig", read_rig(required_path(ctx, "path")));
@@ -92,7 +93,8 @@ class LoadAnimation final : public graph::Node {
     add_param(ParamSpec::path("path", "")
                   .describe("an OBJ sequence (folder of frame_NNNN.obj, or a printf pattern), a "
                             ".gltf/.glb weights animation, or marker mocap (.csv / .trc)")
-                  .hint("file:*.gltf *.glb *.csv *.trc|folder"));
+                  .hint("file:*.gltf *.glb *.csv *.trc|folder")
+                  .track_file());
     add_param(ParamSpec::text("frames", "")
                   .describe("frame numbers to keep: A-B, A-, -B, A, or empty for all (the analysis "
                             "sees only these)"));
@@ -123,11 +125,13 @@ class LoadMarkers final : public graph::Node {
     add_output("markers", "Markers", "marker correspondences and target regions");
     add_param(ParamSpec::path("markers", "")
                   .describe("markers.json: source vertex (or mocap marker) ↔ target vertex, region")
-                  .hint("file:*.json"));
+                  .hint("file:*.json")
+                  .track_file());
     add_param(ParamSpec::path("regions", "")
                   .describe("regions.json: a region per target vertex; empty: each vertex takes "
                             "the region of its nearest marker")
-                  .hint("file:*.json"));
+                  .hint("file:*.json")
+                  .track_file());
   }
   void compute(ComputeContext& ctx) const override {
     CaseMarkers out;

@@ -46,6 +46,10 @@ class TpsMatch final : public graph::Node {
     add_input("source", "Animation", "the source animation (full mesh or mocap markers)");
     add_input("source_neutral", "Mesh", "the source rest pose; without it frame neutral_frame")
         .optional = true;
+    add_input("neutral_capture", "Animation",
+              "mocap: a separate neutral capture whose first frame is the neutral (instead of "
+              "frame neutral_frame)")
+        .optional = true;
     add_output("warp", "Warp",
                "the TPS (target neutral → source neutral) and the source at the "
                "markers, shared by the later stages");
@@ -70,6 +74,9 @@ class TpsMatch final : public graph::Node {
     SourceMarkerOptions so;
     so.neutral_frame = int_param(ctx, "neutral_frame");
     so.stable_markers = split_names(ctx.param_as<std::string>("stable_markers"));
+    if (ctx.has_input("neutral_capture"))
+      so.neutral_markers = neutral_capture_markers(ctx.input_as<Animation>("neutral_capture"),
+                                                   markers.markers, "input neutral_capture");
     TpsOptions to;
     to.regularization = ctx.param_as<double>("tps_lambda");
     std::optional<Mesh> neutral;
