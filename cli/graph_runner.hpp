@@ -31,9 +31,19 @@ struct RunOptions {
 // parameter or the option.
 std::unique_ptr<graph::Graph> prepare_graph(const RunOptions& options);
 
+// The part of prepare_graph after loading: --set, --frames, --out and the input-file check on a
+// graph loaded some other way (options.graph_file is then only used in messages).
+void apply_run_options(graph::Graph& graph, const RunOptions& options);
+
 // The whole run; returns the exit code: 0 done, 1 evaluation failed (the message names the
 // node), 2 bad command line or graph file.
 int run_graph(const RunOptions& options);
+
+// Evaluates every Export and Error Report node of a prepared graph with progress on stderr, then
+// prints the reports and the files written. `command` starts every message ("facegraph run").
+// Returns the exit code as run_graph does.
+int run_prepared_graph(graph::Graph& graph, const RunOptions& options,
+                       const std::string& command = "facegraph run");
 
 // Loads and checks a preset without evaluating it: 0 valid, 2 not (message on stderr).
 int validate_graph(const std::string& graph_file);
