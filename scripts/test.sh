@@ -11,6 +11,17 @@ build="${FACEGRAPH_BUILD_DIR:-$root/build}"
 jobs="$(nproc)"
 "$root/scripts/install-deps.sh"
 
+# The Khronos glTF validator (npm) for the export tests; CI requires it rather than skipping.
+if ! command -v npm >/dev/null; then
+  echo "test: npm not found; installing Debian's nodejs and npm"
+  sudo=""; [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends nodejs npm >/dev/null
+fi
+if [ ! -d "$root/tests/gltf_validator/node_modules/gltf-validator" ]; then
+  npm ci --prefix "$root/tests/gltf_validator" --no-audit --no-fund --loglevel=error
+fi
+export FACEGRAPH_REQUIRE_GLTF_VALIDATOR=1
+
 start=$SECONDS
 echo "== Release build and tests ($build)"
 "$root/scripts/build.sh"

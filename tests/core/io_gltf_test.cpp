@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/io_rig.hpp"
+#include "gltf_validator.hpp"
 #include "temp_folder.hpp"
 #include "test_rigs.hpp"
 
@@ -193,13 +194,9 @@ TEST(ReadGltf, AccessorPastItsBufferIsAnError) {
   EXPECT_INPUT_ERROR(read_gltf_rig(dir / "short.gltf"), "short.gltf", "accessor 0", "runs past");
 }
 
-// The Khronos glTF validator (npm package gltf-validator) run over every container written
-// here, when FACEGRAPH_GLTF_VALIDATOR names a node script such as tests/core/gltf_validate.js
-// with the package installed beside it; skipped otherwise.
+// The Khronos glTF validator (npm package gltf-validator) over every container written here
+// (tests/core/gltf_validator.hpp: skipped when it is not installed, unless CI requires it).
 TEST(WriteGltf, KhronosValidatorReportsNoErrors) {
-  const char* script = std::getenv("FACEGRAPH_GLTF_VALIDATOR");
-  if (!script || !*script)
-    GTEST_SKIP() << "set FACEGRAPH_GLTF_VALIDATOR to a gltf-validator node script to run this";
   const Rig rig = testing::grid_rig(5);
   const Weights weights = ramp_weights(rig, 30);
   TempFolder dir;
@@ -216,10 +213,8 @@ TEST(WriteGltf, KhronosValidatorReportsNoErrors) {
   local.add_shape_delta("one_vertex", one, "test");
   local.add_shape_delta("still", Positions::Zero(local.num_vertices(), 3), "test");
   write_gltf(dir / "e.glb", local);
-  std::string command = std::string("node '") + script + "'";
-  for (const char* file : {"a.glb", "b.gltf", "c.gltf", "d.glb", "e.glb"})
-    command += " '" + (dir / file).string() + "'";
-  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+  FG_EXPECT_GLTF_VALID(
+      {dir / "a.glb", dir / "b.gltf", dir / "c.gltf", dir / "d.glb", dir / "e.glb"});
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "core/retarget_case.hpp"
 #include "nodes/face_values.hpp"
 #include "sample_graph.hpp"
+#include "tests/core/gltf_validator.hpp"
 
 namespace fg {
 namespace {
@@ -239,16 +240,22 @@ TEST(NodesPipeline, ExportedGltfReadsBackAsTheRigAndWeights) {
   EXPECT_LT((w.W - weights.W).cwiseAbs().maxCoeff(), 1e-6);
   const Weights csv = read_weights_csv(out / "weights.csv");
   EXPECT_EQ(csv.W, weights.W);
-  // The Khronos validator (npm gltf-validator), when FACEGRAPH_GLTF_VALIDATOR names a node script
-  // such as tests/core/gltf_validate.js with the package installed beside it.
-  if (const char* script = std::getenv("FACEGRAPH_GLTF_VALIDATOR"); script && *script) {
-    const std::string command =
-        "node '" + std::string(script) + "' '" + (out / "rig.glb").string() + "'";
-    EXPECT_EQ(std::system(command.c_str()), 0) << command;
-  }
   // Written atomically: no temporary files are left beside the outputs.
   for (const auto& entry : fs::directory_iterator(out))
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+}
+
+// Every export format that writes glTF, on the sample's supplemental rig: 0 errors from the
+// Khronos validator (tests/core/gltf_validator.hpp).
+TEST(NodesPipeline, ExportedGltfPassesTheKhronosValidator) {
+  SampleRun run;
+  graph::Graph& g = *run.graph;
+  const fs::path out = sample_root() / "export_validated";
+  g.set_param(g.id("ExportRig"), "path", (out / "rig.glb").string());
+  run.get<std::string>("ExportRig.path");
+  g.set_param(g.id("ExportRig"), "path", (out / "rig.gltf").string());
+  run.get<std::string>("ExportRig.path");
+  FG_EXPECT_GLTF_VALID({out / "rig.glb", out / "rig.gltf"});
 }
 
 TEST(NodesPipeline, ExportFailureKeepsEarlierFile) {

@@ -6,7 +6,10 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "core/io_gltf.hpp"
+#include "core/io_rig.hpp"
 #include "core/io_weights.hpp"
+#include "core/subdivision.hpp"
 #include "sample_graph.hpp"
 
 namespace fg {
@@ -138,8 +141,97 @@ TEST_F(RunCommand, NodesCatalogueAndDocsAreInSync) {
       << "docs/nodes.md is stale: facegraph nodes --markdown > docs/nodes.md";
 }
 
+// `facegraph retarget CASE` is the supplemental preset on the case's files: the same bytes.
+TEST_F(RunCommand, RetargetIsTheSupplementalPreset) {
+  const fs::path c = sample_root() / "out" / "sample";
+  const Outcome shortcut = run("retarget " + c.string() + " --frames 1-20 --quiet --out " +
+                               (out_ / "retarget").string());
+  ASSERT_EQ(shortcut.code, 0) << shortcut.output;
+  EXPECT_EQ(shortcut.output, "");
+  ASSERT_EQ(run(preset("supplemental_retarget.json") + case_sets() +
+                " --frames 1-20 --quiet --out " + (out_ / "run").string())
+                .code,
+            0);
+  for (const char* f :
+       {"rig.glb", "weights.csv", "weights_base.csv", "report.json", "rig/neutral.obj"})
+    EXPECT_EQ(read_file(out_ / "retarget" / f), read_file(out_ / "run" / f)) << f;
+}
+
+// Its options set the nodes' parameters (checked by their specs) and change the result.
+TEST_F(RunCommand, RetargetOptionsSetNodeParameters) {
+  const fs::path c = sample_root() / "out" / "sample";
+  const Outcome none =
+      run("retarget " + c.string() + " --strategy none --frames 1-20 --out " + out_.string());
+  ASSERT_EQ(none.code, 0) << none.output;
+  EXPECT_NE(none.output.find("facegraph retarget: [1]"), std::string::npos) << none.output;
+  const auto report = nlohmann::json::parse(read_file(out_ / "report.json"));
+  EXPECT_EQ(report["summary"]["shapes_added"], 0);
+  EXPECT_EQ(report["options"]["strategy"], "none");
+
+  Outcome bad = run("retarget " + c.string() + " --strategy sideways --out " + out_.string());
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--strategy"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("per_frame"), std::string::npos) << bad.output;  // lists the choices
+  bad = run("retarget " + c.string() + " --variance-kept 7 --out " + out_.string());
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--variance-kept"), std::string::npos) << bad.output;
+  fs::create_directories(out_ / "not_a_case");
+  bad = run("retarget " + (out_ / "not_a_case").string() + " --out " + out_.string());
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("no source animation"), std::string::npos) << bad.output;
+  // The option docs are the node parameters' own.
+  const Outcome help = run("retarget --help");
+  EXPECT_NE(help.output.find("Shell Sculpt strategy"), std::string::npos) << help.output;
+}
+
+// Progress: a bar redrawn in place on a terminal (a pty from util-linux `script`), one line per
+// finished node otherwise.
+TEST_F(RunCommand, ProgressIsABarOnATerminalAndLinesOtherwise) {
+  const std::string args =
+      preset("base_retarget.json") + case_sets() + " --frames 1-5 --out " + out_.string();
+  const Outcome piped = run(args);
+  ASSERT_EQ(piped.code, 0) << piped.output;
+  EXPECT_NE(piped.output.find("facegraph run: [1] "), std::string::npos) << piped.output;
+  EXPECT_EQ(piped.output.find('\r'), std::string::npos) << piped.output;
+
+  if (std::system("script --version >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "util-linux `script` is not installed (it provides the pseudo-terminal)";
+  Outcome tty;
+  const std::string command =
+      "script -q -e -c \"" + kProgram.string() + " " + args + "\" /dev/null < /dev/null";
+  FILE* p = ::popen(command.c_str(), "r");
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) tty.output.append(buf, n);
+  const int status = ::pclose(p);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << tty.output;
+  EXPECT_NE(tty.output.find("\r[##"), std::string::npos) << tty.output;
+  EXPECT_NE(tty.output.find("\033[K"), std::string::npos) << tty.output;
+  EXPECT_EQ(tty.output.find("facegraph run: [1] "), std::string::npos) << tty.output;
+  EXPECT_NE(tty.output.find("done in"), std::string::npos) << tty.output;
+}
+
+// samples/smooth_rig.json: a rig refined by OpenSubdiv with every shape carried, as glTF and OBJ;
+// a relative --set path is relative to the current folder.
+TEST_F(RunCommand, SmoothRigPresetWritesTheSubdividedRig) {
+  const fs::path target = sample_root() / "out" / "sample" / "target";
+  const fs::path relative = fs::relative(target, fs::current_path());
+  const Outcome o =
+      run("run " + (kSamples / "smooth_rig.json").string() + " --set rig=" + relative.string() +
+          " --set levels=1 --out " + out_.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  SubdivisionOptions options;
+  options.levels = 1;
+  const Rig expected = subdivide_rig(read_rig(target), options);
+  const Rig obj = read_rig(out_ / "rig_smooth");
+  EXPECT_EQ(obj.shape_names, expected.shape_names);
+  ASSERT_EQ(obj.num_vertices(), expected.num_vertices());
+  EXPECT_EQ(obj.neutral.V, expected.neutral.V);  // OBJ numbers are written exactly
+  const Rig glb = read_gltf_rig(out_ / "rig_smooth.glb");
+  EXPECT_EQ(glb.shape_names, expected.shape_names);
+}
+
 TEST_F(RunCommand, HelpOnEveryCommand) {
-  for (const char* cmd : {"run", "validate", "nodes"}) {
+  for (const char* cmd : {"run", "validate", "nodes", "sample", "retarget"}) {
     const Outcome o = run(std::string(cmd) + " --help");
     EXPECT_EQ(o.code, 0) << cmd;
     EXPECT_NE(o.output.find("Usage"), std::string::npos) << o.output;
