@@ -50,8 +50,16 @@ void apply_set(graph::Graph& g, const std::string& assignment) {
   if (!known)
     throw InputError("--set " + name + ": the graph exposes no parameter '" + name +
                      "' (it exposes: " + exposed_names(g) + ")");
+  // A path typed on the command line is relative to the current folder, as in any program (paths
+  // inside a preset stay relative to the preset's folder).
+  const graph::ParamSpec spec = g.exposed_spec(name);
+  const bool relative_path =
+      spec.kind == graph::ParamKind::Path && !text.empty() && fs::path(text).is_relative();
   try {
-    g.set_exposed(name, graph::parse_param(g.exposed_spec(name), text, "--set " + name));
+    g.set_exposed(name,
+                  graph::parse_param(
+                      spec, relative_path ? fs::absolute(text).lexically_normal().string() : text,
+                      "--set " + name));
   } catch (const graph::EditError& e) {
     throw InputError(e.what());
   }
@@ -92,8 +100,12 @@ void check_exposed_inputs(const graph::Graph& g) {
 // Progress lines: a bar on a terminal, one line per finished node otherwise, or JSON lines.
 class ProgressPrinter final : public graph::GraphObserver {
  public:
-  ProgressPrinter(const graph::Graph& g, std::string log, bool quiet)
-      : graph_(g), json_(log == "json"), quiet_(quiet), tty_(isatty(fileno(stderr)) != 0) {
+  ProgressPrinter(const graph::Graph& g, std::string log, bool quiet, std::string command)
+      : graph_(g),
+        command_(std::move(command)),
+        json_(log == "json"),
+        quiet_(quiet),
+        tty_(isatty(fileno(stderr)) != 0) {
     total_ = g.nodes().size();
   }
   void evaluation_state_changed(graph::NodeId id, graph::NodeState state) override {
@@ -115,7 +127,7 @@ class ProgressPrinter final : public graph::GraphObserver {
       std::cerr << "\r[" << std::string(filled, '#') << std::string(width - filled, ' ') << "] "
                 << done_ << " " << name << "\033[K" << std::flush;
     } else {
-      std::cerr << "facegraph run: [" << done_ << "] " << name
+      std::cerr << command_ << ": [" << done_ << "] " << name
                 << (state == graph::NodeState::Clean ? " done" : " failed") << "\n";
     }
   }
@@ -125,6 +137,7 @@ class ProgressPrinter final : public graph::GraphObserver {
 
  private:
   const graph::Graph& graph_;
+  std::string command_;
   bool json_, quiet_, tty_;
   std::mutex mutex_;
   size_t done_ = 0, total_ = 0;
@@ -202,18 +215,22 @@ std::unique_ptr<graph::Graph> prepare_graph(const RunOptions& o) {
   } catch (const graph::PresetError& e) {
     throw InputError(e.what());
   }
-  for (const std::string& s : o.sets) apply_set(*g, s);
+  apply_run_options(*g, o);
+  return g;
+}
+
+void apply_run_options(graph::Graph& g, const RunOptions& o) {
+  for (const std::string& s : o.sets) apply_set(g, s);
   if (!o.frames.empty()) {
     nodes::parse_frame_range(o.frames, "--frames");
-    for (graph::NodeId id : nodes_of_type(*g, nodes::kLoadAnimation))
-      g->set_param(id, "frames", o.frames);
+    for (graph::NodeId id : nodes_of_type(g, nodes::kLoadAnimation))
+      g.set_param(id, "frames", o.frames);
   }
-  for (graph::NodeId id : nodes_of_type(*g, nodes::kExport)) {
-    const fs::path path = std::get<std::string>(g->param(id, "path"));
-    if (path.is_relative()) g->set_param(id, "path", (fs::path(o.out) / path).string());
+  for (graph::NodeId id : nodes_of_type(g, nodes::kExport)) {
+    const fs::path path = std::get<std::string>(g.param(id, "path"));
+    if (path.is_relative()) g.set_param(id, "path", (fs::path(o.out) / path).string());
   }
-  check_exposed_inputs(*g);
-  return g;
+  check_exposed_inputs(g);
 }
 
 int run_graph(const RunOptions& o) {
@@ -224,6 +241,11 @@ int run_graph(const RunOptions& o) {
     std::cerr << "facegraph run: error: " << e.what() << "\n";
     return 2;
   }
+  return run_prepared_graph(*g, o);
+}
+
+int run_prepared_graph(graph::Graph& graph, const RunOptions& o, const std::string& command) {
+  graph::Graph* g = &graph;
   // Core's parallel loops (TBB) and the graph's executor share the thread limit; chunking is
   // fixed by frame counts, so results do not depend on it.
   std::optional<tbb::global_control> limit;
@@ -238,12 +260,12 @@ int run_graph(const RunOptions& o) {
   for (graph::NodeId id : exports) targets.push_back({id, "path"});
   for (graph::NodeId id : reports) targets.push_back({id, "report"});
   if (targets.empty()) {
-    std::cerr << "facegraph run: error: " << o.graph_file
+    std::cerr << command << ": error: " << o.graph_file
               << ": the graph has no Export or Error Report node, nothing to run\n";
     return 2;
   }
 
-  ProgressPrinter progress(*g, o.log, o.quiet);
+  ProgressPrinter progress(*g, o.log, o.quiet, command);
   g->add_observer(&progress);
   const auto start = std::chrono::steady_clock::now();
   const std::vector<graph::EvalResult> results = evaluator.evaluate(targets);
@@ -262,7 +284,7 @@ int run_graph(const RunOptions& o) {
       if (o.log == "json")
         std::cerr << json{{"event", "error"}, {"message", e}}.dump() << "\n";
       else
-        std::cerr << "facegraph run: error: " << e << "\n";
+        std::cerr << command << ": error: " << e << "\n";
     }
     return 1;
   }
