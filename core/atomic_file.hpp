@@ -13,6 +13,8 @@ namespace fg {
 // Creates missing parent folders. On any failure (the callback throws, the disk is full, the
 // folder is not writable) the temporary file is removed, `path` keeps its earlier content, and
 // an InputError naming `path` is thrown (the callback's own exception is rethrown as is).
+// The first write into a folder also removes the temporaries there of processes that no longer
+// run (killed mid-write), so a crash leaves no stray file once the next run writes there.
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(std::ostream&)>& write);
 
