@@ -135,7 +135,12 @@ Mesh read_obj(const std::filesystem::path& path) {
                      std::to_string(vertex_count) + " 'v' and " +
                      std::to_string(scan.face_sizes.size()) + " 'f' lines");
   }
-  if (vertex_count == 0) throw InputError(path.string() + ": empty mesh (no vertices)");
+  if (vertex_count == 0) {
+    // A binary file (a .glb or .fbx under the wrong name) has no 'v' lines either: say so.
+    if (text.find('\0') != std::string::npos)
+      throw InputError(path.string() + ": not an OBJ file (binary data, no 'v' lines)");
+    throw InputError(path.string() + ": empty mesh (no vertices)");
+  }
   if (faces.face_sizes.empty()) throw InputError(path.string() + ": empty mesh (no faces)");
 
   Mesh mesh;
