@@ -115,6 +115,21 @@ std::map<size_t, std::string> queued_tasks(const std::string& job) {
   return tasks;
 }
 
+std::string accounted_state(const std::string& job, size_t index) {
+  try {
+    const CommandResult r =
+        run_command({"sacct", "-n", "-P", "-X", "-j", job + "_" + std::to_string(index), "-o",
+                     "State,ExitCode"});
+    std::string line = first_line(r.out);
+    if (r.exit_code != 0 || line.empty()) return "";
+    for (char& c : line)
+      if (c == '|') c = ' ';
+    return line;
+  } catch (const InputError&) {
+    return "";  // no sacct on this machine
+  }
+}
+
 std::vector<ShotOutcome> wait_slurm(const BatchState& state, const fs::path& dir) {
   std::string last;
   for (;;) {

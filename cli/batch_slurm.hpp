@@ -38,6 +38,10 @@ BatchState submit_slurm(const BatchManifest& manifest, const SlurmOptions& optio
 // the job has left the queue.
 std::map<std::size_t, std::string> queued_tasks(const std::string& job);
 
+// sacct's "STATE EXITCODE" of one finished array task (e.g. "TIMEOUT 0:0"), or "" when the
+// cluster keeps no accounting (or sacct is absent).
+std::string accounted_state(const std::string& job, std::size_t index);
+
 // Polls squeue until the job has left the queue (progress lines on stderr), then returns the
 // outcomes from the shots' records.
 std::vector<ShotOutcome> wait_slurm(const BatchState& state, const std::filesystem::path& dir);

@@ -80,10 +80,13 @@ std::vector<ShotOutcome> batch_outcomes(const BatchState& state, const fs::path&
     std::optional<ShotRecord> record = read_shot_record(shot.out);
     if (slurm && record && record->job != state.job) record.reset();  // an earlier run's
     ShotOutcome outcome = outcome_of(shot, record);
-    if (slurm && !record)
-      outcome.note = "no result from task " + state.job + "_" + std::to_string(i) + "; see " +
+    if (slurm && !record) {
+      const std::string accounted = accounted_state(state.job, i);
+      outcome.note = "no result from task " + state.job + "_" + std::to_string(i) +
+                     (accounted.empty() ? "" : " (Slurm: " + accounted + ")") + "; see " +
                      (dir / "logs" / ("task-" + std::to_string(i) + ".out")).string() + " and " +
                      (shot.out / kShotLogFile).string();
+    }
     outcomes.push_back(std::move(outcome));
   }
   return outcomes;

@@ -95,12 +95,12 @@ std::string summary_table(const std::vector<ShotOutcome>& outcomes) {
 }
 
 int summary_exit_code(const std::vector<ShotOutcome>& outcomes) {
-  bool waiting = false;
+  bool failed = false, waiting = false;
   for (const ShotOutcome& o : outcomes) {
-    if (o.status == "failed" || o.status == "cancelled") return 1;
+    failed = failed || o.status == "failed" || o.status == "cancelled";
     waiting = waiting || o.status == "pending" || o.status == "running";
   }
-  return waiting ? 3 : 0;
+  return waiting ? 3 : failed ? 1 : 0;
 }
 
 }  // namespace fg::cli

@@ -26,7 +26,8 @@ ShotOutcome outcome_of(const BatchShot& shot, const std::optional<ShotRecord>& r
 // The table (with each shot's OUT/report.json figures when it exists) and a closing count line.
 std::string summary_table(const std::vector<ShotOutcome>& outcomes);
 
-// 0 every shot done or skipped, 1 any failed or cancelled, 3 some still pending or running.
+// 3 while any shot is pending or running (the batch is not over), else 1 if any failed or was
+// cancelled, else 0.
 int summary_exit_code(const std::vector<ShotOutcome>& outcomes);
 
 }  // namespace fg::cli

@@ -4,7 +4,9 @@
 // and nothing of ours may be left running.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <regex>
+#include <thread>
 
 #include "tests/cli/batch_case.hpp"
 #include "tests/cli/slurm_cluster.hpp"
@@ -68,6 +70,27 @@ TEST(BatchSlurm, FourShotArrayJobOnALocalCluster) {
     const ProcessResult again = run_batch(dir / "shots.csv", slurm_args, cluster.env());
     EXPECT_EQ(again.exit_code, 0) << again.out << again.err;
     EXPECT_NE(again.out.find("4 shots: 4 skipped"), std::string::npos) << again.out;
+
+    // A task cancelled before it ran leaves no record of this job: --status says it failed.
+    const ProcessResult forced = run_batch(
+        dir / "shots.csv",
+        {"--engine", "slurm", "--batch-dir", batch_dir.string(), "--max-parallel", "2", "--force"},
+        cluster.env());
+    ASSERT_EQ(forced.exit_code, 0) << forced.err;
+    ASSERT_TRUE(std::regex_search(forced.out, match, std::regex("submitted Slurm job ([0-9]+)")));
+    const std::string forced_job = match[1];
+    EXPECT_EQ(run_process({"scancel", forced_job + "_3"}, cluster.env()).exit_code, 0);
+    ProcessResult later;
+    for (int poll = 0; poll < 600; ++poll) {
+      later =
+          run_process({facegraph_binary(), "batch", "--status", batch_dir.string()}, cluster.env());
+      if (later.exit_code != 3) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    EXPECT_EQ(later.exit_code, 1) << later.out << later.err;
+    EXPECT_NE(later.out.find("4 shots: 3 done, 1 failed"), std::string::npos) << later.out;
+    EXPECT_NE(later.out.find("no result from task " + forced_job + "_3"), std::string::npos)
+        << later.out;
 
     const ProcessResult bad =
         run_batch(dir / "shots.csv", {"--engine", "slurm", "--partition", "nosuch"}, cluster.env());

@@ -45,7 +45,7 @@ class SlurmCluster {
     std::string missing;
     if (getuid() != 0) missing += "root (munged runs as user munge, slurmd as root); ";
     for (const char* program :
-         {"munged", "slurmctld", "slurmd", "sbatch", "squeue", "sinfo", "setpriv"})
+         {"munged", "slurmctld", "slurmd", "sbatch", "squeue", "sinfo", "scancel", "setpriv"})
       if (find_program(program).empty())
         missing += std::string(program) + " (" +
                    (std::string(program) == "munged"    ? "Debian package munge"
