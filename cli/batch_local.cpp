@@ -85,7 +85,13 @@ std::vector<ShotOutcome> run_local(const BatchManifest& manifest, const LocalOpt
       for (const auto& [pid, index] : running) kill(pid, SIGTERM);
     }
     while (!stopping && next < count && running.size() < jobs) {
-      running[spawn_quiet(task_command(manifest, next, threads, options.force))] = next;
+      try {
+        running[spawn_quiet(task_command(manifest, next, threads, options.force))] = next;
+      } catch (const std::exception& e) {
+        outcomes[next] = {manifest.shots[next].name, manifest.shots[next].out, "failed", -1,
+                          e.what()};
+        ++finished;
+      }
       started[next++] = true;
     }
     int status = 0;

@@ -50,6 +50,18 @@ void run_batch(BatchOptions& o) {
       throw ExitCode{code};
     return;
   }
+  if (o.engine == "local") {
+    const SlurmOptions& s = o.slurm;
+    for (const auto& [given, name] : {std::pair{!s.partition.empty(), "--partition"},
+                                      {!s.time.empty(), "--time"},
+                                      {!s.mem.empty(), "--mem"},
+                                      {s.max_parallel > 0, "--max-parallel"},
+                                      {!s.sbatch_args.empty(), "--sbatch-arg"},
+                                      {o.wait, "--wait"}})
+      if (given) throw InputError(std::string(name) + " applies to --engine slurm only");
+  } else if (o.jobs > 0) {
+    throw InputError("--jobs applies to --engine local only (use --max-parallel on Slurm)");
+  }
   const BatchManifest manifest = read_manifest(o.graph, o.manifest);
   const std::filesystem::path dir = o.batch_dir.empty() ? default_batch_dir(manifest.manifest_file)
                                                         : std::filesystem::path(o.batch_dir);

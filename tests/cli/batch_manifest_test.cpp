@@ -95,3 +95,24 @@ TEST(BatchStatus, FolderWithoutABatchIsAnError) {
 
 }  // namespace
 }  // namespace fg::testing
+
+namespace fg::testing {
+namespace {
+
+TEST(BatchOptions, EngineOptionsAreCheckedAgainstTheEngine) {
+  TempFolder dir;
+  write_text(dir / "shots.csv", "shot,out\na,a\n");
+  for (const auto& [args, message] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--partition", "anim"}, "--partition applies to --engine slurm only"},
+           {{"--wait"}, "--wait applies to --engine slurm only"},
+           {{"--engine", "slurm", "--jobs", "3"}, "--jobs applies to --engine local only"},
+           {{"--engine", "pbs"}, "--engine"}}) {
+    const ProcessResult r = run_batch(dir / "shots.csv", args);
+    EXPECT_EQ(r.exit_code, 2) << message;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "a"));
+}
+
+}  // namespace
+}  // namespace fg::testing
