@@ -162,10 +162,12 @@ QStringList GraphScene::selected_names() const {
 }
 
 void GraphScene::select_nodes(const QStringList& names) {
-  const QSignalBlocker block(this);
-  clearSelection();
-  for (const QString& name : names)
-    if (NodeItem* item = node_item(name)) item->setSelected(true);
+  {
+    const QSignalBlocker block(this);  // one notification, not one per item
+    clearSelection();
+    for (const QString& name : names)
+      if (NodeItem* item = node_item(name)) item->setSelected(true);
+  }
   emit selected_nodes_changed(selected_names());
 }
 

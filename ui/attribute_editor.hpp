@@ -1,0 +1,85 @@
+// The attribute editor: the selected node's name, bypass switch and parameters, one widget per
+// graph::ParamSpec — check box (Bool), spin box plus slider when ranged (Int, Double), combo box
+// (Enum), line edit (String, Doubles as "1, 2, 3"), line edit with a file / folder dialog
+// (Path). The doc string is the tooltip; parameters exposed (promoted) on the graph are marked
+// with their public name. Every change is a document edit, so it is undoable; slider drags merge
+// into one undo step. Widgets follow the model (undo, other views) without echoing edits back.
+#pragma once
+
+#include <QString>
+#include <QWidget>
+#include <functional>
+#include <map>
+#include <string>
+
+#include "graph/graph.hpp"
+#include "graph/param.hpp"
+
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QFormLayout;
+class QLabel;
+class QLineEdit;
+class QSlider;
+class QSpinBox;
+class QToolButton;
+
+namespace fg::ui {
+
+class GraphDocument;
+
+class AttributeEditor : public QWidget {
+  Q_OBJECT
+ public:
+  // Picks a path for a Path parameter (`folder`: a directory is wanted); "" keeps the value.
+  using PathChooser =
+      std::function<QString(const graph::ParamSpec& spec, const QString& current, bool folder)>;
+
+  explicit AttributeEditor(GraphDocument& document, QWidget* parent = nullptr);
+  ~AttributeEditor() override;
+
+  void show_node(const QString& name);  // "" shows nothing
+  QString node() const { return node_; }
+  // A file dialog by default; tests substitute their own.
+  void set_path_chooser(PathChooser chooser) { choose_path_ = std::move(chooser); }
+
+  // The widgets of one parameter (null where the kind has none), for tests and tooling.
+  struct Row {
+    graph::ParamSpec spec;
+    QLabel* label = nullptr;
+    QCheckBox* check = nullptr;
+    QSpinBox* int_spin = nullptr;
+    QDoubleSpinBox* double_spin = nullptr;
+    QSlider* slider = nullptr;
+    QComboBox* combo = nullptr;
+    QLineEdit* line = nullptr;
+    QToolButton* browse = nullptr;
+    QString exposed_as;  // public name when exposed
+  };
+  const Row* row(const QString& param) const;
+  QLineEdit* name_edit() const { return name_edit_; }
+  QCheckBox* enabled_check() const { return enabled_check_; }
+
+ private:
+  void rebuild();
+  void refresh(const QString& param);  // one row ("" all) from the model
+  void build_row(const graph::ParamSpec& spec, const QString& exposed_as);
+  void commit(const QString& param, const graph::ParamValue& value, bool merge = false);
+  void commit_text(const QString& param, const QString& text);
+  void browse(const QString& param, bool folder);
+  graph::NodeId current_id() const;
+
+  GraphDocument& document_;
+  QString node_;
+  QWidget* body_ = nullptr;
+  QFormLayout* form_ = nullptr;
+  QLineEdit* name_edit_ = nullptr;
+  QLabel* type_label_ = nullptr;
+  QCheckBox* enabled_check_ = nullptr;
+  std::map<QString, Row> rows_;
+  PathChooser choose_path_;
+  bool refreshing_ = false;  // widgets being set from the model: not an edit
+};
+
+}  // namespace fg::ui

@@ -1,0 +1,433 @@
+#include "ui/main_window.hpp"
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDateTime>
+#include <QDockWidget>
+#include <QElapsedTimer>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QLabel>
+#include <QMenuBar>
+#include <QPlainTextEdit>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSettings>
+#include <QStatusBar>
+#include <QUndoStack>
+#include <memory>
+#include <set>
+
+#include "cli/graph_runner.hpp"
+#include "graph/evaluator.hpp"
+#include "ui/attribute_editor.hpp"
+#include "ui/autosave.hpp"
+#include "ui/evaluation_worker.hpp"
+#include "ui/graph_document.hpp"
+#include "ui/graph_scene.hpp"
+#include "ui/graph_view.hpp"
+#include "ui/node_item.hpp"
+#include "ui/views/inspector_panel.hpp"
+
+namespace fg::ui {
+namespace {
+
+constexpr int kMaxRecent = 8;
+constexpr const char* kRecentKey = "recent_files";
+
+QMessageBox::StandardButton ask_with_box(const QString& title, const QString& question,
+                                         QMessageBox::StandardButtons buttons) {
+  return QMessageBox::question(QApplication::activeWindow(), title, question, buttons);
+}
+
+// Every leaf of the graph: nodes without outputs (exporters) for their effect, and the outputs
+// of nodes nothing consumes (Output nodes, reports).
+std::vector<graph::Plug> leaf_plugs(const graph::Graph& g) {
+  std::set<graph::NodeId> consumed;
+  for (const graph::Wire& w : g.wires()) consumed.insert(w.from.node);
+  std::vector<graph::Plug> plugs;
+  for (graph::NodeId id : g.nodes()) {
+    const auto node = g.node(id);
+    if (node->outputs().empty())
+      plugs.push_back({id, ""});
+    else if (!consumed.count(id))
+      for (const graph::PortSpec& p : node->outputs()) plugs.push_back({id, p.name});
+  }
+  return plugs;
+}
+
+}  // namespace
+
+MainWindow::MainWindow(QWidget* parent) : MainWindow(cli::face_registry(), parent) {}
+
+MainWindow::MainWindow(const graph::Registry& registry, QWidget* parent)
+    : QMainWindow(parent), registry_(registry), prompt_(ask_with_box) {
+  document_ = new GraphDocument(registry_, this);
+  scene_ = new GraphScene(*document_, this);
+  view_ = new GraphView(scene_, this);
+  setCentralWidget(view_);
+  attributes_ = new AttributeEditor(*document_, this);
+  log_ = new QPlainTextEdit(this);
+  log_->setReadOnly(true);
+  log_->setMaximumBlockCount(5000);
+#ifdef FACEGRAPH_HAS_UI_VIEWS
+  inspector_ = new InspectorPanel(this);
+#endif
+  build_docks();
+  build_menus();
+
+  progress_ = new QProgressBar(this);
+  progress_->setRange(0, 1000);
+  progress_->setMaximumWidth(220);
+  progress_->setTextVisible(false);
+  cancel_button_ = new QPushButton("Cancel", this);
+  status_label_ = new QLabel(this);
+  statusBar()->addWidget(status_label_, 1);
+  statusBar()->addPermanentWidget(progress_);
+  statusBar()->addPermanentWidget(cancel_button_);
+  progress_->hide();
+  cancel_button_->hide();
+  connect(cancel_button_, &QPushButton::clicked, this, &MainWindow::cancel_evaluation);
+
+  connect(document_, &GraphDocument::edit_failed, this,
+          [this](const QString& message) { log("error: " + message); });
+  connect(document_, &GraphDocument::modified_changed, this, &MainWindow::update_title);
+  connect(document_, &GraphDocument::file_path_changed, this, &MainWindow::update_title);
+  connect(document_, &GraphDocument::state_changed, this, [this] { update_progress(); });
+  connect(document_, &GraphDocument::progress_changed, this, [this] { update_progress(); });
+  connect(scene_, &GraphScene::selected_nodes_changed, this, [this](const QStringList& names) {
+    attributes_->show_node(names.size() == 1 ? names[0] : QString());
+    request_inspection();
+  });
+  resize(1280, 800);
+  update_title();
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::build_docks() {
+  auto dock = [this](const QString& title, QWidget* widget, Qt::DockWidgetArea area) {
+    auto* d = new QDockWidget(title, this);
+    d->setObjectName(title);
+    d->setWidget(widget);
+    addDockWidget(area, d);
+    return d;
+  };
+  QDockWidget* attributes = dock("Attributes", attributes_, Qt::RightDockWidgetArea);
+  if (inspector_) {
+    QDockWidget* inspector = dock("Inspector", inspector_, Qt::RightDockWidgetArea);
+    splitDockWidget(attributes, inspector, Qt::Vertical);
+  }
+  dock("Log", log_, Qt::BottomDockWidgetArea);
+  resizeDocks({attributes}, {380}, Qt::Horizontal);
+}
+
+void MainWindow::build_menus() {
+  QMenu* file = menuBar()->addMenu("&File");
+  file->addAction("&New", QKeySequence::New, this, &MainWindow::new_document);
+  file->addAction("&Open...", QKeySequence::Open, this, &MainWindow::choose_and_open);
+  recent_menu_ = file->addMenu("Open &Recent");
+  rebuild_recent_menu();
+  file->addAction("&Save", QKeySequence::Save, this, [this] { save_preset(); });
+  file->addAction("Save &As...", QKeySequence::SaveAs, this, [this] { choose_and_save(); });
+  file->addSeparator();
+  file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
+
+  QMenu* edit = menuBar()->addMenu("&Edit");
+  QAction* undo = document_->undo_stack()->createUndoAction(this, "&Undo");
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = document_->undo_stack()->createRedoAction(this, "&Redo");
+  redo->setShortcuts({QKeySequence::Redo, QKeySequence(Qt::CTRL | Qt::Key_Y)});
+  edit->addAction(undo);
+  edit->addAction(redo);
+  edit->addSeparator();
+  for (QAction* a : {view_->copy_action(), view_->paste_action(), view_->duplicate_action(),
+                     view_->delete_action(), view_->bypass_action(), view_->group_action()})
+    edit->addAction(a);
+
+  QMenu* view = menuBar()->addMenu("&View");
+  view->addAction(view_->frame_selected_action());
+  view->addAction(view_->frame_all_action());
+  view->addSeparator();
+  for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
+
+  QMenu* run = menuBar()->addMenu("E&valuate");
+  run->addAction("&Evaluate", QKeySequence(Qt::CTRL | Qt::Key_Return), this, &MainWindow::evaluate);
+  run->addAction("&Cancel", QKeySequence(Qt::Key_Escape), this, &MainWindow::cancel_evaluation);
+}
+
+InspectorPanel* MainWindow::inspector() const {
+  return inspector_;
+}
+GraphDocument* MainWindow::document() const {
+  return document_;
+}
+
+void MainWindow::log(const QString& message) {
+  log_->appendPlainText(QDateTime::currentDateTime().toString("HH:mm:ss  ") + message);
+}
+
+void MainWindow::update_title() {
+  const QString path = document_->file_path();
+  setWindowTitle((path.isEmpty() ? QString("untitled") : QFileInfo(path).fileName()) +
+                 "[*] - facegraph-editor");
+  setWindowModified(document_->is_modified());
+}
+
+// --- files ---
+
+bool MainWindow::maybe_save() {
+  if (!document_->is_modified()) return true;
+  const auto answer = prompt_("Unsaved changes", "The graph has unsaved changes. Save them first?",
+                              QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+  if (answer == QMessageBox::Cancel) return false;
+  if (answer == QMessageBox::Save) return save_preset();
+  document_->discard_recovery();
+  return true;
+}
+
+void MainWindow::new_document() {
+  if (!maybe_save()) return;
+  cancel_evaluation();
+  document_->new_document();
+  log("new graph");
+}
+
+bool MainWindow::open_preset(const QString& path) {
+  cancel_evaluation();
+  try {
+    const QString recovery = pending_recovery(path);
+    if (!recovery.isEmpty() &&
+        prompt_("Recover unsaved edits",
+                "The last session ended with unsaved edits of " + QFileInfo(path).fileName() +
+                    " (autosaved " +
+                    QFileInfo(recovery).lastModified().toString("yyyy-MM-dd HH:mm:ss") +
+                    "). Recover them?",
+                QMessageBox::Yes | QMessageBox::No) == QMessageBox::Yes) {
+      document_->recover(path);
+      log("recovered unsaved edits of " + path + " from " + recovery);
+    } else {
+      document_->open(path);
+      if (!recovery.isEmpty()) discard_recovery(path);
+      log("opened " + path);
+    }
+  } catch (const std::exception& e) {
+    log("error: " + QString::fromUtf8(e.what()));
+    return false;
+  }
+  add_recent(document_->file_path());
+  view_->frame_all();
+  return true;
+}
+
+void MainWindow::offer_untitled_recovery() {
+  if (pending_recovery({}).isEmpty()) return;
+  if (prompt_("Recover unsaved edits",
+              "The last session ended with an unsaved untitled graph. Recover it?",
+              QMessageBox::Yes | QMessageBox::No) == QMessageBox::Yes) {
+    try {
+      document_->recover({});
+      log("recovered the unsaved untitled graph");
+      view_->frame_all();
+    } catch (const std::exception& e) {
+      log("error: " + QString::fromUtf8(e.what()));
+    }
+  } else {
+    discard_recovery({});
+  }
+}
+
+bool MainWindow::save_preset() {
+  if (document_->file_path().isEmpty()) return choose_and_save();
+  return save_preset_as(document_->file_path());
+}
+
+bool MainWindow::save_preset_as(const QString& path) {
+  try {
+    document_->save_as(path);
+  } catch (const std::exception& e) {
+    log("error: " + QString::fromUtf8(e.what()));
+    return false;
+  }
+  add_recent(document_->file_path());
+  log("saved " + document_->file_path());
+  return true;
+}
+
+void MainWindow::choose_and_open() {
+  if (!maybe_save()) return;
+  const QString path = QFileDialog::getOpenFileName(this, "Open preset", {}, "Presets (*.json)");
+  if (!path.isEmpty()) open_preset(path);
+}
+
+bool MainWindow::choose_and_save() {
+  const QString path = QFileDialog::getSaveFileName(this, "Save preset as", document_->file_path(),
+                                                    "Presets (*.json)");
+  return !path.isEmpty() && save_preset_as(path);
+}
+
+QStringList MainWindow::recent_files() const {
+  return QSettings().value(kRecentKey).toStringList();
+}
+
+void MainWindow::add_recent(const QString& path) {
+  if (path.isEmpty()) return;
+  QStringList files = recent_files();
+  files.removeAll(path);
+  files.prepend(path);
+  while (files.size() > kMaxRecent) files.removeLast();
+  QSettings().setValue(kRecentKey, files);
+  rebuild_recent_menu();
+}
+
+void MainWindow::rebuild_recent_menu() {
+  recent_menu_->clear();
+  for (const QString& path : recent_files())
+    recent_menu_->addAction(path, this, [this, path] {
+      if (maybe_save()) open_preset(path);
+    });
+  recent_menu_->setEnabled(!recent_menu_->isEmpty());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!maybe_save()) {
+    event->ignore();
+    return;
+  }
+  cancel_evaluation();
+  event->accept();
+}
+
+// --- evaluation ---
+
+bool MainWindow::evaluating() const {
+  return evaluating_;
+}
+
+void MainWindow::evaluate() {
+  if (evaluating_) cancel_evaluation();
+  const graph::Graph& g = document_->graph();
+  const std::vector<graph::Plug> plugs = leaf_plugs(g);
+  if (plugs.empty()) {
+    log("nothing to evaluate: the graph is empty");
+    emit evaluation_finished(false);
+    return;
+  }
+  evaluated_nodes_.clear();
+  for (graph::NodeId id : g.nodes())
+    if (g.state(id) != graph::NodeState::Clean) evaluated_nodes_.push_back(id);
+  evaluating_ = true;
+  progress_->setValue(0);
+  progress_->show();
+  cancel_button_->show();
+  status_label_->setText("Evaluating...");
+  log(QString("evaluating %1 outputs").arg(plugs.size()));
+  auto timer = std::make_shared<QElapsedTimer>();
+  timer->start();
+  document_->worker().submit(
+      document_->shared_graph(), plugs,
+      [this, timer](const std::vector<graph::EvalResult>& results) {
+        evaluating_ = false;
+        progress_->hide();
+        cancel_button_->hide();
+        bool cancelled = false;
+        std::set<std::string> errors;
+        for (const graph::EvalResult& r : results) {
+          if (r.cancelled)
+            cancelled = true;
+          else if (!r.ok())
+            // The failing node's own message first: downstream errors only say "upstream failed".
+            errors.insert(r.cause.empty() || r.cause == r.error ? r.error
+                                                                : r.cause + "  [" + r.error + "]");
+        }
+        for (const std::string& e : errors) log("error: " + QString::fromStdString(e));
+        const bool ok = !cancelled && errors.empty();
+        const QString seconds =
+            QString::number(static_cast<double>(timer->elapsed()) / 1000.0, 'f', 2);
+        const QString summary = cancelled ? "evaluation cancelled"
+                                : ok      ? "evaluation finished in " + seconds + " s"
+                                     : QString("evaluation failed (%1 errors)").arg(errors.size());
+        log(summary);
+        status_label_->setText(summary);
+        emit evaluation_finished(ok);
+        request_inspection();
+      });
+}
+
+void MainWindow::cancel_evaluation() {
+  if (evaluating_) document_->worker().cancel();
+}
+
+void MainWindow::update_progress() {
+  if (!evaluating_ || evaluated_nodes_.empty()) return;
+  double done = 0;
+  const graph::Graph& g = document_->graph();
+  for (std::uint64_t id : evaluated_nodes_) {
+    NodeItem* item = scene_->node_item(id);
+    if (!item) continue;
+    const graph::NodeState s = g.state(id);
+    if (s == graph::NodeState::Clean || s == graph::NodeState::Failed)
+      done += 1;
+    else if (s == graph::NodeState::Computing)
+      done += item->progress();
+  }
+  progress_->setValue(static_cast<int>(1000 * done / static_cast<double>(evaluated_nodes_.size())));
+}
+
+// --- selection and inspection ---
+
+void MainWindow::select_node(const QString& node_name) {
+  scene_->select_nodes({node_name});
+  if (NodeItem* item = scene_->node_item(node_name)) view_->ensureVisible(item);
+}
+
+void MainWindow::request_inspection() {
+  const QStringList names = scene_->selected_names();
+  const std::uint64_t serial = ++inspection_serial_;
+  if (names.size() != 1) {
+#ifdef FACEGRAPH_HAS_UI_VIEWS
+    if (inspector_) inspector_->clear();
+#endif
+    return;
+  }
+  const std::shared_ptr<graph::Graph> graph = document_->shared_graph();
+  const graph::NodeId id = graph->find(names[0].toStdString());
+  if (id == graph::kNoNode) return;
+  const auto node = graph->node(id);
+  auto inspection = std::make_shared<Inspection>();
+  inspection->node_name = graph->name(id);
+  inspection->node_type = node->type_info().name;
+  // Only values already computed are fetched (cache hits); the rest show as not evaluated.
+  std::vector<graph::Plug> plugs;
+  std::vector<InspectedPort*> targets;
+  for (const graph::PortSpec& p : node->inputs()) {
+    inspection->inputs.push_back({p.name, p.type, nullptr});
+    if (auto source = graph->source({id, p.name});
+        source && graph->state(source->node) == graph::NodeState::Clean)
+      plugs.push_back(*source);
+  }
+  for (const graph::PortSpec& p : node->outputs()) {
+    inspection->outputs.push_back({p.name, p.type, nullptr});
+    if (graph->state(id) == graph::NodeState::Clean) plugs.push_back({id, p.name});
+  }
+  for (InspectedPort& p : inspection->inputs)
+    if (auto source = graph->source({id, p.name});
+        source && graph->state(source->node) == graph::NodeState::Clean)
+      targets.push_back(&p);
+  if (graph->state(id) == graph::NodeState::Clean)
+    for (InspectedPort& p : inspection->outputs) targets.push_back(&p);
+  document_->worker().submit(
+      graph, plugs,
+      [this, serial, inspection, targets](const std::vector<graph::EvalResult>& results) {
+        if (serial != inspection_serial_) return;  // the selection moved on
+        for (std::size_t i = 0; i < results.size() && i < targets.size(); ++i)
+          if (results[i].ok()) targets[i]->value = results[i].value;
+#ifdef FACEGRAPH_HAS_UI_VIEWS
+        if (inspector_) inspector_->inspect(*inspection);
+#endif
+        emit inspection_shown();
+      });
+}
+
+}  // namespace fg::ui
