@@ -11,16 +11,7 @@ bl_info = {
     "category": "Animation",
 }
 
-if "bpy" in locals():  # script reload: pick up edited submodules
-    import importlib
-
-    importlib.reload(engine)  # noqa: F821
-    importlib.reload(scene_io)  # noqa: F821
-    importlib.reload(ui)  # noqa: F821
-
-import bpy
-
-from . import engine, scene_io, ui  # noqa: E402,F401
+from . import ui
 
 
 def register():

@@ -9,6 +9,7 @@ values of weights.csv) and a supplemental shape's vertex positions against rig/s
 """
 
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -93,5 +94,6 @@ have = key_positions(key.key_blocks[shape])
 check(have.shape == want.shape, f"{shape}: {have.shape[0]} vertices, expected {want.shape[0]}")
 difference = float(numpy.abs(have - want).max())
 check(difference < 1e-5, f"{shape}: vertices differ from rig/shapes/{shape}.obj by {difference}")
+shutil.rmtree(tmp)
 print(f"gltf_import_test: {len(names)} shape keys ({len(added)} supplemental), {frames} keyframes "
       f"each, {shape} within {difference:.1e} of the OBJ")
