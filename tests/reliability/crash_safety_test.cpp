@@ -1,0 +1,124 @@
+// Crash safety: `facegraph run` of an export-heavy graph (the sample's target rig as OBJ shapes
+// and a .glb, 12 ground-truth frames as OBJs: 28 files, 13 MB) is killed with SIGKILL many
+// times, half of them right after the first temporary file of the atomic writer appears (so
+// mid-export), half after a random delay within an uninterrupted run's duration. After every
+// kill each file under a final name in OUT is byte-identical to the previous good output (the
+// inputs do not change, so a complete new file is identical too), none is missing, and the only
+// other files are the writer's own temporaries "<final>.tmp-<pid>-<n>" of the killed run. The
+// next complete run removes those (core/atomic_file.cpp cleans a dead process's temporaries).
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <random>
+#include <thread>
+
+#include "tests/core/temp_folder.hpp"
+#include "tests/nodes/sample_graph.hpp"
+#include "tests/reliability/program.hpp"
+
+namespace fg {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using testing::is_temporary_name;
+using testing::snapshot;
+
+const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new testing::SampleCaseCleanup);
+constexpr int kKills = 30;
+
+std::string export_graph() {
+  const fs::path sample = testing::sample_root() / "out" / "sample";
+  return R"({ "format_version": 1,
+  "nodes": [
+    { "name": "Rig", "type": "Load Rig", "type_version": 1,
+      "params": { "path": ")" +
+         (sample / "target").string() + R"(" } },
+    { "name": "Frames", "type": "Load Animation", "type_version": 1,
+      "params": { "path": ")" +
+         (sample / "truth").string() + R"(", "frames": "1-12" } },
+    { "name": "ExportShapes", "type": "Export", "type_version": 1,
+      "params": { "format": "obj_shapes", "path": "shapes" } },
+    { "name": "ExportFrames", "type": "Export", "type_version": 1,
+      "params": { "format": "obj_frames", "path": "frames" } },
+    { "name": "ExportRig", "type": "Export", "type_version": 1,
+      "params": { "format": "gltf", "path": "rig.glb" } } ],
+  "wires": [
+    { "from": "Rig.rig", "to": "ExportShapes.rig" },
+    { "from": "Rig.rig", "to": "ExportFrames.rig" },
+    { "from": "Frames.animation", "to": "ExportFrames.animation" },
+    { "from": "Rig.rig", "to": "ExportRig.rig" } ] })";
+}
+
+bool any_temporary_file(const fs::path& folder) {
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec))
+    if (is_temporary_name(it->path().filename().string())) return true;
+  return false;
+}
+
+TEST(CrashSafety, SigkillDuringExportLeavesThePreviousOutputsIntact) {
+  testing::TempFolder tmp;
+  const fs::path graph_file = tmp / "export.json";
+  write_file_atomically(graph_file, export_graph());
+  const fs::path out = tmp / "out";
+  const std::vector<std::string> args = {"run", graph_file.string(), "--out", out.string(),
+                                         "--quiet"};
+
+  const Clock::time_point start = Clock::now();
+  ASSERT_EQ(testing::run_program(args, tmp.path()).exit_code, 0);
+  const double run_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  const std::map<std::string, std::string> good = snapshot(out);
+  ASSERT_GE(good.size(), 25u);
+
+  std::mt19937 random(2011);
+  int mid_export_kills = 0;
+  for (int i = 0; i < kKills; ++i) {
+    SCOPED_TRACE("kill " + std::to_string(i));
+    const pid_t pid = testing::start_program(args);
+    if (i % 2 == 0) {
+      // Wait for the first temporary file (the export has begun), then a few milliseconds more.
+      const Clock::time_point deadline = Clock::now() + std::chrono::seconds(30);
+      while (!any_temporary_file(out) && Clock::now() < deadline &&
+             ::waitpid(pid, nullptr, WNOHANG) == 0)
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      std::this_thread::sleep_for(
+          std::chrono::microseconds(std::uniform_int_distribution<int>(0, 20000)(random)));
+    } else {
+      std::this_thread::sleep_for(std::chrono::duration<double>(
+          std::uniform_real_distribution<double>(0.0, run_seconds)(random)));
+    }
+    ::kill(pid, SIGKILL);
+    testing::wait_program(pid);
+
+    const std::map<std::string, std::string> now = snapshot(out);
+    bool temporaries = false;
+    for (const auto& [name, bytes] : now) {
+      if (is_temporary_name(name)) {
+        temporaries = true;
+        continue;
+      }
+      const auto it = good.find(name);
+      ASSERT_NE(it, good.end()) << name << " appeared under a final name";
+      ASSERT_TRUE(it->second == bytes) << name << " was damaged";
+    }
+    for (const auto& [name, bytes] : good) ASSERT_TRUE(now.count(name)) << name << " was lost";
+    if (temporaries) ++mid_export_kills;
+  }
+  // The kills must really have hit the export, or the test proves nothing.
+  EXPECT_GE(mid_export_kills, kKills / 4);
+  RecordProperty("mid_export_kills", mid_export_kills);
+
+  // A complete run afterwards gives the same outputs and removes the killed runs' temporaries.
+  ASSERT_EQ(testing::run_program(args, tmp.path()).exit_code, 0);
+  const std::map<std::string, std::string> after = snapshot(out);
+  for (const auto& [name, bytes] : after) {
+    EXPECT_FALSE(is_temporary_name(name)) << name << " was not cleaned up";
+    EXPECT_TRUE(good.count(name) && good.at(name) == bytes) << name;
+  }
+  EXPECT_EQ(after.size(), good.size());
+}
+
+}  // namespace
+}  // namespace fg
