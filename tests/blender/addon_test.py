@@ -7,8 +7,8 @@ installs and enables the zip, builds the scene (the target rig as shape keys wit
 groups "upper" / "lower", the source as an object with one shape key per frame and an action),
 runs the operator, and compares the shape keys, the action and vertex positions with what
 `facegraph run samples/supplemental_retarget.json` writes for the same case. Then the threaded
-path the modal operator uses: a second run replaces the shapes, and a cancelled run changes
-nothing."""
+path the modal operator uses (a second run replaces the shapes), the source as a mesh sequence,
+and a cancelled run."""
 
 import os
 import shutil
@@ -20,7 +20,8 @@ import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from scene_from_sample import (assert_matches_reference, build_scene, check,  # noqa: E402
-                               install_addon, reference_run, script_args)
+                               install_addon, new_mesh_object, reference_run,
+                               script_args)
 
 args = script_args("facegraph", "zip", "frames")
 frames = int(args.frames)
@@ -51,6 +52,19 @@ check(job.error is None, f"threaded run failed: {job.error}")
 check(job.fraction == 1.0, f"progress ended at {job.fraction}")
 job.apply(bpy.context)
 assert_matches_reference(fg, target, base_names, out, frames)
+
+# The source as a mesh sequence (a collection, one mesh per frame) gives the same result.
+frames_collection = bpy.data.collections.new("SourceFrames")
+bpy.context.scene.collection.children.link(frames_collection)
+for f in range(1, frames + 1):
+    mesh = fg.read_obj(os.path.join(sample, "source", "frames", f"frame_{f:04d}.obj"))
+    frames_collection.objects.link(new_mesh_object(f"frame_{f:04d}", mesh["vertices"],
+                                                   mesh["face_sizes"], mesh["face_vertices"]))
+settings.source_mode = "SEQUENCE"
+settings.source_collection, settings.source_neutral = frames_collection, source
+check(bpy.ops.facegraph.run() == {"FINISHED"}, "the Run operator failed on the mesh sequence")
+assert_matches_reference(fg, target, base_names, out, frames)
+settings.source_mode = "OBJECT"
 
 job = facegraph_blender.engine.RetargetJob(bpy.context)
 job.start()
