@@ -97,9 +97,12 @@ void read_view(const tinygltf::Model& model, int view_index, size_t byte_offset,
   const size_t element = size * static_cast<size_t>(components);
   const size_t stride =
       stride_override ? stride_override : (view.byteStride ? view.byteStride : element);
-  if (count > 0 && (byte_offset + (count - 1) * stride + element > view.byteLength ||
-                    view.byteOffset + view.byteLength > buffer.data.size()))
-    throw InputError(where + " runs past the end of its buffer view or buffer");
+  // In this order, so that no sum or product can wrap around (count comes from the file).
+  const bool fits = view.byteOffset <= buffer.data.size() &&
+                    view.byteLength <= buffer.data.size() - view.byteOffset &&
+                    byte_offset <= view.byteLength && element <= view.byteLength - byte_offset &&
+                    (count == 0 || count - 1 <= (view.byteLength - byte_offset - element) / stride);
+  if (!fits) throw InputError(where + " runs past the end of its buffer view or buffer");
   const unsigned char* base = buffer.data.data() + view.byteOffset + byte_offset;
   for (size_t e = 0; e < count; ++e) {
     const size_t row = rows ? (*rows)[e] : e;
@@ -123,6 +126,15 @@ std::vector<double> read_accessor(const tinygltf::Model& model, int index, int e
       tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.componentType)) <= 0 ||
       a.componentType == TINYGLTF_COMPONENT_TYPE_DOUBLE)
     throw InputError(where + " has an unsupported type or component type");
+  // An accessor without a buffer view is all zeros (plus sparse values): its count is not bounded
+  // by any data, so bound it here rather than allocate whatever the file says.
+  constexpr size_t kMaxElements = size_t(1) << 24;
+  if (a.count > kMaxElements)
+    throw InputError(where + " has " + std::to_string(a.count) + " elements (at most " +
+                     std::to_string(kMaxElements) + " are read)");
+  if (a.sparse.isSparse && (a.sparse.count <= 0 || static_cast<size_t>(a.sparse.count) > a.count))
+    throw InputError(where + ": sparse count " + std::to_string(a.sparse.count) +
+                     " is not in [1, " + std::to_string(a.count) + "]");
   std::vector<double> out(a.count * static_cast<size_t>(components), 0.0);
   if (a.bufferView >= 0)
     read_view(model, a.bufferView, a.byteOffset, a.count, components, a.componentType, a.normalized,
