@@ -1,5 +1,10 @@
 # Real Blender, headless, on the procedural sample: the add-on (installed from its zip) and the
 # import of the exported glTF. Without blender on PATH the tests report why and are skipped.
+# Sanitizer builds leave them out: they check facegraph's own code, which the cli and nodes tests
+# run on the same sample; here Blender's runtime would dominate.
+if(FACEGRAPH_SANITIZE)
+  return()
+endif()
 find_program(FACEGRAPH_BLENDER blender)
 set(_frames 12)  # few frames keep each Blender run to seconds; the sample still adds shapes
 
