@@ -60,15 +60,6 @@ void hash_input(graph::Hasher& h, const fs::path& path) {
   }
 }
 
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 std::string host_name() {
   char buf[256] = {};
   gethostname(buf, sizeof buf - 1);
@@ -87,6 +78,15 @@ void redirect_output(const fs::path& log) {
 }
 
 }  // namespace
+
+std::string utc_timestamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
 
 std::optional<ShotRecord> read_shot_record(const fs::path& out) {
   try {
@@ -171,7 +171,7 @@ int run_shot_task(const BatchManifest& manifest, std::size_t index, bool force, 
   record.key = code == 0 ? key : "";
   record.job = job;
   record.host = host_name();
-  record.finished = utc_now();
+  record.finished = utc_timestamp();
   write_shot_record(shot.out, record);
   return code == 0 ? 0 : 1;
 }

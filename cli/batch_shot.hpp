@@ -27,6 +27,9 @@ struct ShotRecord {
   std::string finished;  // UTC, ISO 8601
 };
 
+// Now, UTC, ISO 8601 ("2026-12-13T13:22:49Z"): the time stamps of records and batch states.
+std::string utc_timestamp();
+
 // nullopt if OUT/batch.json is missing or unreadable.
 std::optional<ShotRecord> read_shot_record(const std::filesystem::path& out);
 void write_shot_record(const std::filesystem::path& out, const ShotRecord& record);

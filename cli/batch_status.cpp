@@ -1,9 +1,9 @@
 #include "cli/batch_status.hpp"
 
-#include <ctime>
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "cli/batch_shot.hpp"
 #include "cli/batch_slurm.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -22,13 +22,8 @@ fs::path default_batch_dir(const fs::path& manifest_file) {
 }
 
 BatchState make_batch_state(const BatchManifest& manifest, std::string engine, std::string job) {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char started[32];
-  std::strftime(started, sizeof started, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return {std::move(engine),      std::move(job), manifest.graph_file,
-          manifest.manifest_file, manifest.shots, started};
+          manifest.manifest_file, manifest.shots, utc_timestamp()};
 }
 
 void write_batch_state(const fs::path& dir, const BatchState& state) {

@@ -123,20 +123,36 @@ inline bool stop_process(pid_t pid, std::chrono::milliseconds grace) {
   return false;
 }
 
-// Pids of the processes (other than this one) whose command line contains `text`.
-inline std::vector<pid_t> processes_mentioning(const std::string& text) {
+// The command line of `pid`, arguments separated by spaces ("" once it is gone).
+inline std::string command_line(pid_t pid) {
+  std::string cmdline = read_text("/proc/" + std::to_string(pid) + "/cmdline");
+  for (char& c : cmdline)
+    if (c == '\0') c = ' ';
+  return cmdline;
+}
+
+// Pids of the processes other than this one for which `match(pid)` holds.
+template <class Match>
+std::vector<pid_t> processes_where(Match match) {
   std::vector<pid_t> pids;
   for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
     const std::string name = entry.path().filename().string();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
     const pid_t pid = static_cast<pid_t>(std::stol(name));
-    if (pid == getpid()) continue;
-    std::string cmdline = read_text(entry.path() / "cmdline");
-    for (char& c : cmdline)
-      if (c == '\0') c = ' ';
-    if (cmdline.find(text) != std::string::npos) pids.push_back(pid);
+    if (pid != getpid() && match(pid)) pids.push_back(pid);
   }
   return pids;
+}
+
+inline std::vector<pid_t> processes_mentioning(const std::string& text) {
+  return processes_where(
+      [&](pid_t pid) { return command_line(pid).find(text) != std::string::npos; });
+}
+
+inline std::vector<pid_t> processes_named(const std::string& comm) {
+  return processes_where([&](pid_t pid) {
+    return read_text("/proc/" + std::to_string(pid) + "/comm") == comm + "\n";
+  });
 }
 
 }  // namespace fg::testing

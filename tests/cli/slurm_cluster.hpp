@@ -116,23 +116,6 @@ class SlurmCluster {
   }
 
  private:
-  static std::vector<pid_t> processes_named(const std::string& comm) {
-    std::vector<pid_t> pids;
-    for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
-      const std::string name = entry.path().filename().string();
-      if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-      if (read_text(entry.path() / "comm") == comm + "\n") pids.push_back(std::stoi(name));
-    }
-    return pids;
-  }
-
-  static std::string command_line(pid_t pid) {
-    std::string cmdline = read_text("/proc/" + std::to_string(pid) + "/cmdline");
-    for (char& c : cmdline)
-      if (c == '\0') c = ' ';
-    return cmdline;
-  }
-
   static int free_port() {
     const int fd = socket(AF_INET, SOCK_STREAM, 0);
     sockaddr_in address{};
