@@ -195,10 +195,11 @@ class FACEGRAPH_PT_panel(bpy.types.Panel):
             layout.prop(settings, "source_collection")
             layout.prop(settings, "source_neutral")
         layout.prop(settings, "target_object")
-        layout.prop_search(settings, "upper_group", settings.target_object or settings,
-                           "vertex_groups" if settings.target_object else "params")
-        layout.prop_search(settings, "lower_group", settings.target_object or settings,
-                           "vertex_groups" if settings.target_object else "params")
+        for group in ("upper_group", "lower_group"):
+            if settings.target_object:  # pick from the target's vertex groups
+                layout.prop_search(settings, group, settings.target_object, "vertex_groups")
+            else:
+                layout.prop(settings, group)
         row = layout.row(align=True)
         row.prop(settings, "preset")
         row.operator("facegraph.load_preset", text="", icon="FILE_REFRESH")

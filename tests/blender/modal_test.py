@@ -5,7 +5,8 @@
         --zip BUILD/blender/facegraph_blender.zip --frames 12
 
 invokes the modal operator (the evaluation on a thread, progress in the status bar), checks the
-result against `facegraph run` and undoes it in one step. Blender's event loop drives the steps
+result against `facegraph run`, draws the panel with the report, and undoes the run in one
+step. Blender's event loop drives the steps
 through a timer; the exit code is the verdict (Blender's --python-exit-code does not cover
 timers). Cancelling is tested through the same job in addon_test.py: a simulated Esc
 (window.event_simulate) did not reach modal handlers under Xvfb in Blender 3.4."""
@@ -37,6 +38,34 @@ def window_context():
     return bpy.context.temp_override(window=window, area=area)
 
 
+def draw_panel(panel):
+    """Opens the sidebar on the panel's tab and redraws the window: the panel must draw without
+    an exception (Blender would only print it)."""
+    original, outcomes = panel.draw, []
+
+    def draw(self, context):
+        try:
+            original(self, context)
+            outcomes.append(None)
+        except Exception:
+            outcomes.append(traceback.format_exc())
+            raise
+
+    # Blender 3.4 cannot switch sidebar tabs from Python: the panel visits the tab shown first.
+    category = panel.bl_category
+    bpy.utils.unregister_class(panel)
+    panel.draw, panel.bl_category = draw, "Item"
+    bpy.utils.register_class(panel)
+    with window_context():
+        bpy.context.area.spaces.active.show_region_ui = True
+        bpy.ops.wm.redraw_timer(type="DRAW_WIN_SWAP", iterations=1)
+    bpy.utils.unregister_class(panel)
+    panel.draw, panel.bl_category = original, category
+    bpy.utils.register_class(panel)
+    check(outcomes, "the sidebar did not draw the facegraph panel")
+    check(all(o is None for o in outcomes), f"the panel failed to draw:\n{outcomes}")
+
+
 def added_keys():
     key = bpy.data.objects["Target"].data.shape_keys
     return list(key.get("facegraph_added", []))
@@ -57,6 +86,7 @@ def steps():
         yield
     assert_matches_reference(fg, bpy.data.objects["Target"], base_names, out, frames)
     check("marker RMS final" in bpy.context.scene.facegraph.report, "no report in the panel")
+    draw_panel(facegraph_blender.ui.FACEGRAPH_PT_panel)
 
     with window_context():
         bpy.ops.ed.undo()
