@@ -37,6 +37,7 @@ class PcaPlotWidget : public QWidget {
   // Shows `spaces` (kept alive by the pointer), first region, axes 0 and 1.
   void set_spaces(std::shared_ptr<const nodes::ExpressionSpaces> spaces);
   void clear();
+  const std::shared_ptr<const nodes::ExpressionSpaces>& spaces() const { return spaces_; }
   // Region index and axis pair; out-of-range values are clamped.
   void set_view(int region, int axis_x, int axis_y);
   int region() const { return region_; }

@@ -1,8 +1,8 @@
 #include "ui/views/viewport_widget.hpp"
 
 #include <QKeyEvent>
+#include <QLabel>
 #include <QMouseEvent>
-#include <QPainter>
 #include <QSurfaceFormat>
 #include <QWheelEvent>
 #include <algorithm>
@@ -72,6 +72,7 @@ void ViewportWidget::set_panes(std::vector<ViewPane> panes) {
   }
   frame_ = 0;
   update_geometry();
+  update_labels();
   frame_all();
   user_moved_view_ = false;
 }
@@ -83,6 +84,7 @@ void ViewportWidget::clear() {
 void ViewportWidget::set_frame(int frame) {
   frame_ = std::max(frame, 0);
   update_geometry();
+  update_labels();
   emit frame_shown(frame_);
 }
 
@@ -194,7 +196,41 @@ QRect ViewportWidget::projected_bounds(int p) const {
       .intersected(rect);
 }
 
+void ViewportWidget::update_labels() {
+  while (int(labels_.size()) < std::max(num_panes(), 1)) {
+    auto* label = new QLabel(this);
+    label->setStyleSheet("color: rgb(225, 225, 230); background: transparent;");
+    label->setAttribute(Qt::WA_TransparentForMouseEvents);
+    labels_.push_back(label);
+  }
+  for (int p = 0; p < int(labels_.size()); ++p) {
+    QLabel* label = labels_[p];
+    if (panes_.empty() && p == 0) {
+      label->setText(tr("Nothing to show for this node"));
+      label->setAlignment(Qt::AlignCenter);
+      label->setGeometry(rect());
+      label->show();
+      continue;
+    }
+    if (p >= num_panes()) {
+      label->hide();
+      continue;
+    }
+    const ViewPane& pane = panes_[p].pane;
+    QString text = QString::fromStdString(pane.label);
+    const int f = std::min(frame_, pane.num_frames - 1);
+    if (pane.num_frames > 1) text += QString("  %1 / %2").arg(f + 1).arg(pane.num_frames);
+    if (f >= 0 && f < int(pane.frame_labels.size()))
+      text += "  " + QString::fromStdString(pane.frame_labels[f]);
+    label->setText(text);
+    label->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+    label->setGeometry(pane_rect(p).adjusted(8, 6, -8, -6));
+    label->show();
+  }
+}
+
 void ViewportWidget::resizeGL(int, int) {
+  update_labels();
   // Until the user turns the view, it keeps the content framed as the layout settles.
   if (!user_moved_view_) frame_all();
 }
@@ -232,22 +268,15 @@ void ViewportWidget::paintGL() {
   }
   gl->glViewport(0, 0, int(width() * ratio), int(height() * ratio));
 
-  // Labels and pane separators over the GL image.
-  QPainter painter(this);
-  painter.setPen(QColor(220, 220, 225));
-  for (int p = 0; p < num_panes(); ++p) {
-    const QRect rect = pane_rect(p);
-    const ViewPane& pane = panes_[p].pane;
-    QString text = QString::fromStdString(pane.label);
-    const int f = std::min(frame_, pane.num_frames - 1);
-    if (pane.num_frames > 1) text += QString("  %1 / %2").arg(f + 1).arg(pane.num_frames);
-    if (f >= 0 && f < int(pane.frame_labels.size()))
-      text += "  " + QString::fromStdString(pane.frame_labels[f]);
-    painter.drawText(rect.adjusted(8, 6, -8, -6), Qt::AlignLeft | Qt::AlignTop, text);
-    if (p > 0) painter.drawLine(rect.topLeft(), rect.bottomLeft());
+  // Pane separators: a scissored clear (no QPainter over GL: its glyph cache would outlive the
+  // context at exit; the labels are child widgets).
+  gl->glEnable(GL_SCISSOR_TEST);
+  gl->glClearColor(0.6f, 0.6f, 0.62f, 1.0f);
+  for (int p = 1; p < num_panes(); ++p) {
+    gl->glScissor(int(pane_rect(p).x() * ratio), 0, std::max(1, int(ratio)), int(height() * ratio));
+    gl->glClear(GL_COLOR_BUFFER_BIT);
   }
-  if (panes_.empty())
-    painter.drawText(rect(), Qt::AlignCenter, tr("Nothing to show for this node"));
+  gl->glDisable(GL_SCISSOR_TEST);
 }
 
 void ViewportWidget::mousePressEvent(QMouseEvent* event) {

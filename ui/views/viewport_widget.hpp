@@ -15,6 +15,8 @@
 #include "ui/views/camera.hpp"
 #include "ui/views/mesh_renderer.hpp"
 
+class QLabel;
+
 namespace fg::ui {
 
 // What one pane shows. The callbacks keep whatever they read alive (capture the ValuePtr).
@@ -91,6 +93,7 @@ class ViewportWidget : public QOpenGLWidget {
   };
 
   void update_geometry();  // recomputes every pane's drawn positions at frame_
+  void update_labels();    // the pane labels (child widgets over the GL image)
   void upload(PaneState& state);
   void release_gl();
 
@@ -101,6 +104,7 @@ class ViewportWidget : public QOpenGLWidget {
   bool gl_ready_ = false;
   bool user_moved_view_ = false;
   QPoint last_mouse_;
+  std::vector<QLabel*> labels_;
 };
 
 }  // namespace fg::ui

@@ -1,0 +1,197 @@
+// The editor end to end, under Xvfb (Mesa's llvmpipe; see tests/ui/CMakeLists.txt): the
+// procedural sample written by the built `facegraph sample`, samples/supplemental_retarget.json
+// opened beside it, evaluated on the editor's worker, FinalSolve selected — the viewport's
+// framebuffer must hold shaded meshes inside their projected bounds, source | target — then
+// Compare selected — the Fig. 4 plot must show red problematic points.
+// With FACEGRAPH_SCREENSHOT_DIR set it also writes editor.png and pca_plot.png there (how
+// docs/images/ is made: see docs/images/README.md).
+#include <gtest/gtest.h>
+
+#include <QBuffer>
+#include <QChartView>
+#include <QDockWidget>
+#include <QProcess>
+#include <QScatterSeries>
+#include <QSignalSpy>
+#include <QTest>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+
+#include "../core/temp_folder.hpp"
+#include "core/atomic_file.hpp"
+#include "ui/graph_view.hpp"
+#include "ui/main_window.hpp"
+#include "ui/views/inspector_panel.hpp"
+#include "ui/views/pca_plot_widget.hpp"
+#include "ui/views/timeline_widget.hpp"
+#include "ui/views/viewport_widget.hpp"
+
+namespace fg::ui {
+namespace {
+
+using fg::testing::TempFolder;
+
+constexpr int kFrames = 40;
+constexpr int kEvaluationTimeoutMs = 300000;
+
+// The sample in <root>/out/sample and the preset in <root>/samples/, so that the preset's own
+// relative paths (../out/sample/...) find it.
+std::filesystem::path prepare_case(const std::filesystem::path& root) {
+  QProcess process;
+  process.start(FACEGRAPH_BINARY_DIR "/cli/facegraph",
+                {"sample", "--out", QString::fromStdString((root / "out" / "sample").string()),
+                 "--frames", QString::number(kFrames)});
+  EXPECT_TRUE(process.waitForFinished(120000));
+  EXPECT_EQ(process.exitCode(), 0) << process.readAllStandardError().toStdString();
+  const auto preset = root / "samples" / "supplemental_retarget.json";
+  std::filesystem::create_directories(preset.parent_path());
+  std::filesystem::copy_file(FACEGRAPH_SOURCE_DIR "/samples/supplemental_retarget.json", preset);
+  return preset;
+}
+
+void select_and_wait(MainWindow& window, const QString& node) {
+  QSignalSpy shown(&window, &MainWindow::inspection_shown);
+  window.select_node(node);
+  if (shown.isEmpty()) {
+    ASSERT_TRUE(shown.wait(60000)) << "no inspection of " << node.toStdString();
+  }
+}
+
+struct PixelStats {
+  int pixels = 0, not_clear = 0;
+  std::set<QRgb> colours;  // of the pixels that are not the clear colour
+  double luminance_sd = 0;
+};
+
+PixelStats pixel_stats(const QImage& image, const QRect& rect, QRgb clear) {
+  PixelStats s;
+  double sum = 0, sum2 = 0;
+  const QRect inside = rect.intersected(image.rect());
+  for (int y = inside.top(); y <= inside.bottom(); ++y)
+    for (int x = inside.left(); x <= inside.right(); ++x) {
+      const QRgb c = image.pixel(x, y) | 0xff000000u;
+      ++s.pixels;
+      if (c == clear) continue;
+      ++s.not_clear;
+      s.colours.insert(c);
+      const double l = 0.299 * qRed(c) + 0.587 * qGreen(c) + 0.114 * qBlue(c);
+      sum += l;
+      sum2 += l * l;
+    }
+  if (s.not_clear > 1) {
+    const double mean = sum / s.not_clear;
+    s.luminance_sd = std::sqrt(std::max(sum2 / s.not_clear - mean * mean, 0.0));
+  }
+  return s;
+}
+
+QRect scaled(const QRect& r, double scale) {
+  return QRect(int(r.x() * scale), int(r.y() * scale), int(r.width() * scale),
+               int(r.height() * scale));
+}
+
+void save_png(const QImage& image, const std::filesystem::path& path) {
+  QByteArray bytes;
+  QBuffer buffer(&bytes);
+  buffer.open(QIODevice::WriteOnly);
+  ASSERT_TRUE(image.save(&buffer, "PNG")) << path;
+  write_file_atomically(path, bytes.toStdString());
+}
+
+TEST(EditorEndToEnd, EvaluatesTheSupplementalPresetAndDrawsMeshesAndTheFig4Plot) {
+  TempFolder folder;
+  const std::filesystem::path preset = prepare_case(folder.path());
+  ASSERT_FALSE(::testing::Test::HasFailure());
+
+  MainWindow window;
+  window.resize(1280, 960);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(window.open_preset(QString::fromStdString(preset.string())));
+
+  QSignalSpy finished(&window, &MainWindow::evaluation_finished);
+  window.evaluate();
+  ASSERT_TRUE(finished.wait(kEvaluationTimeoutMs)) << "evaluation did not finish";
+  ASSERT_TRUE(finished.front().front().toBool()) << "evaluation failed";
+
+  // FinalSolve: the source and the target posed by the final weights, side by side.
+  select_and_wait(window, "FinalSolve");
+  ViewportWidget* viewport = window.inspector()->viewport();
+  ASSERT_TRUE(viewport->isVisible());
+  ASSERT_EQ(viewport->num_panes(), 2);
+  EXPECT_EQ(window.inspector()->timeline()->count(), kFrames);
+  window.inspector()->timeline()->set_frame(kFrames / 2);
+  const QImage image = viewport->grabFramebuffer();
+  ASSERT_FALSE(image.isNull());
+  const double scale = double(image.width()) / viewport->width();
+  const QRgb clear = viewport->clear_color().rgb();
+  for (int p = 0; p < viewport->num_panes(); ++p) {
+    SCOPED_TRACE(viewport->pane(p).label);
+    const QRect bounds = scaled(viewport->projected_bounds(p), scale);
+    ASSERT_GT(bounds.width(), 50);
+    ASSERT_GT(bounds.height(), 50);
+    const PixelStats mesh = pixel_stats(image, bounds, clear);
+    // The face covers much of its box (it is not a thin outline) ...
+    EXPECT_GT(mesh.not_clear, mesh.pixels / 3);
+    // ... shaded: many distinct colours, not one flat fill.
+    EXPECT_GE(mesh.colours.size(), 200u);
+    EXPECT_GT(mesh.luminance_sd, 8.0);
+    // And the GL image is not a full-screen fill: the pane's corner band below the box is clear.
+    const QRect pane = scaled(viewport->pane_rect(p), scale);
+    const QRect below(pane.left() + 2, bounds.bottom() + 3, pane.width() - 4,
+                      pane.bottom() - bounds.bottom() - 4);
+    if (below.height() > 4) {
+      const PixelStats empty = pixel_stats(image, below, clear);
+      EXPECT_LT(empty.not_clear, empty.pixels / 50 + 1);
+    }
+  }
+  // The timeline drives the drawing: another frame, another image.
+  window.inspector()->timeline()->set_frame(0);
+  EXPECT_NE(viewport->grabFramebuffer(), image);
+
+  // Compare: Fig. 4 with the problematic frames in red.
+  select_and_wait(window, "Compare");
+  PcaPlotWidget* plot = window.inspector()->pca_plot();
+  ASSERT_TRUE(plot->isVisible());
+  EXPECT_GE(plot->problematic_series()->count(), 1);
+  QTest::qWait(50);
+  QChartView* view = plot->chart_view();
+  const QImage chart = view->grab().toImage();
+  // Inside the plot area only: the legend's swatch is red too.
+  const QRect area =
+      view->mapFromScene(view->chart()->mapToScene(view->chart()->plotArea())).boundingRect();
+  ASSERT_GT(area.width(), 100);
+  int red = 0;
+  for (int y = area.top(); y <= area.bottom(); ++y)
+    for (int x = area.left(); x <= area.right(); ++x) {
+      const QRgb c = chart.pixel(QPoint(x, y) * chart.devicePixelRatio());
+      red += qRed(c) > 190 && qGreen(c) < 80 && qBlue(c) < 80;
+    }
+  EXPECT_GE(red, 20) << "no red points in the grabbed chart";
+
+  if (const char* dir = std::getenv("FACEGRAPH_SCREENSHOT_DIR")) {
+    const std::filesystem::path out(dir);
+    // Room for the inspector, and the whole graph in view.
+    for (QDockWidget* dock : window.findChildren<QDockWidget*>()) {
+      if (dock->windowTitle() == "Inspector") window.resizeDocks({dock}, {700}, Qt::Horizontal);
+      if (dock->windowTitle() == "Log") window.resizeDocks({dock}, {90}, Qt::Vertical);
+    }
+    QTest::qWait(100);
+    window.view()->frame_all();
+    QTest::qWait(100);
+    const QImage editor = window.grab().toImage();
+    save_png(editor, out / "editor.png");
+    // The scatter alone, at a readable size.
+    PcaPlotWidget large;
+    large.set_spaces(plot->spaces());
+    large.resize(900, 560);
+    large.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&large));
+    save_png(large.grab().toImage(), out / "pca_plot.png");
+  }
+}
+
+}  // namespace
+}  // namespace fg::ui
