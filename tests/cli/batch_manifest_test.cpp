@@ -77,6 +77,15 @@ TEST(BatchManifest, QuotingErrors) {
                         {"shots.csv:2", "text after the closing quote of field 1"});
 }
 
+TEST(BatchManifest, QuotedFieldsMayHoldCommasQuotesAndLineBreaks) {
+  // Line 2's quoted path spans two lines, so the short row is on line 4; CRLF is accepted.
+  expect_manifest_error("shot,out,l2\r\n\"sh \"\"1\"\", a\",\"out\nfolder\",1\r\nsh2,x\r\n",
+                        {"shots.csv:4", "2 fields where the header has 3"});
+  // The quoted name reads back as the plain one: "" is a quote, the comma is text.
+  expect_manifest_error("shot,out,l2\nsh \"1\" a,x,1\n\"sh \"\"1\"\" a\" , y ,1\n",
+                        {"shots.csv:3", "'sh \"1\" a' is already the shot of line 2"});
+}
+
 TEST(BatchManifest, EmptyManifestsAndMissingOptions) {
   expect_manifest_error("", {"shots.csv", "empty manifest"});
   expect_manifest_error("# only a comment\nshot,out\n", {"shots.csv", "no shot rows"});
