@@ -38,6 +38,46 @@ std::string exposed_list(const graph::Graph& g) {
   return names.empty() ? "(none)" : names;
 }
 
+// One row's shot: name, absolute out folder and the --set values (relative paths made absolute
+// against the manifest's folder, every value checked by its parameter).
+BatchShot parse_shot_row(const CsvRecord& record, const CsvRecord& header,
+                         const std::map<std::string, graph::ParamSpec>& specs,
+                         const fs::path& path) {
+  const fs::path folder = path.parent_path();
+  const std::string at = file_line(path, record.line);
+  BatchShot shot;
+  shot.line = record.line;
+  for (size_t c = 0; c < header.fields.size(); ++c) {
+    const std::string& column = header.fields[c];
+    const std::string& value = record.fields[c];
+    const std::string where = at + ": column '" + column + "'";
+    if (column == "shot" || column == "out") {
+      if (value.empty()) throw InputError(where + " is empty");
+      if (column == "shot") {
+        if (value.find_first_of("/\\\n") != std::string::npos)
+          throw InputError(where + ": a shot name may not hold '/', '\\' or a line break");
+        shot.name = value;
+      } else {
+        shot.out = (folder / value).lexically_normal();
+        if (shot.out.filename().empty()) shot.out = shot.out.parent_path();  // "shots/sh010/"
+      }
+      continue;
+    }
+    if (value.empty()) continue;  // keep the preset's value
+    const graph::ParamSpec& spec = specs.at(column);
+    std::string text = value;
+    if (spec.kind == graph::ParamKind::Path && fs::path(value).is_relative())
+      text = (folder / value).lexically_normal().string();
+    try {
+      graph::parse_param(spec, text, where);
+    } catch (const graph::EditError& e) {
+      throw InputError(e.what());
+    }
+    shot.sets.emplace_back(column, text);
+  }
+  return shot;
+}
+
 }  // namespace
 
 std::vector<CsvRecord> parse_csv_records(const std::string& text, const fs::path& path) {
@@ -100,7 +140,6 @@ BatchManifest read_manifest(const fs::path& graph_file, const fs::path& manifest
   manifest.graph_file = fs::absolute(graph_file).lexically_normal();
   manifest.manifest_file = fs::absolute(manifest_file).lexically_normal();
   const fs::path& path = manifest.manifest_file;
-  const fs::path folder = path.parent_path();
   const std::unique_ptr<graph::Graph> g = load_graph(manifest.graph_file);
 
   const std::vector<CsvRecord> records = parse_csv_records(read_file(path), path);
@@ -131,35 +170,7 @@ BatchManifest read_manifest(const fs::path& graph_file, const fs::path& manifest
     if (record.fields.size() != header.fields.size())
       throw InputError(at + ": " + std::to_string(record.fields.size()) +
                        " fields where the header has " + std::to_string(header.fields.size()));
-    BatchShot shot;
-    shot.line = record.line;
-    for (size_t c = 0; c < header.fields.size(); ++c) {
-      const std::string& column = header.fields[c];
-      const std::string& value = record.fields[c];
-      const std::string where = at + ": column '" + column + "'";
-      if (column == "shot" || column == "out") {
-        if (value.empty()) throw InputError(where + " is empty");
-        if (column == "shot") {
-          if (value.find_first_of("/\\\n") != std::string::npos)
-            throw InputError(where + ": a shot name may not hold '/', '\\' or a line break");
-          shot.name = value;
-        } else {
-          shot.out = (folder / value).lexically_normal();
-        }
-        continue;
-      }
-      if (value.empty()) continue;  // keep the preset's value
-      const graph::ParamSpec& spec = specs.at(column);
-      std::string text = value;
-      if (spec.kind == graph::ParamKind::Path && fs::path(value).is_relative())
-        text = (folder / value).lexically_normal().string();
-      try {
-        graph::parse_param(spec, text, where);
-      } catch (const graph::EditError& e) {
-        throw InputError(e.what());
-      }
-      shot.sets.emplace_back(column, text);
-    }
+    BatchShot shot = parse_shot_row(record, header, specs, path);
     if (const auto [it, fresh] = names.emplace(shot.name, record.line); !fresh)
       throw InputError(at + ": column 'shot': '" + shot.name + "' is already the shot of line " +
                        std::to_string(it->second));

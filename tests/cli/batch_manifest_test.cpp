@@ -48,7 +48,7 @@ TEST(BatchManifest, EmptyOrDuplicatedShotAndOut) {
   expect_manifest_error("shot,out,l2\na/b,a,1\n", {"shots.csv:2", "column 'shot'", "'/'"});
   expect_manifest_error("shot,out,l2\nsh1,x,1\nsh1,y,1\n",
                         {"shots.csv:3", "column 'shot'", "'sh1' is already the shot of line 2"});
-  expect_manifest_error("shot,out,l2\nsh1,x,1\nsh2,./x,1\n",
+  expect_manifest_error("shot,out,l2\nsh1,x,1\nsh2,./x/,1\n",
                         {"shots.csv:3", "column 'out'", "already the output folder of line 2"});
 }
 
