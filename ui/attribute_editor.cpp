@@ -73,21 +73,16 @@ AttributeEditor::AttributeEditor(GraphDocument& document, QWidget* parent)
   form_->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
 
   connect(&document_, &GraphDocument::graph_reset, this, [this] { rebuild(); });
-  connect(&document_, &GraphDocument::node_removed, this, [this](quint64 id) {
-    if (!node_.isEmpty() && document_.graph().find(node_.toStdString()) == graph::kNoNode) {
-      (void)id;
-      show_node({});
-    }
+  connect(&document_, &GraphDocument::node_removed, this, [this] {
+    if (!node_.isEmpty() && current_id() == graph::kNoNode) show_node({});
   });
   connect(&document_, &GraphDocument::node_renamed, this, [this](quint64 id) {
-    if (rows_.empty() && !name_edit_) return;
-    // The shown node is known by name: find which one was renamed by its id.
-    if (name_edit_ && document_.graph().find(node_.toStdString()) == graph::kNoNode) {
-      node_ = QString::fromStdString(document_.graph().name(id));
-      refreshing_ = true;
-      name_edit_->setText(node_);
-      refreshing_ = false;
-    }
+    // The shown node is known by name: if that name is gone, the renamed node was ours.
+    if (!name_edit_ || current_id() != graph::kNoNode) return;
+    node_ = QString::fromStdString(document_.graph().name(id));
+    refreshing_ = true;
+    name_edit_->setText(node_);
+    refreshing_ = false;
   });
   connect(&document_, &GraphDocument::param_changed, this, [this](quint64 id, const QString& p) {
     if (id != current_id()) return;
@@ -216,6 +211,7 @@ void AttributeEditor::build_row(const graph::ParamSpec& spec, const QString& exp
       if (ranged) {
         row.slider = new QSlider(Qt::Horizontal, box);
         const bool direct = is_int && *spec.max - *spec.min <= kSliderSteps;
+        row.slider_direct = direct;
         row.slider->setRange(direct ? static_cast<int>(*spec.min) : 0,
                              direct ? static_cast<int>(*spec.max) : kSliderSteps);
         connect(row.slider, &QSlider::valueChanged, this, [this, param, direct](int position) {
@@ -299,10 +295,8 @@ void AttributeEditor::refresh(const QString& param) {
         const auto v = std::get<std::int64_t>(value);
         row.int_spin->setValue(static_cast<int>(v));
         if (row.slider)
-          row.slider->setValue(row.slider->maximum() == kSliderSteps &&
-                                       *row.spec.max - *row.spec.min > kSliderSteps
-                                   ? to_slider(row.spec, static_cast<double>(v))
-                                   : static_cast<int>(v));
+          row.slider->setValue(row.slider_direct ? static_cast<int>(v)
+                                                 : to_slider(row.spec, static_cast<double>(v)));
         break;
       }
       case graph::ParamKind::Double: {

@@ -52,6 +52,7 @@ class AttributeEditor : public QWidget {
     QSpinBox* int_spin = nullptr;
     QDoubleSpinBox* double_spin = nullptr;
     QSlider* slider = nullptr;
+    bool slider_direct = false;  // Int with a small range: one slider step per value
     QComboBox* combo = nullptr;
     QLineEdit* line = nullptr;
     QToolButton* browse = nullptr;

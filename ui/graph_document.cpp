@@ -7,6 +7,7 @@
 #include "core/atomic_file.hpp"
 #include "graph/error.hpp"
 #include "graph/preset.hpp"
+#include "ui/auto_layout.hpp"
 #include "ui/autosave.hpp"
 #include "ui/commands.hpp"
 #include "ui/evaluation_worker.hpp"
@@ -135,6 +136,7 @@ void GraphDocument::new_document() {
 
 void GraphDocument::open(const QString& path) {
   auto graph = graph::load_preset_file(registry_, path.toStdString());
+  place_unpositioned_nodes(*graph);  // not an edit: only where the editor draws the nodes
   install(std::move(graph));
   undo_stack_->clear();
   set_file_path(QFileInfo(path).absoluteFilePath());
@@ -145,7 +147,7 @@ void GraphDocument::save_as(const QString& path) {
   const QString absolute = QFileInfo(path).absoluteFilePath();
   const std::string folder = QFileInfo(absolute).absolutePath().toStdString();
   // Relative paths in the preset mean "beside the preset", as when it is loaded again.
-  if (graph().base_dir() != folder && !file_path_.isEmpty()) graph().set_base_dir(folder);
+  graph().set_base_dir(folder);
   graph::save_preset_file(graph(), absolute.toStdString());
   const QString old = file_path_;
   set_file_path(absolute);

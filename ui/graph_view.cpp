@@ -75,7 +75,7 @@ void GraphView::frame(const QRectF& rect) {
   if (rect.isEmpty()) return;
   fitInView(rect.adjusted(-40, -40, 40, 40), Qt::KeepAspectRatio);
   const double level = zoom_level();
-  if (level > 1.5) zoom(1.5 / level);  // framing one small node should not blow it up
+  if (level > 1.0) zoom(1.0 / level);  // framing one small node should not blow it up
   centerOn(rect.center());             // zoom() anchors under the mouse
 }
 

@@ -119,8 +119,12 @@ void MainWindow::build_docks() {
     QDockWidget* inspector = dock("Inspector", inspector_, Qt::RightDockWidgetArea);
     splitDockWidget(attributes, inspector, Qt::Vertical);
   }
-  dock("Log", log_, Qt::BottomDockWidgetArea);
-  resizeDocks({attributes}, {380}, Qt::Horizontal);
+  QDockWidget* log = dock("Log", log_, Qt::BottomDockWidgetArea);
+  // The right column runs the full height; the log sits under the node editor only.
+  setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
+  resizeDocks({attributes}, {420}, Qt::Horizontal);
+  resizeDocks({log}, {110}, Qt::Vertical);
+  if (inspector_) resizeDocks({attributes}, {280}, Qt::Vertical);
 }
 
 void MainWindow::build_menus() {

@@ -25,6 +25,9 @@ foreach(_src IN LISTS _ui_tests)
     add_test(NAME ${_name}
       COMMAND xvfb-run -a -s "-screen 0 1280x1024x24" "$<TARGET_FILE:${_name}>"
       WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+    if(TARGET facegraph)
+      add_dependencies(${_name} facegraph)  # it writes the sample with the real program
+    endif()
     set_tests_properties(${_name} PROPERTIES LABELS "ui;slow" TIMEOUT 600
       ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1;FACEGRAPH_EDITOR_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery-e2e")
   else()

@@ -197,7 +197,7 @@ TEST_F(UiScene, FramingAndZoom) {
     EXPECT_TRUE(visible.contains(item->sceneBoundingRect())) << item->name().toStdString();
   scene.select_nodes({"Knobs1"});
   QTest::keyClick(&view, Qt::Key_F);
-  EXPECT_LE(view.zoom_level(), 1.5 + 1e-9);
+  EXPECT_LE(view.zoom_level(), 1.0 + 1e-9);
   EXPECT_TRUE(view.mapToScene(view.viewport()->rect())
                   .boundingRect()
                   .contains(scene.node_item(QString("Knobs1"))->sceneBoundingRect()));

@@ -1,0 +1,53 @@
+#include "ui/auto_layout.hpp"
+
+#include <algorithm>
+#include <map>
+
+#include "ui/node_item.hpp"
+
+namespace fg::ui {
+namespace {
+constexpr double kColumn = NodeItem::kWidth + 90, kGap = 40, kHeader = 34, kRow = 20;
+}
+
+int place_unpositioned_nodes(graph::Graph& graph) {
+  const std::vector<graph::NodeId> nodes = graph.nodes();
+  std::vector<graph::NodeId> unplaced;
+  double below = 0;  // new nodes go under the ones already placed
+  bool any_placed = false;
+  for (graph::NodeId id : nodes) {
+    if (auto xy = graph.position(id)) {
+      below = std::max(below, (*xy)[1] + 300);
+      any_placed = true;
+    } else {
+      unplaced.push_back(id);
+    }
+  }
+  if (unplaced.empty()) return 0;
+  if (!any_placed) below = 0;
+
+  // Longest-path depth; the graph is acyclic, so |nodes| relaxation rounds suffice.
+  std::map<graph::NodeId, int> depth;
+  const std::vector<graph::Wire> wires = graph.wires();
+  for (std::size_t round = 0; round < nodes.size(); ++round) {
+    bool changed = false;
+    for (const graph::Wire& w : wires)
+      if (depth[w.to.node] < depth[w.from.node] + 1) {
+        depth[w.to.node] = depth[w.from.node] + 1;
+        changed = true;
+      }
+    if (!changed) break;
+  }
+  std::map<int, double> column_height;
+  for (graph::NodeId id : unplaced) {
+    const int column = depth[id];
+    const auto node = graph.node(id);
+    const double height = kHeader + kRow * static_cast<double>(std::max(node->inputs().size(),
+                                                                        node->outputs().size()));
+    graph.set_position(id, column * kColumn, below + column_height[column]);
+    column_height[column] += height + kGap;
+  }
+  return static_cast<int>(unplaced.size());
+}
+
+}  // namespace fg::ui
