@@ -53,7 +53,8 @@ class SlurmCluster {
                                                         : "Debian package slurm-wlm") +
                    "); ";
     if (!getpwnam("munge")) missing += "the user munge (Debian package munge); ";
-    return missing.empty() ? "" : "a local Slurm cluster needs " + missing;
+    if (missing.empty()) return "";
+    return "a local Slurm cluster needs " + missing.substr(0, missing.size() - 2);
   }
 
   explicit SlurmCluster(std::filesystem::path dir) : dir_(std::move(dir)) {
