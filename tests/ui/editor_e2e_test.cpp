@@ -2,7 +2,8 @@
 // procedural sample written by the built `facegraph sample`, samples/supplemental_retarget.json
 // opened beside it, evaluated on the editor's worker, FinalSolve selected — the viewport's
 // framebuffer must hold shaded meshes inside their projected bounds, source | target — then
-// Compare selected — the Fig. 4 plot must show red problematic points.
+// Report selected — the per-frame error chart; Compare selected — the Fig. 4 plot must show red
+// problematic points.
 // With FACEGRAPH_SCREENSHOT_DIR set it also writes editor.png and pca_plot.png there (how
 // docs/images/ is made: see docs/images/README.md).
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 #include <QBuffer>
 #include <QChartView>
 #include <QDockWidget>
+#include <QLineSeries>
 #include <QProcess>
 #include <QScatterSeries>
 #include <QSignalSpy>
@@ -23,6 +25,7 @@
 #include "core/atomic_file.hpp"
 #include "ui/graph_view.hpp"
 #include "ui/main_window.hpp"
+#include "ui/views/error_plot_widget.hpp"
 #include "ui/views/inspector_panel.hpp"
 #include "ui/views/pca_plot_widget.hpp"
 #include "ui/views/timeline_widget.hpp"
@@ -147,9 +150,32 @@ TEST(EditorEndToEnd, EvaluatesTheSupplementalPresetAndDrawsMeshesAndTheFig4Plot)
       EXPECT_LT(empty.not_clear, empty.pixels / 50 + 1);
     }
   }
-  // The timeline drives the drawing: another frame, another image.
+  // The timeline drives the drawing: another frame, another image; so do the wireframe and the
+  // OpenSubdiv smooth preview (a finer surface than the cage).
   window.inspector()->timeline()->set_frame(0);
-  EXPECT_NE(viewport->grabFramebuffer(), image);
+  const QImage frame0 = viewport->grabFramebuffer();
+  EXPECT_NE(frame0, image);
+  DrawOptions options = viewport->options();
+  options.wireframe = false;
+  viewport->set_options(options);
+  EXPECT_NE(viewport->grabFramebuffer(), frame0);
+  viewport->set_smooth_levels(1);
+  EXPECT_GT(viewport->shown_surface(1).num_vertices(), int(viewport->drawn_positions(1).rows()));
+  const QImage smooth = viewport->grabFramebuffer();
+  EXPECT_GE(pixel_stats(smooth, scaled(viewport->projected_bounds(1), scale), clear).colours.size(),
+            200u);
+  viewport->set_smooth_levels(0);
+  options.wireframe = true;
+  viewport->set_options(options);
+
+  // Report: the per-frame error chart beside source | target.
+  select_and_wait(window, "Report");
+  ErrorPlotWidget* errors = window.inspector()->error_plot();
+  ASSERT_TRUE(errors->isVisible());
+  EXPECT_EQ(errors->marker_base_series()->count(), kFrames);
+  EXPECT_EQ(errors->marker_final_series()->count(), kFrames);
+  EXPECT_EQ(errors->surface_final_series()->count(), kFrames);  // the sample has a truth
+  EXPECT_EQ(viewport->num_panes(), 2);
 
   // Compare: Fig. 4 with the problematic frames in red.
   select_and_wait(window, "Compare");
