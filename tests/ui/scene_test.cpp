@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <QAction>
+#include <QApplication>
+#include <QClipboard>
 #include <QLineEdit>
 #include <QMouseEvent>
 #include <QTest>
@@ -163,7 +165,8 @@ TEST_F(UiScene, RubberBandSelectsAndKeysActOnTheSelection) {
   QTest::keyClick(&view, Qt::Key_B);
   EXPECT_FALSE(doc.graph().enabled(doc.graph().id("Add1")));
   EXPECT_FALSE(scene.node_item(QString("Add1"))->enabled());
-  QTest::keyClick(&view, Qt::Key_Z, Qt::ControlModifier);
+  doc.undo_stack()->undo();  // Ctrl+Z is the main window's
+  EXPECT_TRUE(scene.node_item(QString("Add1"))->enabled());
   expect_scene_matches_model();
   // A selected wire is disconnected by Delete.
   scene.clearSelection();
@@ -171,6 +174,31 @@ TEST_F(UiScene, RubberBandSelectsAndKeysActOnTheSelection) {
   QTest::keyClick(&view, Qt::Key_Delete);
   EXPECT_FALSE(doc.graph().source(doc.graph().plug("Add1.a")));
   EXPECT_TRUE(scene.wire_items().empty());
+}
+
+TEST_F(UiScene, CopyPasteThroughTheClipboardAndGroupWithKeys) {
+  scene.select_nodes({"Number1", "Add1"});
+  view.setFocus();
+  QTest::keyClick(&view, Qt::Key_C, Qt::ControlModifier);
+  const QString copied = QApplication::clipboard()->text();
+  EXPECT_NE(copied.indexOf("\"Number1.out\""), -1) << copied.toStdString();  // the wire between
+  QCursor::setPos(view.viewport()->mapToGlobal(QPoint(600, 500)));
+  QTest::keyClick(&view, Qt::Key_V, Qt::ControlModifier);
+  EXPECT_EQ(scene.selected_names(), (QStringList{"Number3", "Add2"}));
+  const graph::Graph& g = doc.graph();
+  EXPECT_EQ(g.source(g.plug("Add2.a")), g.plug("Number3.out"));
+  // The pasted top-left node lands under the cursor.
+  const QPointF cursor = view.mapToScene(QPoint(600, 500));
+  EXPECT_NEAR(scene.node_item(QString("Number3"))->pos().x(), cursor.x(), 1.0);
+  expect_scene_matches_model();
+  // Ctrl+G groups the pasted pair into one node; undo brings both back.
+  QTest::keyClick(&view, Qt::Key_G, Qt::ControlModifier);
+  EXPECT_EQ(scene.selected_names(), QStringList{"Group1"});
+  EXPECT_EQ(scene.node_items().size(), 5u);
+  expect_scene_matches_model();
+  doc.undo_stack()->undo();  // Ctrl+Z is the main window's
+  EXPECT_EQ(scene.node_items().size(), 6u);
+  expect_scene_matches_model();
 }
 
 TEST_F(UiScene, TabSearchesAndAddsANodeAtTheCursor) {
