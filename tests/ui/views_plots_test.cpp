@@ -7,9 +7,13 @@
 
 #include <QChartView>
 #include <QComboBox>
+#include <QCoreApplication>
+#include <QKeyEvent>
 #include <QLineSeries>
+#include <QMouseEvent>
 #include <QProcess>
 #include <QScatterSeries>
+#include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -264,6 +268,51 @@ TEST_F(ViewsPlots, SmoothPreviewShadesTheOpenSubdivRefinementOfTheCurrentFrame) 
   EXPECT_EQ(panel.viewport()->drawn_positions(0).rows(), rig.num_vertices());  // the cage
   panel.viewport()->set_smooth_levels(0);
   EXPECT_EQ(panel.viewport()->shown_surface(0).num_vertices(), rig.num_vertices());
+}
+
+TEST_F(ViewsPlots, MouseOrbitsPansAndZoomsEveryPaneTogether) {
+  const RetargetCase& c = data_->c;
+  const ProportionMatch match = match_proportions(
+      c.target, c.markers, std::make_shared<Animation>(c.source), c.source_neutral,
+      source_marker_options(data_->options), data_->options.tps);
+  InspectorPanel panel;
+  panel.resize(900, 700);
+  panel.inspect(inspection(
+      "FinalSolve", "NNLS Solve",
+      {{"warp", "Warp", as_value(match)}, {"target", "Rig", as_value(data_->result.target)}},
+      {InspectedPort{"weights", "Weights", as_value(data_->result.weights)}}));
+  ViewportWidget* viewport = panel.viewport();
+  ASSERT_EQ(viewport->num_panes(), 2);
+  auto send_mouse = [&](QEvent::Type type, QPointF at, Qt::MouseButtons buttons,
+                        Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
+    QMouseEvent event(type, at, viewport->mapToGlobal(at),
+                      type == QEvent::MouseMove ? Qt::NoButton : Qt::MouseButton(int(buttons)),
+                      buttons, modifiers);
+    QCoreApplication::sendEvent(viewport, &event);
+  };
+  const OrbitCamera framed = viewport->camera(1), framed_source = viewport->camera(0);
+  send_mouse(QEvent::MouseButtonPress, {100, 100}, Qt::LeftButton);
+  send_mouse(QEvent::MouseMove, {160, 130}, Qt::LeftButton);
+  EXPECT_NE(viewport->camera(1).yaw, framed.yaw);
+  EXPECT_NE(viewport->camera(1).pitch, framed.pitch);
+  EXPECT_EQ(viewport->camera(0).yaw, viewport->camera(1).yaw);  // the panes turn together
+  EXPECT_EQ(viewport->camera(1).target, framed.target);
+
+  send_mouse(QEvent::MouseButtonPress, {100, 100}, Qt::MiddleButton);
+  send_mouse(QEvent::MouseMove, {140, 100}, Qt::MiddleButton);
+  EXPECT_NE(viewport->camera(1).target, framed.target);
+  EXPECT_EQ(viewport->camera(1).distance, framed.distance);
+
+  QWheelEvent wheel({100, 100}, viewport->mapToGlobal(QPointF(100, 100)), QPoint(), QPoint(0, 120),
+                    Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+  QCoreApplication::sendEvent(viewport, &wheel);
+  EXPECT_LT(viewport->camera(1).distance, framed.distance);
+  EXPECT_NEAR(viewport->camera(0).distance / framed_source.distance,
+              viewport->camera(1).distance / framed.distance, 1e-12);
+
+  QKeyEvent frame_key(QEvent::KeyPress, Qt::Key_F, Qt::NoModifier, "f");
+  QCoreApplication::sendEvent(viewport, &frame_key);
+  EXPECT_TRUE(viewport->camera(1).target.isApprox(framed.target));
 }
 
 }  // namespace
