@@ -32,12 +32,6 @@ std::unique_ptr<graph::Graph> load_graph(const fs::path& graph_file) {
   }
 }
 
-std::string exposed_list(const graph::Graph& g) {
-  std::string names;
-  for (const graph::ExposedParam& e : g.exposed()) names += (names.empty() ? "" : ", ") + e.name;
-  return names.empty() ? "(none)" : names;
-}
-
 // One row's shot: name, absolute out folder and the --set values (relative paths made absolute
 // against the manifest's folder, every value checked by its parameter).
 BatchShot parse_shot_row(const CsvRecord& record, const CsvRecord& header,
@@ -155,7 +149,7 @@ BatchManifest read_manifest(const fs::path& graph_file, const fs::path& manifest
     if (column != "shot" && column != "out" && !specs.count(column))
       throw InputError(
           where + ": " + manifest.graph_file.string() +
-          " exposes no such parameter (columns: shot, out and any of: " + exposed_list(*g) + ")");
+          " exposes no such parameter (columns: shot, out and any of: " + exposed_names(*g) + ")");
   }
   for (const char* required : {"shot", "out"})
     if (!seen.count(required))

@@ -33,12 +33,6 @@ std::vector<graph::NodeId> nodes_of_type(const graph::Graph& g, const char* type
   return out;
 }
 
-std::string exposed_names(const graph::Graph& g) {
-  std::string names;
-  for (const graph::ExposedParam& e : g.exposed()) names += (names.empty() ? "" : ", ") + e.name;
-  return names.empty() ? "(none)" : names;
-}
-
 void apply_set(graph::Graph& g, const std::string& assignment) {
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -193,6 +187,12 @@ std::unique_ptr<graph::Node> make_node(const graph::Registry& registry,
 }
 
 }  // namespace
+
+std::string exposed_names(const graph::Graph& g) {
+  std::string names;
+  for (const graph::ExposedParam& e : g.exposed()) names += (names.empty() ? "" : ", ") + e.name;
+  return names.empty() ? "(none)" : names;
+}
 
 const graph::Registry& face_registry() {
   static const graph::Registry* registry = [] {

@@ -16,6 +16,9 @@ namespace fg::cli {
 // to load is reported on stderr and skipped).
 const graph::Registry& face_registry();
 
+// The graph's exposed parameter names, comma separated ("(none)" when it exposes none).
+std::string exposed_names(const graph::Graph& graph);
+
 struct RunOptions {
   std::string graph_file;
   std::vector<std::string> sets;  // NAME=VALUE, NAME an exposed parameter
