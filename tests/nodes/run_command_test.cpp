@@ -231,7 +231,7 @@ TEST_F(RunCommand, SmoothRigPresetWritesTheSubdividedRig) {
 }
 
 TEST_F(RunCommand, HelpOnEveryCommand) {
-  for (const char* cmd : {"run", "validate", "nodes", "sample", "retarget"}) {
+  for (const char* cmd : {"run", "validate", "nodes", "sample", "retarget", "batch"}) {
     const Outcome o = run(std::string(cmd) + " --help");
     EXPECT_EQ(o.code, 0) << cmd;
     EXPECT_NE(o.output.find("Usage"), std::string::npos) << o.output;
