@@ -200,9 +200,15 @@ TEST(EditorEndToEnd, EvaluatesTheSupplementalPresetAndDrawsMeshesAndTheFig4Plot)
   if (const char* dir = std::getenv("FACEGRAPH_SCREENSHOT_DIR")) {
     const std::filesystem::path out(dir);
     // Room for the inspector, and the whole graph in view.
+    QList<QDockWidget*> right;
     for (QDockWidget* dock : window.findChildren<QDockWidget*>()) {
-      if (dock->windowTitle() == "Inspector") window.resizeDocks({dock}, {700}, Qt::Horizontal);
+      if (dock->windowTitle() == "Attributes" || dock->windowTitle() == "Inspector")
+        right.append(dock);
       if (dock->windowTitle() == "Log") window.resizeDocks({dock}, {90}, Qt::Vertical);
+    }
+    if (right.size() == 2) {
+      window.resizeDocks(right, {700, 700}, Qt::Horizontal);
+      window.resizeDocks(right, {150, 850}, Qt::Vertical);
     }
     QTest::qWait(100);
     window.view()->frame_all();
