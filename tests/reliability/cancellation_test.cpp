@@ -1,5 +1,5 @@
-// Cancellation under load: the sample's supplemental graph (the whole paper, 4 frames) is
-// cancelled at random points 100 times — after a random delay, or at a random node state change
+// Cancellation under load: the sample's supplemental graph (the whole paper on a 12-frame sample)
+// is cancelled at random points 100 times — after a random delay, or at a random node state change
 // reported from a worker thread — and after each, the next uninterrupted evaluation on the same
 // cache must give bit-identical output values and exported bytes to a reference run on a fresh
 // cache. A cancelled node must never leave a partial value in the cache.
@@ -24,7 +24,36 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new testing::SampleCaseCleanup);
+// A 12-frame sample of its own (the shared 40-frame one makes every round read 95 OBJs).
+const fs::path& small_sample_root() {
+  static const fs::path root = [] {
+    const fs::path dir = fs::path(FACEGRAPH_BINARY_DIR) / "tests" /
+                         ("reliability_cancel_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    samples::SampleOptions o;
+    o.frames = 12;
+    samples::write_sample_case(dir / "out" / "sample", samples::make_sample_case(o));
+    fs::create_directories(dir / "samples");
+    return dir;
+  }();
+  return root;
+}
+
+std::unique_ptr<graph::Graph> small_sample_preset(const std::string& name) {
+  const fs::path file = fs::path(FACEGRAPH_SOURCE_DIR) / "samples" / name;
+  return graph::load_preset(testing::face_registry(), read_file(file), file.string(),
+                            (small_sample_root() / "samples").string());
+}
+
+class SmallSampleCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(small_sample_root(), ec);
+  }
+};
+
+const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new SmallSampleCleanup);
 constexpr int kCancellations = 100;
 const std::vector<std::string> kValues = {"BaseSolve.weights", "Sculpt.target",
                                           "FinalSolve.weights", "Report.report"};
@@ -59,8 +88,6 @@ class CancellationTest : public ::testing::Test {
  protected:
   void SetUp() override {
     graph::Graph& g = *graph_;
-    for (const char* loader : {"SourceAnimation", "Truth"})
-      g.set_param(g.id(loader), "frames", std::string("1-4"));
     for (const std::string& name : kExports) {
       const std::string path = std::get<std::string>(g.param(g.id(name), "path"));
       g.set_param(g.id(name), "path", (exports_ / path).string());
@@ -86,7 +113,7 @@ class CancellationTest : public ::testing::Test {
   }
 
   testing::TempFolder exports_;
-  std::unique_ptr<graph::Graph> graph_ = testing::load_sample_preset("supplemental_retarget.json");
+  std::unique_ptr<graph::Graph> graph_ = small_sample_preset("supplemental_retarget.json");
   std::unique_ptr<graph::Executor> executor_ = graph::make_thread_pool_executor(2);
   std::vector<graph::Plug> plugs_;
 };
