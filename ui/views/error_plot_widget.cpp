@@ -7,6 +7,8 @@
 #include <QValueAxis>
 #include <algorithm>
 
+#include "ui/views/chart_style.hpp"
+
 namespace fg::ui {
 
 namespace {
@@ -42,22 +44,21 @@ ErrorCurves error_curves(const RetargetResult& result) {
 ErrorPlotWidget::ErrorPlotWidget(QWidget* parent)
     : QWidget(parent),
       view_(new QChartView(this)),
-      marker_base_(curve(tr("marker RMS, base rig"), QColor(220, 80, 40), Qt::SolidLine)),
-      marker_final_(
-          curve(tr("marker RMS, with supplemental shapes"), QColor(40, 110, 220), Qt::SolidLine)),
-      surface_base_(curve(tr("surface RMS vs truth, base"), QColor(220, 80, 40), Qt::DashLine)),
-      surface_final_(
-          curve(tr("surface RMS vs truth, supplemental"), QColor(40, 110, 220), Qt::DashLine)),
-      cursor_(curve(tr("current frame"), QColor(90, 90, 90), Qt::DotLine)) {
+      marker_base_(curve(tr("markers, base"), QColor(220, 80, 40), Qt::SolidLine)),
+      marker_final_(curve(tr("markers, supplemental"), QColor(40, 110, 220), Qt::SolidLine)),
+      surface_base_(curve(tr("surface, base"), QColor(220, 80, 40), Qt::DashLine)),
+      surface_final_(curve(tr("surface, supplemental"), QColor(40, 110, 220), Qt::DashLine)),
+      cursor_(curve(tr("frame"), QColor(90, 90, 90), Qt::DotLine)) {
   auto* chart = new QChart;
   for (QLineSeries* series : {marker_base_, marker_final_, surface_base_, surface_final_, cursor_})
     chart->addSeries(series);
   chart->createDefaultAxes();
+  compact_fonts(chart);
   chart->legend()->setAlignment(Qt::AlignBottom);
   chart->setMargins(QMargins(4, 4, 4, 4));
   view_->setChart(chart);
   view_->setRenderHint(QPainter::Antialiasing);
-  view_->setMinimumSize(320, 200);
+  view_->setMinimumSize(240, 150);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(view_);
@@ -89,12 +90,11 @@ void ErrorPlotWidget::set_report(std::shared_ptr<const nodes::RetargetReport> re
     axes_x.front()->setRange(x0, x1);
     axes_y.front()->setRange(0, y_max_);
     axes_x.front()->setTitleText(tr("frame"));
-    axes_y.front()->setTitleText(tr("RMS error (source units)"));
+    axes_y.front()->setTitleText(tr("RMS"));
   }
-  chart->setTitle(
-      report_
-          ? tr("Per-frame error before / after (%1 shapes added)").arg(report_->result.added.size())
-          : tr("Error Report: no report"));
+  chart->setTitle(report_ ? tr("Per-frame RMS error, before / after (%1 shapes added)")
+                                .arg(report_->result.added.size())
+                          : tr("Error Report: no report"));
   set_current_frame(0);
 }
 

@@ -45,6 +45,9 @@ class InspectorPanel : public QWidget {
   ErrorPlotWidget* error_plot() const;
   TimelineWidget* timeline() const;
 
+  // Room for the viewport, its timeline and a plot below.
+  QSize sizeHint() const override { return {560, 720}; }
+
  private:
   struct Parts;
   std::unique_ptr<Parts> parts_;

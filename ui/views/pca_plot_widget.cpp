@@ -12,6 +12,8 @@
 #include <QValueAxis>
 #include <algorithm>
 
+#include "ui/views/chart_style.hpp"
+
 namespace fg::ui {
 
 namespace {
@@ -81,11 +83,12 @@ PcaPlotWidget::PcaPlotWidget(QWidget* parent)
            range_box_, source_, target_, problematic_, current_})
     chart->addSeries(series);
   chart->createDefaultAxes();
+  compact_fonts(chart);
   chart->legend()->setAlignment(Qt::AlignBottom);
   chart->setMargins(QMargins(4, 4, 4, 4));
   view_->setChart(chart);
   view_->setRenderHint(QPainter::Antialiasing);
-  view_->setMinimumSize(320, 240);
+  view_->setMinimumSize(240, 150);
 
   auto* choosers = new QHBoxLayout;
   choosers->addWidget(new QLabel(tr("Region"), this));

@@ -41,7 +41,7 @@ ViewportWidget::ViewportWidget(QWidget* parent) : QOpenGLWidget(parent) {
   format.setSamples(4);
   setFormat(format);
   setFocusPolicy(Qt::StrongFocus);
-  setMinimumSize(320, 240);
+  setMinimumSize(200, 140);
 }
 
 ViewportWidget::~ViewportWidget() {
