@@ -9,6 +9,7 @@
 #include <QUndoStack>
 #include <limits>
 
+#include "ui/evaluation_worker.hpp"
 #include "ui/graph_document.hpp"
 #include "ui/node_item.hpp"
 #include "ui/port_item.hpp"
@@ -37,9 +38,18 @@ GraphScene::GraphScene(GraphDocument& document, QObject* parent)
       item->set_enabled(document_.graph().enabled(id));
   });
   connect(&document_, &GraphDocument::state_changed, this, [this](quint64 id, int state) {
+    // Only the notification says Computing (Graph::state() never does); the other states are
+    // read back from the graph, as notifications from several threads can arrive out of order.
     if (NodeItem* item = node_item(id))
-      item->set_state(static_cast<graph::NodeState>(state),
+      item->set_state(state == static_cast<int>(graph::NodeState::Computing)
+                          ? graph::NodeState::Computing
+                          : document_.graph().state(id),
                       QString::fromStdString(document_.graph().error(id)));
+  });
+  // A cancelled node is not always notified back to Dirty: once the worker is idle, nothing
+  // computes, so the graph's states are the whole truth.
+  connect(&document_.worker(), &EvaluationWorker::busy_changed, this, [this](bool busy) {
+    if (!busy) sync_states();
   });
   connect(&document_, &GraphDocument::progress_changed, this, [this](quint64 id, double f) {
     if (NodeItem* item = node_item(id)) item->set_progress(f);
@@ -125,6 +135,12 @@ void GraphScene::remove_wire(WireItem* wire) {
   wire->from()->node()->detach(wire);
   wire->to()->node()->detach(wire);
   delete wire;
+}
+
+void GraphScene::sync_states() {
+  const graph::Graph& g = document_.graph();
+  for (const auto& [id, item] : nodes_)
+    item->set_state(g.state(id), QString::fromStdString(g.error(id)));
 }
 
 NodeItem* GraphScene::node_item(graph::NodeId id) const {

@@ -33,6 +33,7 @@ class GraphScene : public QGraphicsScene {
   WireItem* wire_into(const QString& node, const QString& input) const;
 
   QStringList selected_names() const;  // graph order
+  void sync_states();                  // every badge from the graph's state
   void select_nodes(const QStringList& names);
 
   // Edits of the selection (each one undo step).

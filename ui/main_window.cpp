@@ -15,6 +15,7 @@
 #include <QPushButton>
 #include <QSettings>
 #include <QStatusBar>
+#include <QToolBar>
 #include <QUndoStack>
 #include <memory>
 #include <set>
@@ -157,8 +158,14 @@ void MainWindow::build_menus() {
   for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
 
   QMenu* run = menuBar()->addMenu("E&valuate");
-  run->addAction("&Evaluate", QKeySequence(Qt::CTRL | Qt::Key_Return), this, &MainWindow::evaluate);
-  run->addAction("&Cancel", QKeySequence(Qt::Key_Escape), this, &MainWindow::cancel_evaluation);
+  QAction* evaluate = run->addAction("&Evaluate", QKeySequence(Qt::CTRL | Qt::Key_Return), this,
+                                     &MainWindow::evaluate);
+  QAction* cancel =
+      run->addAction("&Cancel", QKeySequence(Qt::Key_Escape), this, &MainWindow::cancel_evaluation);
+  QToolBar* tools = addToolBar("Evaluate");
+  tools->setObjectName("Evaluate");
+  tools->addAction(evaluate);
+  tools->addAction(cancel);
 }
 
 InspectorPanel* MainWindow::inspector() const {
@@ -329,9 +336,11 @@ void MainWindow::evaluate() {
   log(QString("evaluating %1 outputs").arg(plugs.size()));
   auto timer = std::make_shared<QElapsedTimer>();
   timer->start();
+  const std::uint64_t serial = ++evaluation_serial_;
   document_->worker().submit(
       document_->shared_graph(), plugs,
-      [this, timer](const std::vector<graph::EvalResult>& results) {
+      [this, timer, serial](const std::vector<graph::EvalResult>& results) {
+        if (serial != evaluation_serial_) return;  // superseded by a newer evaluate()
         evaluating_ = false;
         progress_->hide();
         cancel_button_->hide();

@@ -98,6 +98,7 @@ class MainWindow : public QMainWindow {
   Prompt prompt_;
   bool evaluating_ = false;
   std::vector<std::uint64_t> evaluated_nodes_;  // the nodes the running evaluation had to compute
+  std::uint64_t evaluation_serial_ = 0;         // only the latest evaluate() reports
   std::uint64_t inspection_serial_ = 0;         // only the latest request is shown
 };
 

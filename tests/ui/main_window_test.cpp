@@ -100,6 +100,25 @@ TEST_F(UiMainWindow, AnEditCancelsTheRunningEvaluation) {
   EXPECT_NE(log_text(window).indexOf("cancelled"), -1);
 }
 
+TEST_F(UiMainWindow, CancelStopsTheEvaluationAndANewOneSupersedesTheOld) {
+  MainWindow window(test_registry());
+  ASSERT_TRUE(window.open_preset(preset));
+  ASSERT_TRUE(window.document()->set_param("Slow1", "milliseconds", std::int64_t{30000}));
+  QSignalSpy finished(&window, &MainWindow::evaluation_finished);
+  window.evaluate();
+  window.evaluate();  // the first is cancelled and reports nothing
+  NodeItem* slow = window.scene()->node_item(QString("Slow1"));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return slow->state() == graph::NodeState::Computing; }, 10000));
+  window.cancel_evaluation();  // reports at once if the second was still queued
+  ASSERT_TRUE(QTest::qWaitFor([&] { return finished.count() > 0; }, 10000));
+  QTest::qWait(50);
+  ASSERT_EQ(finished.count(), 1);
+  EXPECT_FALSE(finished[0][0].toBool());
+  EXPECT_FALSE(window.evaluating());
+  EXPECT_NE(slow->state(), graph::NodeState::Computing)
+      << "graph says " << graph::to_string(window.document()->graph().state(slow->id()));
+}
+
 TEST_F(UiMainWindow, UnsavedChangesPrompt) {
   auto window = std::make_unique<MainWindow>(test_registry());
   ASSERT_TRUE(window->open_preset(preset));
