@@ -7,6 +7,7 @@
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "ui/views/render_geometry.hpp"
@@ -205,8 +206,9 @@ void ViewportWidget::update_labels() {
   }
   for (int p = 0; p < int(labels_.size()); ++p) {
     QLabel* label = labels_[p];
-    if (panes_.empty() && p == 0) {
-      label->setText(tr("Nothing to show for this node"));
+    if ((panes_.empty() || !gl_error_.isEmpty()) && p == 0) {
+      label->setText(gl_error_.isEmpty() ? tr("Nothing to show for this node") : gl_error_);
+      label->setWordWrap(true);
       label->setAlignment(Qt::AlignCenter);
       label->setGeometry(rect());
       label->show();
@@ -254,8 +256,18 @@ void ViewportWidget::paintGL() {
   for (int p = 0; p < num_panes(); ++p) {
     auto& state = panes_[p];
     if (!state.renderer) {
-      state.renderer = std::make_unique<MeshRenderer>();
-      state.renderer->initialize();
+      if (!gl_error_.isEmpty()) break;
+      try {
+        auto renderer = std::make_unique<MeshRenderer>();
+        renderer->initialize();
+        state.renderer = std::move(renderer);
+      } catch (const std::runtime_error& error) {
+        // No GL 3.3 core here (or a driver that rejects the shaders): say so in the view.
+        gl_error_ = QString::fromStdString(error.what());
+        qWarning("%s", error.what());
+        update_labels();
+        break;
+      }
       state.dirty = true;
     }
     if (state.dirty) upload(state);

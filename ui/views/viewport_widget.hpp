@@ -105,6 +105,7 @@ class ViewportWidget : public QOpenGLWidget {
   bool user_moved_view_ = false;
   QPoint last_mouse_;
   std::vector<QLabel*> labels_;
+  QString gl_error_;  // why nothing can be drawn (shaders rejected), shown instead
 };
 
 }  // namespace fg::ui
