@@ -317,7 +317,10 @@ bool MainWindow::evaluating() const {
 }
 
 void MainWindow::evaluate() {
-  if (evaluating_) cancel_evaluation();
+  if (evaluating_) {
+    ++evaluation_serial_;  // first: the superseded run reports nothing, even if dropped now
+    document_->worker().cancel();
+  }
   const graph::Graph& g = document_->graph();
   const std::vector<graph::Plug> plugs = leaf_plugs(g);
   if (plugs.empty()) {
