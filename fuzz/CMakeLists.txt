@@ -11,6 +11,8 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
                       "-DCMAKE_CXX_COMPILER=clang++-14, or use scripts/fuzz.sh")
 endif()
 set(FACEGRAPH_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs as a CTest test")
+# The top level enables testing only after adding this folder.
+enable_testing()
 
 add_custom_target(fuzz_targets)
 # facegraph_add_fuzz_target(NAME LIBS lib...): fuzz/<NAME>_fuzz.cpp -> fuzz_<NAME>.
