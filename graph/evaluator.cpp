@@ -247,6 +247,14 @@ std::vector<EvalResult> Evaluator::evaluate(const std::vector<Plug>& requests,
     }
     std::fill(t.outputs.begin(), t.outputs.end(), nullptr);
 
+    {
+      // Recorded, not only announced: Graph::state() says Computing while it runs, and a run
+      // cancelled part-way is put back to Dirty by commit().
+      std::lock_guard lock(impl.mutex);
+      if (auto it = impl.records.find(t.id);
+          it != impl.records.end() && impl.generation == generation)
+        it->second.state = NodeState::Computing;
+    }
     notify_state(t.id, NodeState::Computing);
     computed_.fetch_add(1, std::memory_order_relaxed);
     ComputeContext::Bindings b;

@@ -81,6 +81,7 @@ TEST_P(GraphThreadsTest, CancellingMidEvaluationLeavesTheCacheConsistent) {
   EvalResult first;
   std::thread worker([&] { first = evaluator.evaluate(graph.plug("S.out")); });
   ASSERT_TRUE(slow_gate().wait_inside(1, std::chrono::seconds(10)));
+  EXPECT_EQ(graph.state(graph.id("W")), NodeState::Computing);  // what the editor's badge reads
   evaluator.cancel();
   worker.join();
   EXPECT_TRUE(first.cancelled);
