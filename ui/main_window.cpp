@@ -116,8 +116,9 @@ void MainWindow::build_docks() {
     return d;
   };
   QDockWidget* attributes = dock("Attributes", attributes_, Qt::RightDockWidgetArea);
+  QDockWidget* inspector = nullptr;
   if (inspector_) {
-    QDockWidget* inspector = dock("Inspector", inspector_, Qt::RightDockWidgetArea);
+    inspector = dock("Inspector", inspector_, Qt::RightDockWidgetArea);
     splitDockWidget(attributes, inspector, Qt::Vertical);
   }
   QDockWidget* log = dock("Log", log_, Qt::BottomDockWidgetArea);
@@ -125,7 +126,8 @@ void MainWindow::build_docks() {
   setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
   resizeDocks({attributes}, {420}, Qt::Horizontal);
   resizeDocks({log}, {110}, Qt::Vertical);
-  if (inspector_) resizeDocks({attributes}, {280}, Qt::Vertical);
+  // Most of the right column to the inspector: its viewport and plot need the height at 1280×800.
+  if (inspector) resizeDocks({attributes, inspector}, {190, 560}, Qt::Vertical);
 }
 
 void MainWindow::build_menus() {

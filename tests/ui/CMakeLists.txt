@@ -38,6 +38,9 @@ foreach(_src IN LISTS _ui_tests)
     file(GENERATE OUTPUT "${_env_script}" CONTENT
       "if(DEFINED ${_name}_TESTS)\n  set_tests_properties(\${${_name}_TESTS} PROPERTIES ENVIRONMENT \"QT_QPA_PLATFORM=offscreen\")\nendif()\n")
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${_env_script}")
+    if(_stem MATCHES "^views_" AND TARGET facegraph)
+      add_dependencies(${_name} facegraph)  # the plots tests write the sample with the program
+    endif()
   endif()
   add_dependencies(tests_ui ${_name})
 endforeach()
