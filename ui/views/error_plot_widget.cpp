@@ -49,16 +49,7 @@ ErrorPlotWidget::ErrorPlotWidget(QWidget* parent)
       surface_base_(curve(tr("surface, base"), QColor(220, 80, 40), Qt::DashLine)),
       surface_final_(curve(tr("surface, supplemental"), QColor(40, 110, 220), Qt::DashLine)),
       cursor_(curve(tr("frame"), QColor(90, 90, 90), Qt::DotLine)) {
-  auto* chart = new QChart;
-  for (QLineSeries* series : {marker_base_, marker_final_, surface_base_, surface_final_, cursor_})
-    chart->addSeries(series);
-  chart->createDefaultAxes();
-  compact_fonts(chart);
-  chart->legend()->setAlignment(Qt::AlignBottom);
-  chart->setMargins(QMargins(4, 4, 4, 4));
-  view_->setChart(chart);
-  view_->setRenderHint(QPainter::Antialiasing);
-  view_->setMinimumSize(240, 150);
+  install_chart(view_, {marker_base_, marker_final_, surface_base_, surface_final_, cursor_});
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(view_);

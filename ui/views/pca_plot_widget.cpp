@@ -78,17 +78,7 @@ PcaPlotWidget::PcaPlotWidget(QWidget* parent)
   pen.setStyle(Qt::DashLine);
   range_box_->setPen(pen);
 
-  auto* chart = new QChart;
-  for (QAbstractSeries* series : std::initializer_list<QAbstractSeries*>{
-           range_box_, source_, target_, problematic_, current_})
-    chart->addSeries(series);
-  chart->createDefaultAxes();
-  compact_fonts(chart);
-  chart->legend()->setAlignment(Qt::AlignBottom);
-  chart->setMargins(QMargins(4, 4, 4, 4));
-  view_->setChart(chart);
-  view_->setRenderHint(QPainter::Antialiasing);
-  view_->setMinimumSize(240, 150);
+  install_chart(view_, {range_box_, source_, target_, problematic_, current_});
 
   auto* choosers = new QHBoxLayout;
   choosers->addWidget(new QLabel(tr("Region"), this));
