@@ -61,6 +61,8 @@ void Hasher::block(const unsigned char* p) {
 }
 
 Hasher& Hasher::bytes(const void* data, std::size_t size) {
+  // An empty vector's data() may be null, and memcpy from null is undefined even for 0 bytes.
+  if (size == 0) return *this;
   auto p = static_cast<const unsigned char*>(data);
   total_ += size;
   if (tail_size_ > 0) {
