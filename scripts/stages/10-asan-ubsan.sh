@@ -21,6 +21,8 @@ cmake --build "$asan" --target facegraph "${folders[@]/#/tests_}" --parallel "$j
 
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:${UBSAN_OPTIONS:-}"
+# 20 of the Release run's 100 random cancellations: each round is 5x slower under ASan.
+export FACEGRAPH_CANCEL_ROUNDS="${FACEGRAPH_CANCEL_ROUNDS:-20}"
 # Only the tests of the folders built above (other folders' test programs are not built here and
 # would show up as *_NOT_BUILT).
 ctest --test-dir "$asan" --output-on-failure --parallel "$jobs" -LE data -E '_NOT_BUILT$'

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <random>
@@ -54,7 +55,12 @@ class SmallSampleCleanup : public ::testing::Environment {
 };
 
 const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new SmallSampleCleanup);
-constexpr int kCancellations = 100;
+// 100 rounds; FACEGRAPH_CANCEL_ROUNDS lowers it for the sanitizer stage (ASan makes a round 5x
+// slower).
+int cancellation_rounds() {
+  const char* rounds = std::getenv("FACEGRAPH_CANCEL_ROUNDS");
+  return rounds && std::atoi(rounds) > 0 ? std::atoi(rounds) : 100;
+}
 const std::vector<std::string> kValues = {"BaseSolve.weights", "Sculpt.target",
                                           "FinalSolve.weights", "Report.report"};
 const std::vector<std::string> kExports = {"ExportRig", "ExportShapes", "ExportWeights",
@@ -144,7 +150,8 @@ TEST_F(CancellationTest, NextEvaluationAfterAnyCancelEqualsAnUninterruptedOne) {
   graph_->add_observer(&canceller);
   std::mt19937 random(20110401);
   int cancelled = 0;
-  for (int i = 0; i < kCancellations; ++i) {
+  const int rounds = cancellation_rounds();
+  for (int i = 0; i < rounds; ++i) {
     SCOPED_TRACE("cancellation " + std::to_string(i));
     cache.clear();  // each round starts cold, so there is a long evaluation to interrupt
     fs::remove_all(exports_.path());
@@ -182,7 +189,7 @@ TEST_F(CancellationTest, NextEvaluationAfterAnyCancelEqualsAnUninterruptedOne) {
   }
   graph_->remove_observer(&canceller);
   // Most rounds must really have been interrupted, or the test would prove nothing.
-  EXPECT_GE(cancelled, kCancellations / 2);
+  EXPECT_GE(cancelled, rounds / 2);
   RecordProperty("cancelled", cancelled);
   RecordProperty("reference_seconds", std::to_string(reference_seconds));
 }
