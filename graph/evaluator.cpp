@@ -333,9 +333,14 @@ std::vector<EvalResult> Evaluator::evaluate(const std::vector<Plug>& requests,
         if (tasks[d]->pending.fetch_sub(1, std::memory_order_acq_rel) == 1)
           group->spawn([&run, d] { run(d); });
     };
+    // The ready tasks are chosen before any runs: once one runs, it may bring a dependent's
+    // pending count to 0 and spawn it itself, and spawning that dependent here too would run it
+    // twice (its second run would release its own dependents early).
+    std::vector<int> ready;
     for (std::size_t ti = 0; ti < tasks.size(); ++ti)
       if (!tasks[ti]->resolved && tasks[ti]->pending.load(std::memory_order_relaxed) == 0)
-        group->spawn([&run, ti] { run(static_cast<int>(ti)); });
+        ready.push_back(static_cast<int>(ti));
+    for (int ti : ready) group->spawn([&run, ti] { run(ti); });
     group->wait();
   }
 

@@ -51,6 +51,35 @@ class GraphEvaluatorTest : public ::testing::Test {
   Evaluator evaluator;
 };
 
+// An executor whose tasks run the moment they are spawned, on the spawning thread (as a busy
+// pool may run them before the spawner's next statement).
+class CallerRunsExecutor final : public Executor {
+  class Group final : public TaskGroup {
+   public:
+    void spawn(std::function<void()> task) override { task(); }
+    void wait() override {}
+  };
+
+ public:
+  std::unique_ptr<TaskGroup> make_group() override { return std::make_unique<Group>(); }
+  std::string name() const override { return "caller-runs"; }
+  int concurrency() const override { return 1; }
+};
+
+// A dependent released by its upstream's run is not also started by the evaluator's first round
+// of ready tasks: each node runs once, and nothing downstream starts before its inputs exist.
+TEST_F(GraphEvaluatorTest, TasksFinishingWhileReadyTasksAreStartedRunOnce) {
+  build_small_graph();
+  CallerRunsExecutor caller_runs;
+  Evaluator eager(graph, cache, caller_runs);
+  const std::vector<EvalResult> results = eager.evaluate(
+      {graph.plug("C.out"), graph.plug("S.out"), graph.plug("K.out"), graph.plug("A.out")});
+  for (const EvalResult& r : results) EXPECT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(compute_log().count("S"), 1);
+  EXPECT_EQ(compute_log().count("A"), 1);
+  EXPECT_EQ(compute_log().total(), 4);
+}
+
 TEST_F(GraphEvaluatorTest, EvaluatingTwiceComputesOnce) {
   build_small_graph();
   EXPECT_EQ(value("A.out"), 16.0);
