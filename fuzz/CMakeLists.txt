@@ -1,5 +1,5 @@
 # fuzz/: libFuzzer targets for every reader of user files (-DFACEGRAPH_BUILD_FUZZ=ON, clang).
-# scripts/fuzz.sh configures build-fuzz with clang++-14, FACEGRAPH_SANITIZE="address;undefined"
+# scripts/configure-sanitizers.sh configures build-sanitize with clang++-14, FACEGRAPH_SANITIZE="address;undefined"
 # and -fsanitize=fuzzer-no-link on everything, so the libraries are instrumented for coverage;
 # the targets themselves link the libFuzzer driver (-fsanitize=fuzzer).
 # Each target is a CTest test labelled `fuzz` that runs for FACEGRAPH_FUZZ_SECONDS on the seed

@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (clang, ASan + UBSan, into build-fuzz/) and runs each for SECONDS
+# Builds the libFuzzer targets (clang, ASan + UBSan, into build-sanitize/, the sanitizer build of
+# scripts/configure-sanitizers.sh) and runs each for SECONDS
 # (default 300) on its seed corpus (fuzz/corpus/<target>/) and kept crash inputs
-# (tests/data/fuzz_regressions/<target>/). New corpus entries go to build-fuzz/fuzz/corpus/<target>/,
-# crash inputs to build-fuzz/fuzz/artifacts/<target>/.
+# (tests/data/fuzz_regressions/<target>/). New corpus entries go to build-sanitize/fuzz/corpus/<target>/,
+# crash inputs to build-sanitize/fuzz/artifacts/<target>/.
 #   scripts/fuzz.sh [SECONDS] [TARGET...]     e.g. scripts/fuzz.sh 600 obj gltf
 #   scripts/fuzz.sh build                     only configure and build (the CI stage 40-fuzz.sh)
 # Targets: marker_csv trc weights_csv case_json obj gltf preset. Exit 1 if any target crashed,
 # after printing each crash input's path and base64 (keep it in tests/data/fuzz_regressions/).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${FACEGRAPH_FUZZ_BUILD_DIR:-$root/build-fuzz}"
+build="${FACEGRAPH_FUZZ_BUILD_DIR:-$root/build-sanitize}"
 seconds="${1:-300}"
 shift || true
 if [ "$seconds" = print-crashes ]; then
@@ -27,13 +28,7 @@ fi
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(marker_csv trc weights_csv case_json obj gltf preset)
 
-if [ ! -f "$build/build.ninja" ]; then
-  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link" \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
-    -DFACEGRAPH_SANITIZE="address;undefined" -DFACEGRAPH_BUILD_FUZZ=ON \
-    -DFACEGRAPH_BUILD_UI=OFF -DFACEGRAPH_BUILD_PYTHON=OFF -DFACEGRAPH_BUILD_BENCH=OFF >/dev/null
-fi
+"$root/scripts/configure-sanitizers.sh" "$build"
 cmake --build "$build" --target "${targets[@]/#/fuzz_}" --parallel "$(nproc)"
 [ "$seconds" = build ] && exit 0
 

@@ -1,28 +1,24 @@
 #!/usr/bin/env bash
 # AddressSanitizer + UndefinedBehaviorSanitizer build of core/graph/nodes/cli/samples and their
-# tests, plus tests/reliability (not the Python module, not the editor). UBSan halts on the first
-# finding (-fno-sanitize-recover=all, set by FACEGRAPH_SANITIZE), ASan on the first error and on
-# leaks. -O1 with line tables only: a third of RelWithDebInfo's compile time, and reports still
-# name file:line. The real-data tests (label `data`) stay in the Release stage: under ASan they
+# tests, plus tests/reliability (not the Python module, not the editor), in the sanitizer build
+# of scripts/configure-sanitizers.sh (clang, shared with the fuzz stage). UBSan halts on the
+# first finding (-fno-sanitize-recover=all, set by FACEGRAPH_SANITIZE), ASan on the first error
+# and on leaks. The real-data tests (label `data`) stay in the Release stage: under ASan they
 # take minutes and run no code the sample does not.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-asan="${FACEGRAPH_ASAN_BUILD_DIR:-${FACEGRAPH_BUILD_DIR:-$root/build}-asan}"
+asan="${FACEGRAPH_BUILD_DIR:-$root/build}-sanitize"
 jobs="$(nproc)"
-if [ ! -f "$asan/build.ninja" ]; then
-  cmake -S "$root" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-    -DFACEGRAPH_SANITIZE="address;undefined" -DFACEGRAPH_BUILD_UI=OFF \
-    -DFACEGRAPH_BUILD_PYTHON=OFF -DFACEGRAPH_BUILD_BENCH=OFF >/dev/null
-fi
+"$root/scripts/configure-sanitizers.sh" "$asan"
 folders=(core graph nodes samples cli)
 [ -f "$root/tests/reliability/CMakeLists.txt" ] && folders+=(reliability)
 cmake --build "$asan" --target facegraph "${folders[@]/#/tests_}" --parallel "$jobs"
 
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:${UBSAN_OPTIONS:-}"
+export ASAN_SYMBOLIZER_PATH="${ASAN_SYMBOLIZER_PATH:-$(command -v llvm-symbolizer-14 || true)}"
 # 20 of the Release run's 100 random cancellations: each round is 5x slower under ASan.
 export FACEGRAPH_CANCEL_ROUNDS="${FACEGRAPH_CANCEL_ROUNDS:-20}"
 # Only the tests of the folders built above (other folders' test programs are not built here and
 # would show up as *_NOT_BUILT).
-ctest --test-dir "$asan" --output-on-failure --parallel "$jobs" -LE data -E '_NOT_BUILT$'
+ctest --test-dir "$asan" --output-on-failure --parallel "$jobs" -LE 'data|fuzz' -E '_NOT_BUILT$'

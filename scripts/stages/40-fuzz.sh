@@ -4,7 +4,9 @@
 # the reproducer's path and base64.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-export FACEGRAPH_FUZZ_BUILD_DIR="${FACEGRAPH_BUILD_DIR:-$root/build}-fuzz"
+# The sanitizer build 10-asan-ubsan.sh made (scripts/configure-sanitizers.sh): only the targets
+# themselves are compiled here.
+export FACEGRAPH_FUZZ_BUILD_DIR="${FACEGRAPH_BUILD_DIR:-$root/build}-sanitize"
 "$root/scripts/fuzz.sh" build
 cmake -S "$root" -B "$FACEGRAPH_FUZZ_BUILD_DIR" -DFACEGRAPH_FUZZ_SECONDS=20 >/dev/null
 find "$FACEGRAPH_FUZZ_BUILD_DIR/fuzz/artifacts" -type f -delete
