@@ -221,6 +221,14 @@ py::list ModuleGraph::evaluate(const std::vector<std::string>& outputs, const py
   // The run gets its own token so a callback can stop it without cancelling the caller's.
   const graph::CancelToken run = cancel.child();
   std::exception_ptr callback_error;
+  // A callback answering False cancels the run (with the GIL held).
+  const auto ask = [&] {
+    const auto [fraction, node] = tracker.snapshot();
+    const py::object answer = progress(fraction, node);
+    if (py::isinstance<py::bool_>(answer) && !answer.cast<bool>()) run.cancel();
+  };
+  // One report before any work, so a callback can stop even a run too short to be polled.
+  if (!progress.is_none()) ask();
   std::vector<graph::EvalResult> results;
   {
     py::gil_scoped_release release;
@@ -229,11 +237,7 @@ py::list ModuleGraph::evaluate(const std::vector<std::string>& outputs, const py
       py::gil_scoped_acquire acquire;
       try {
         if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C
-        if (!progress.is_none() && !callback_error) {
-          const auto [fraction, node] = tracker.snapshot();
-          const py::object answer = progress(fraction, node);
-          if (py::isinstance<py::bool_>(answer) && !answer.cast<bool>()) run.cancel();
-        }
+        if (!progress.is_none() && !callback_error) ask();
       } catch (...) {
         callback_error = std::current_exception();
         run.cancel();
