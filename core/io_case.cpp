@@ -22,6 +22,8 @@ json parse_json_file(const std::filesystem::path& path) {
     const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + byte, '\n'));
     throw InputError(path.string() + ":" + std::to_string(line) + ": malformed JSON (" + e.what() +
                      ")");
+  } catch (const json::exception& e) {  // e.g. a number too large for a double (4e450)
+    throw InputError(path.string() + ": malformed JSON (" + e.what() + ")");
   }
 }
 

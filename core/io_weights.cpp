@@ -83,6 +83,8 @@ NameMapping read_json_mapping(const std::filesystem::path& path, const std::stri
     const size_t byte = std::min(static_cast<size_t>(e.byte), text.size());
     const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + byte, '\n'));
     throw InputError(file_line(path, line) + ": malformed JSON (" + e.what() + ")");
+  } catch (const nlohmann::json::exception& e) {  // e.g. a number too large for a double
+    throw InputError(path.string() + ": malformed JSON (" + e.what() + ")");
   }
   NameMapping mapping;
   const auto add_target = [&](const std::string& from, const nlohmann::json& to,

@@ -24,7 +24,7 @@ std::optional<double> read_case_fps(const fs::path& dir) {
   nlohmann::json root;
   try {
     root = nlohmann::json::parse(read_file(path));
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // syntax, or a number too large for a double
     throw InputError(path.string() + ": malformed JSON (" + e.what() + ")");
   }
   if (!root.is_object() || !root.contains("fps") || !root["fps"].is_number() ||

@@ -148,6 +148,8 @@ std::unique_ptr<Node> reference_from_file(LoadScope& scope, const std::string& p
     j = Json::parse(text.str());
   } catch (const Json::parse_error& e) {
     throw parse_failure(full.string(), text.str(), e);
+  } catch (const Json::exception& e) {  // e.g. a number too large for a double (4e450)
+    throw PresetError(full.string() + ": malformed JSON: " + e.what());
   }
   LoadScope inner{scope.registry, full.string(), full.parent_path().string(),
                   scope.reference_chain};
@@ -324,6 +326,8 @@ std::unique_ptr<Graph> load_text(const Registry& registry, std::string_view text
     j = Json::parse(text);
   } catch (const Json::parse_error& e) {
     throw parse_failure(source, text, e);
+  } catch (const Json::exception& e) {  // e.g. a number too large for a double (4e450)
+    throw PresetError(source + ": malformed JSON: " + e.what());
   }
   LoadScope scope{registry, source, base_dir, std::move(chain)};
   return graph_from_json(scope, j);
