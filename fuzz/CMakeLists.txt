@@ -11,6 +11,9 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
                       "-DCMAKE_CXX_COMPILER=clang++-14, or use scripts/fuzz.sh")
 endif()
 set(FACEGRAPH_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs as a CTest test")
+# A fixed seed makes the CI runs repeatable (a finding there reproduces with the same command);
+# scripts/fuzz.sh's longer runs use random seeds. 0: random.
+set(FACEGRAPH_FUZZ_SEED 1 CACHE STRING "libFuzzer -seed of the CTest runs (0: random)")
 # The top level enables testing only after adding this folder.
 enable_testing()
 
@@ -35,7 +38,7 @@ function(facegraph_add_fuzz_target name)
     list(APPEND _inputs "${_regressions}")
   endif()
   add_test(NAME ${_target}
-           COMMAND ${_target} -max_total_time=${FACEGRAPH_FUZZ_SECONDS} -timeout=20
+           COMMAND ${_target} -max_total_time=${FACEGRAPH_FUZZ_SECONDS} -seed=${FACEGRAPH_FUZZ_SEED} -timeout=20
                    -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix=${_artifacts}
                    ${_inputs})
   set_tests_properties(${_target} PROPERTIES
