@@ -4,17 +4,16 @@
 // run` are one implementation, and the option docs are the parameters' own.
 #include <CLI/CLI.hpp>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "cli/commands.hpp"
 #include "cli/embedded_presets.hpp"
 #include "cli/graph_runner.hpp"
 #include "core/error.hpp"
+#include "core/retarget_case.hpp"
 #include "graph/error.hpp"
 #include "graph/preset.hpp"
 #include "nodes/face_nodes.hpp"
@@ -82,14 +81,7 @@ void set_on_type(graph::Graph& g, const std::string& type, const std::string& pa
 // The case folder's files (core/retarget_case.hpp) as the preset's exposed paths.
 void point_at_case(graph::Graph& g, const fs::path& dir) {
   const fs::path source = dir / "source";
-  fs::path animation;
-  for (const char* name :
-       {"frames", "animation.glb", "animation.gltf", "markers.csv", "markers.trc"})
-    if (animation.empty() && fs::exists(source / name)) animation = source / name;
-  if (animation.empty())
-    throw InputError(source.string() +
-                     ": no source animation (frames/, animation.glb, markers.csv or markers.trc)");
-  g.set_exposed("source_animation", animation.string());
+  g.set_exposed("source_animation", case_source_animation(dir).string());
   if (fs::exists(source / "neutral.obj"))
     g.set_exposed("source_neutral", (source / "neutral.obj").string());
   else  // marker-only mocap: the neutral is a frame of the capture (or --neutral-capture)
@@ -98,12 +90,8 @@ void point_at_case(graph::Graph& g, const fs::path& dir) {
   g.set_exposed("markers", (dir / "markers.json").string());
   g.set_exposed("regions", fs::exists(dir / "regions.json") ? (dir / "regions.json").string() : "");
   g.set_exposed("truth", (dir / "truth").string());
-  if (const fs::path info = dir / "case.json"; fs::exists(info)) {
-    std::ifstream in(info);
-    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-    if (j.is_object() && j.contains("fps") && j["fps"].is_number())
-      set_on_type(g, nodes::kLoadAnimation, "fps", j["fps"].get<double>());
-  }
+  if (const std::optional<double> fps = read_case_fps(dir))
+    set_on_type(g, nodes::kLoadAnimation, "fps", *fps);
 }
 
 int run_retarget(RetargetArgs& a) {

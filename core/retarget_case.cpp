@@ -17,41 +17,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// case.json (optional, written by write_case): {"fps": 30}. The OBJ sequences carry no rate.
-std::optional<double> read_case_fps(const fs::path& dir) {
-  const fs::path path = dir / "case.json";
-  if (!fs::exists(path)) return std::nullopt;
-  nlohmann::json root;
-  try {
-    root = nlohmann::json::parse(read_file(path));
-  } catch (const nlohmann::json::exception& e) {  // syntax, or a number too large for a double
-    throw InputError(path.string() + ": malformed JSON (" + e.what() + ")");
-  }
-  if (!root.is_object() || !root.contains("fps") || !root["fps"].is_number() ||
-      !(root["fps"].get<double>() > 0.0))
-    throw InputError(path.string() + ": \"fps\" must be a positive number");
-  return root["fps"].get<double>();
-}
-
-// Exactly one of the source animation forms must be present: two would leave it to chance
-// which one a retarget uses.
-Animation read_case_source(const fs::path& source, std::optional<double> fps) {
-  std::vector<std::string> present;
-  for (const char* name :
-       {"frames", "animation.glb", "animation.gltf", "markers.csv", "markers.trc"})
-    if (fs::exists(source / name)) present.emplace_back(name);
-  if (present.empty()) {
-    throw InputError(source.string() +
-                     ": no source animation (frames/, animation.glb, markers.csv or markers.trc)");
-  }
-  if (present.size() > 1) {
-    throw InputError(source.string() + ": more than one source animation (" + present[0] + " and " +
-                     present[1] + "); keep one");
-  }
-  const fs::path path = source / present[0];
-  if (present[0] == "frames") return read_obj_sequence(path, fps.value_or(30.0));
-  if (present[0].starts_with("animation.")) return read_gltf_animation(path, fps);
-  if (present[0] == "markers.csv") return read_marker_csv(path, fps);
+Animation read_case_source(const fs::path& path, std::optional<double> fps) {
+  const std::string name = path.filename().string();
+  if (name == "frames") return read_obj_sequence(path, fps.value_or(30.0));
+  if (name.starts_with("animation.")) return read_gltf_animation(path, fps);
+  if (name == "markers.csv") return read_marker_csv(path, fps);
   return read_marker_trc(path);
 }
 
@@ -95,13 +65,48 @@ std::set<std::string> frame_files(const Animation& animation) {
 
 }  // namespace
 
+// case.json (optional, written by write_case): {"fps": 30}. The OBJ sequences carry no rate.
+std::optional<double> read_case_fps(const fs::path& dir) {
+  const fs::path path = dir / "case.json";
+  if (!fs::exists(path)) return std::nullopt;
+  nlohmann::json root;
+  try {
+    root = nlohmann::json::parse(read_file(path));
+  } catch (const nlohmann::json::exception& e) {  // syntax, or a number too large for a double
+    throw InputError(path.string() + ": malformed JSON (" + e.what() + ")");
+  }
+  if (!root.is_object() || !root.contains("fps") || !root["fps"].is_number() ||
+      !(root["fps"].get<double>() > 0.0))
+    throw InputError(path.string() + ": \"fps\" must be a positive number");
+  return root["fps"].get<double>();
+}
+
+// Exactly one of the source animation forms must be present: two would leave it to chance
+// which one a retarget uses.
+fs::path case_source_animation(const fs::path& dir) {
+  const fs::path source = dir / "source";
+  std::vector<std::string> present;
+  for (const char* name :
+       {"frames", "animation.glb", "animation.gltf", "markers.csv", "markers.trc"})
+    if (fs::exists(source / name)) present.emplace_back(name);
+  if (present.empty()) {
+    throw InputError(source.string() +
+                     ": no source animation (frames/, animation.glb, markers.csv or markers.trc)");
+  }
+  if (present.size() > 1) {
+    throw InputError(source.string() + ": more than one source animation (" + present[0] + " and " +
+                     present[1] + "); keep one");
+  }
+  return source / present[0];
+}
+
 RetargetCase read_case(const fs::path& dir) {
   if (!fs::is_directory(dir)) throw InputError(dir.string() + ": no such case folder");
   const std::optional<double> fps = read_case_fps(dir);
   RetargetCase c;
   const fs::path source_neutral = dir / "source" / "neutral.obj";
   if (fs::exists(source_neutral)) c.source_neutral = read_obj(source_neutral);
-  c.source = read_case_source(dir / "source", fps);
+  c.source = read_case_source(case_source_animation(dir), fps);
   if (c.source.kind == Animation::Kind::FullMesh) {
     if (!c.source_neutral)
       throw InputError(source_neutral.string() + ": no such file (needed by a mesh animation)");

@@ -26,6 +26,13 @@ struct RetargetCase {
   std::optional<Animation> truth;  // FullMesh frames of the target (#V_tgt×3), if known
 };
 
+// The source animation of the case folder `dir`: source/frames, source/animation.glb|.gltf or
+// source/markers.csv|.trc. Throws InputError when there is none, or more than one.
+std::filesystem::path case_source_animation(const std::filesystem::path& dir);
+
+// The frame rate case.json gives, if the folder has one. Throws InputError naming a malformed file.
+std::optional<double> read_case_fps(const std::filesystem::path& dir);
+
 // Reads a case folder laid out as above (exactly one source animation form; fps from case.json,
 // else the glTF/mocap file, else 30). Throws InputError naming the offending file.
 RetargetCase read_case(const std::filesystem::path& dir);
