@@ -21,18 +21,22 @@ namespace fs = std::filesystem;
 
 inline constexpr int kSampleFrames = 40;
 
-// <root>/out/sample holds the case; presets load with base folder <root>/samples.
+// Writes a `frames`-frame sample case to <root>/out/sample, root = tests/<tag>_<pid> of the build,
+// with an empty <root>/samples for presets to load from (their ../out/sample then reads it).
+inline fs::path write_sample_root(const std::string& tag, int frames) {
+  const fs::path dir =
+      fs::path(FACEGRAPH_BINARY_DIR) / "tests" / (tag + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  samples::SampleOptions o;
+  o.frames = frames;
+  samples::write_sample_case(dir / "out" / "sample", samples::make_sample_case(o));
+  fs::create_directories(dir / "samples");
+  return dir;
+}
+
+// The test program's 40-frame sample root.
 inline const fs::path& sample_root() {
-  static const fs::path root = [] {
-    const fs::path dir =
-        fs::path(FACEGRAPH_BINARY_DIR) / "tests" / ("nodes_sample_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    samples::SampleOptions o;
-    o.frames = kSampleFrames;
-    samples::write_sample_case(dir / "out" / "sample", samples::make_sample_case(o));
-    fs::create_directories(dir / "samples");
-    return dir;
-  }();
+  static const fs::path root = write_sample_root("nodes_sample", kSampleFrames);
   return root;
 }
 
@@ -45,11 +49,12 @@ inline const graph::Registry& face_registry() {
   return *r;
 }
 
-// A sample preset (samples/NAME) reading the test's sample case.
-inline std::unique_ptr<graph::Graph> load_sample_preset(const std::string& name) {
+// A sample preset (samples/NAME) reading the sample case under `root`.
+inline std::unique_ptr<graph::Graph> load_sample_preset(const std::string& name,
+                                                        const fs::path& root = sample_root()) {
   const fs::path file = fs::path(FACEGRAPH_SOURCE_DIR) / "samples" / name;
   return graph::load_preset(face_registry(), read_file(file), file.string(),
-                            (sample_root() / "samples").string());
+                            (root / "samples").string());
 }
 
 // Removes the test's sample case folder when the program ends.

@@ -27,23 +27,8 @@ using Clock = std::chrono::steady_clock;
 
 // A 12-frame sample of its own (the shared 40-frame one makes every round read 95 OBJs).
 const fs::path& small_sample_root() {
-  static const fs::path root = [] {
-    const fs::path dir = fs::path(FACEGRAPH_BINARY_DIR) / "tests" /
-                         ("reliability_cancel_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    samples::SampleOptions o;
-    o.frames = 12;
-    samples::write_sample_case(dir / "out" / "sample", samples::make_sample_case(o));
-    fs::create_directories(dir / "samples");
-    return dir;
-  }();
+  static const fs::path root = testing::write_sample_root("reliability_cancel", 12);
   return root;
-}
-
-std::unique_ptr<graph::Graph> small_sample_preset(const std::string& name) {
-  const fs::path file = fs::path(FACEGRAPH_SOURCE_DIR) / "samples" / name;
-  return graph::load_preset(testing::face_registry(), read_file(file), file.string(),
-                            (small_sample_root() / "samples").string());
 }
 
 class SmallSampleCleanup : public ::testing::Environment {
@@ -119,7 +104,8 @@ class CancellationTest : public ::testing::Test {
   }
 
   testing::TempFolder exports_;
-  std::unique_ptr<graph::Graph> graph_ = small_sample_preset("supplemental_retarget.json");
+  std::unique_ptr<graph::Graph> graph_ =
+      testing::load_sample_preset("supplemental_retarget.json", small_sample_root());
   std::unique_ptr<graph::Executor> executor_ = graph::make_thread_pool_executor(2);
   std::vector<graph::Plug> plugs_;
 };
