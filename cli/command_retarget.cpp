@@ -3,17 +3,21 @@
 // preset's exposed paths and every option sets a node parameter, so the command and `facegraph
 // run` are one implementation, and the option docs are the parameters' own.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "cli/commands.hpp"
 #include "cli/embedded_presets.hpp"
 #include "cli/graph_runner.hpp"
 #include "core/error.hpp"
 #include "core/retarget_case.hpp"
+#include "core/retarget_options.hpp"
 #include "graph/error.hpp"
 #include "graph/preset.hpp"
 #include "nodes/face_nodes.hpp"
@@ -23,37 +27,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// An option of the command that sets parameter `param` on every node of type `type`.
-struct ParamOption {
-  const char* flag;
-  const char* type;
-  const char* param;
-};
+// The node types whose parameters the options set (an option's help names the first that has
+// it): every option of core's table is a flag (--name-with-dashes) setting the parameter of the
+// same name on every node of these types that declares it.
+constexpr const char* kOptionNodeTypes[] = {nodes::kShellSculpt, nodes::kPcaCompare,
+                                            nodes::kTpsMatch, nodes::kNnlsSolve};
 
-constexpr ParamOption kParamOptions[] = {
-    {"--residuals", nodes::kShellSculpt, "residuals"},
-    {"--strategy", nodes::kShellSculpt, "strategy"},
-    {"--max-new-shapes", nodes::kShellSculpt, "max_new_shapes"},
-    {"--residual-threshold", nodes::kShellSculpt, "residual_threshold"},
-    {"--min-residual-fraction", nodes::kShellSculpt, "min_residual_fraction"},
-    {"--min-excursion-fraction", nodes::kShellSculpt, "min_excursion_fraction"},
-    {"--dense-marker-slack", nodes::kShellSculpt, "dense_marker_slack"},
-    {"--shell-ks", nodes::kShellSculpt, "shell_ks"},
-    {"--shell-kb", nodes::kShellSculpt, "shell_kb"},
-    {"--dense-border-rings", nodes::kShellSculpt, "dense_border_rings"},
-    {"--shape-prefix", nodes::kShellSculpt, "shape_prefix"},
-    {"--variance-kept", nodes::kPcaCompare, "variance_kept"},
-    {"--tps-lambda", nodes::kTpsMatch, "tps_lambda"},
-    {"--neutral-frame", nodes::kTpsMatch, "neutral_frame"},
-    {"--stable-markers", nodes::kTpsMatch, "stable_markers"},
-    // The bounded solve's priors act in Shell Sculpt's re-solves and in both NNLS Solves.
-    {"--l2", nodes::kShellSculpt, "l2"},
-    {"--l2", nodes::kNnlsSolve, "l2"},
-    {"--temporal", nodes::kShellSculpt, "temporal"},
-    {"--temporal", nodes::kNnlsSolve, "temporal"},
-    {"--shared-region-fraction", nodes::kShellSculpt, "shared_region_fraction"},
-    {"--shared-region-fraction", nodes::kNnlsSolve, "shared_region_fraction"},
-};
+std::string flag_of(std::string_view option) {
+  std::string flag = "--" + std::string(option);
+  std::replace(flag.begin(), flag.end(), '_', '-');
+  return flag;
+}
 
 struct RetargetArgs {
   std::string case_dir;
@@ -63,13 +47,14 @@ struct RetargetArgs {
   bool marker_fit = false;
 };
 
-const graph::ParamSpec& param_spec(const char* type, const char* param) {
+// Node type `type`'s parameter `param`, or null if it has none.
+const graph::ParamSpec* find_param_spec(const char* type, std::string_view param) {
   static std::map<std::string, std::unique_ptr<graph::Node>> prototypes;
   auto& node = prototypes[type];
   if (!node) node = face_registry().create(type);
   for (const graph::ParamSpec& spec : node->params())
-    if (spec.name == param) return spec;
-  throw std::logic_error(std::string(type) + " has no parameter " + param);
+    if (spec.name == param) return &spec;
+  return nullptr;
 }
 
 void set_on_type(graph::Graph& g, const std::string& type, const std::string& param,
@@ -100,11 +85,13 @@ int run_retarget(RetargetArgs& a) {
     g = graph::load_preset(face_registry(), supplemental_preset_text(),
                            "samples/supplemental_retarget.json (built in)");
     point_at_case(*g, a.case_dir);
-    for (const ParamOption& o : kParamOptions) {
-      const auto given = a.values.find(o.flag);
+    for (const RetargetOption& option : retarget_option_table()) {
+      const std::string flag = flag_of(option.name);
+      const auto given = a.values.find(flag);
       if (given == a.values.end()) continue;
-      set_on_type(*g, o.type, o.param,
-                  graph::parse_param(param_spec(o.type, o.param), given->second, o.flag));
+      for (const char* type : kOptionNodeTypes)
+        if (const graph::ParamSpec* spec = find_param_spec(type, option.name))
+          set_on_type(*g, type, spec->name, graph::parse_param(*spec, given->second, flag));
     }
     if (a.marker_fit) set_on_type(*g, nodes::kShellSculpt, "dense_fit", false);
     if (!a.neutral_capture.empty()) {
@@ -133,15 +120,16 @@ void add_retarget_command(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--out", args->run.out, "Output folder")->required();
-  std::map<std::string, bool> added;
-  for (const ParamOption& o : kParamOptions) {
-    if (added[o.flag]) continue;
-    added[o.flag] = true;
-    const graph::ParamSpec& spec = param_spec(o.type, o.param);
-    const std::string flag = o.flag;
+  for (const RetargetOption& option : retarget_option_table()) {
+    const char* const* type =
+        std::find_if(std::begin(kOptionNodeTypes), std::end(kOptionNodeTypes),
+                     [&](const char* t) { return find_param_spec(t, option.name) != nullptr; });
+    if (type == std::end(kOptionNodeTypes)) continue;  // no node reads it
+    const graph::ParamSpec& spec = *find_param_spec(*type, option.name);
+    const std::string flag = flag_of(option.name);
     cmd->add_option_function<std::string>(
            flag, [args, flag](const std::string& text) { args->values[flag] = text; },
-           spec.doc + " (" + o.type + " " + o.param + ", default " +
+           spec.doc + " (" + *type + " " + spec.name + ", default " +
                graph::format_param(spec.default_value) + ")")
         ->type_name(graph::to_string(spec.kind));
   }

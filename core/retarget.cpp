@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "core/error.hpp"
+#include "core/retarget_options.hpp"
 #include "core/retarget_stages.hpp"
 
 namespace fg {
@@ -27,36 +28,21 @@ class StageTimer {
 }  // namespace
 
 ResidualMode parse_residual_mode(const std::string& text, const std::string& parameter) {
-  if (text == "markers") return ResidualMode::Markers;
-  if (text == "dense") return ResidualMode::Dense;
-  throw InputError(parameter + ": '" + text + "' is not a residual mode (markers | dense)");
+  return static_cast<ResidualMode>(
+      parse_spelling(option_spellings(ResidualMode{}), text, parameter, "residual mode"));
 }
 
 SupplementalStrategy parse_strategy(const std::string& text, const std::string& parameter) {
-  if (text == "none") return SupplementalStrategy::None;
-  if (text == "per_frame") return SupplementalStrategy::PerFrame;
-  if (text == "greedy") return SupplementalStrategy::Greedy;
-  if (text == "clustered") return SupplementalStrategy::Clustered;
-  throw InputError(parameter + ": '" + text +
-                   "' is not a strategy (none | per_frame | greedy | clustered)");
+  return static_cast<SupplementalStrategy>(
+      parse_spelling(option_spellings(SupplementalStrategy{}), text, parameter, "strategy"));
 }
 
 std::string to_string(ResidualMode mode) {
-  return mode == ResidualMode::Markers ? "markers" : "dense";
+  return std::string(option_spellings(mode)[static_cast<size_t>(mode)]);
 }
 
 std::string to_string(SupplementalStrategy strategy) {
-  switch (strategy) {
-    case SupplementalStrategy::None:
-      return "none";
-    case SupplementalStrategy::PerFrame:
-      return "per_frame";
-    case SupplementalStrategy::Greedy:
-      return "greedy";
-    case SupplementalStrategy::Clustered:
-      return "clustered";
-  }
-  return "?";
+  return std::string(option_spellings(strategy)[static_cast<size_t>(strategy)]);
 }
 
 Positions RetargetResult::target_frame(int f, bool final_weights) const {
@@ -67,13 +53,7 @@ Positions RetargetResult::target_frame(int f, bool final_weights) const {
 }
 
 RetargetResult retarget(const RetargetCase& c, const RetargetOptions& o) {
-  if (o.max_new_shapes < 0) throw InputError("max_new_shapes must be ≥ 0");
-  if (!(o.residual_threshold >= 0)) throw InputError("residual_threshold must be ≥ 0");
-  if (!(o.min_residual_fraction >= 0)) throw InputError("min_residual_fraction must be ≥ 0");
-  if (!(o.min_excursion_fraction >= 0)) throw InputError("min_excursion_fraction must be ≥ 0");
-  if (o.dense_border_rings < 0) throw InputError("dense_border_rings must be ≥ 0");
-  if (!(o.dense_marker_slack >= 0)) throw InputError("dense_marker_slack must be ≥ 0");
-  if (!(o.l2 >= 0) || !(o.temporal >= 0)) throw InputError("l2 and temporal must be ≥ 0");
+  validate_retarget_options(o);
   if (o.residuals == ResidualMode::Dense && c.source.kind != Animation::Kind::FullMesh)
     throw InputError(
         "residuals=dense needs a full-mesh source animation (this one has markers only)");

@@ -88,7 +88,8 @@ struct RetargetOptions {
   // Dense fit: per frame, the marker RMS may exceed that of the marker fit on the same rig by at
   // most this fraction. Where the dense weights would, the frame takes the point nearest them on
   // the segment from the marker-fit weights (limit_marker_error): the surface fit then gives way
-  // only as far as the markers — the one thing measured on the target — require. +inf: no limit.
+  // only as far as the markers — the one thing measured on the target — require. ≤ 1e9 (in
+  // effect no limit).
   double dense_marker_slack = 0.0;
   std::string shape_prefix = "supp";  // new shapes are named <prefix>_<region>_f<frame number>
 

@@ -7,6 +7,7 @@
 #include "core/io_gltf.hpp"
 #include "core/io_rig.hpp"
 #include "core/io_weights.hpp"
+#include "core/retarget_options.hpp"
 
 namespace fg {
 namespace {
@@ -21,26 +22,13 @@ json summary_json(const ErrorSummary& s) {
   return {{"mean", s.mean}, {"worst", s.worst}, {"worst_frame", s.worst_frame_number}};
 }
 
+// Every option of the table by its name (the node parameter's), and whether a separate neutral
+// capture was given.
 json options_json(const RetargetOptions& o) {
-  json j = {{"tps_regularization", o.tps.regularization},
-            {"variance_kept", o.variance_kept},
-            {"shared_region_fraction", o.shared_region_fraction},
-            {"l2", o.l2},
-            {"temporal", o.temporal},
-            {"residuals", to_string(o.residuals)},
-            {"strategy", to_string(o.strategy)},
-            {"max_new_shapes", o.max_new_shapes},
-            {"residual_threshold", o.residual_threshold},
-            {"min_residual_fraction", o.min_residual_fraction},
-            {"min_excursion_fraction", o.min_excursion_fraction},
-            {"shell_ks", o.shell.ks},
-            {"shell_kb", o.shell.kb},
-            {"dense_border_rings", o.dense_border_rings},
-            {"dense_fit", o.dense_fit},
-            {"dense_marker_slack", o.dense_marker_slack},  // +inf (no limit) is written as null
-            {"neutral_frame", o.neutral_frame},
-            {"separate_neutral_capture", o.neutral_markers.has_value()},
-            {"stable_markers", o.stable_markers}};
+  json j = json::object();
+  for (const RetargetOption& d : retarget_option_table())
+    std::visit([&](const auto& value) { j[std::string(d.name)] = value; }, d.get(o));
+  j["separate_neutral_capture"] = o.neutral_markers.has_value();
   return j;
 }
 

@@ -7,6 +7,7 @@
 #include "core/bounded_lsq.hpp"
 #include "core/error.hpp"
 #include "core/mesh_topology.hpp"
+#include "core/retarget_options.hpp"
 #include "core/rigid_fit.hpp"
 
 namespace fg {
@@ -368,12 +369,7 @@ Supplement add_supplemental_shapes(const ProportionMatch& m, const Rig& target, 
                                    const std::vector<RegionExpressionSpace>& spaces,
                                    const Eigen::MatrixXd& W_base, const RetargetOptions& o,
                                    const DenseSource* dense) {
-  if (o.max_new_shapes < 0) throw InputError("max_new_shapes must be ≥ 0");
-  if (!(o.residual_threshold >= 0)) throw InputError("residual_threshold must be ≥ 0");
-  if (!(o.min_residual_fraction >= 0)) throw InputError("min_residual_fraction must be ≥ 0");
-  if (!(o.min_excursion_fraction >= 0)) throw InputError("min_excursion_fraction must be ≥ 0");
-  if (o.dense_border_rings < 0) throw InputError("dense_border_rings must be ≥ 0");
-  if (!(o.dense_marker_slack >= 0)) throw InputError("dense_marker_slack must be ≥ 0");
+  validate_retarget_options(o);
   if (o.residuals == ResidualMode::Dense && !dense)
     throw InputError("residuals=dense: no dense source was given");
   const int F = m.num_frames();

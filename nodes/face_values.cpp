@@ -1,6 +1,8 @@
 #include "nodes/face_values.hpp"
 
+#include "core/retarget_options.hpp"
 #include "core/retarget_report.hpp"
+#include "nodes/option_params.hpp"
 
 namespace fg::graph {
 namespace {
@@ -159,12 +161,7 @@ void ValueTraits<fg::nodes::SupplementInfo>::hash(Hasher& h, const fg::nodes::Su
   for (const fg::AddedShape& a : s.added)
     h.string(a.name).string(a.region).i64(a.frame).i64(a.frame_number).f64(a.residual_rms);
   // The options a downstream solve follows (NNLS Solve fit = auto) and the report prints.
-  const fg::RetargetOptions& o = s.options;
-  h.string(fg::to_string(o.strategy)).string(fg::to_string(o.residuals)).boolean(o.dense_fit);
-  h.i64(o.max_new_shapes).f64(o.residual_threshold).f64(o.min_residual_fraction);
-  h.f64(o.min_excursion_fraction).f64(o.dense_marker_slack);
-  h.f64(o.shell.ks).f64(o.shell.kb).i64(o.dense_border_rings).string(o.shape_prefix);
-  h.f64(o.l2).f64(o.temporal).f64(o.shared_region_fraction).f64(o.tps.regularization);
+  fg::nodes::hash_options(h, fg::retarget_option_table(), s.options);
 }
 std::size_t ValueTraits<fg::nodes::SupplementInfo>::byte_size(const fg::nodes::SupplementInfo& s) {
   return s.added.size() * (sizeof(fg::AddedShape) + 32);

@@ -1,11 +1,12 @@
 // The paper's pipeline as nodes, one per stage of core/retarget_stages.hpp: TPS Match, PCA
 // Compare, NNLS Solve, Shell Sculpt, Apply Weights, Error Report.
-#include <cstdint>
 
 #include "core/error.hpp"
+#include "core/retarget_options.hpp"
 #include "core/retarget_stages.hpp"
 #include "nodes/face_nodes.hpp"
 #include "nodes/face_values.hpp"
+#include "nodes/option_params.hpp"
 
 namespace fg::nodes {
 namespace {
@@ -13,8 +14,24 @@ namespace {
 using graph::ComputeContext;
 using graph::ParamSpec;
 
-int int_param(const ComputeContext& ctx, const char* name) {
-  return static_cast<int>(ctx.param_as<std::int64_t>(name));
+// The parameters of the options `stages` read (core/retarget_options.hpp), in table order.
+std::vector<ParamSpec> option_params(std::initializer_list<RetargetStage> stages) {
+  std::vector<ParamSpec> specs;
+  for (RetargetStage stage : stages)
+    for (const RetargetOption& d : retarget_option_table())
+      if (d.group == stage) specs.push_back(option_param_spec(d));
+  return specs;
+}
+
+// The options `stages` read, from the node's parameters (declared by option_params); the others
+// keep their defaults.
+RetargetOptions read_options(const ComputeContext& ctx,
+                             std::initializer_list<RetargetStage> stages) {
+  RetargetOptions o;
+  for (RetargetStage stage : stages)
+    for (const RetargetOption& d : retarget_option_table())
+      if (d.group == stage) d.set(o, to_option_value(ctx.param(d.name), d.kind));
+  return o;
 }
 
 // The input `port` as an owning pointer to its payload (shares the wire's value, no copy).
@@ -55,54 +72,26 @@ class TpsMatch final : public graph::Node {
                "markers, shared by the later stages");
     add_output("target", "Rig", "the target rig with its per-vertex regions");
     add_output("deformed", "Rig", "the target rig warped to the source's proportions");
-    add_param(
-        ParamSpec::real("tps_lambda", 0.0)
-            .range(0, 1e6)
-            .describe("TPS smoothing λ in normalised units (0 interpolates the markers exactly)"));
-    add_param(
-        ParamSpec::integer("neutral_frame", 0)
-            .range(0, 1e9)
-            .describe("frame index taken as the source neutral when no source_neutral is wired"));
-    add_param(ParamSpec::text("stable_markers", "")
-                  .describe("mocap: comma-separated marker names for removing rigid head motion "
-                            "(empty: none)"));
+    for (ParamSpec& spec : option_params({RetargetStage::Match})) add_param(std::move(spec));
   }
   void compute(ComputeContext& ctx) const override {
     const CaseMarkers& markers = ctx.input_as<CaseMarkers>("markers");
     Rig target = ctx.input_as<Rig>("target");
     if (!markers.regions.empty()) target.regions = markers.regions;
-    SourceMarkerOptions so;
-    so.neutral_frame = int_param(ctx, "neutral_frame");
-    so.stable_markers = split_names(ctx.param_as<std::string>("stable_markers"));
+    const RetargetOptions o = read_options(ctx, {RetargetStage::Match});
+    SourceMarkerOptions so = source_marker_options(o);
     if (ctx.has_input("neutral_capture"))
       so.neutral_markers = neutral_capture_markers(ctx.input_as<Animation>("neutral_capture"),
                                                    markers.markers, "input neutral_capture");
-    TpsOptions to;
-    to.regularization = ctx.param_as<double>("tps_lambda");
     std::optional<Mesh> neutral;
     if (ctx.has_input("source_neutral")) neutral = ctx.input_as<Mesh>("source_neutral");
     ProportionMatch match =
         match_proportions(target, markers.markers, shared_input<Animation>(ctx, "source"),
-                          std::move(neutral), so, to);
+                          std::move(neutral), so, o.tps);
     Rig labelled = with_match_regions(std::move(target), match);
     ctx.output("deformed", deform_rig(match, labelled));
     ctx.output("target", std::move(labelled));
     ctx.output("warp", std::move(match));
-  }
-
- private:
-  static std::vector<std::string> split_names(const std::string& text) {
-    std::vector<std::string> names;
-    std::string current;
-    for (char c : text + ",") {
-      if (c == ',') {
-        if (!current.empty()) names.push_back(current);
-        current.clear();
-      } else if (c != ' ') {
-        current += c;
-      }
-    }
-    return names;
   }
 };
 
@@ -112,40 +101,16 @@ class PcaCompare final : public graph::Node {
     add_input("warp", "Warp", "from TPS Match");
     add_input("deformed", "Rig", "the deformed target rig");
     add_output("spaces", "ExpressionSpace", "per region: axes, ranges, problematic frames");
-    add_param(
-        ParamSpec::real("variance_kept", 0.95)
-            .range(1e-6, 1)
-            .describe("fraction of the deformed target's variance the kept PCA axes explain"));
+    for (ParamSpec& spec : option_params({RetargetStage::Compare})) add_param(std::move(spec));
   }
   void compute(ComputeContext& ctx) const override {
     ExpressionSpaces out;
-    out.variance_kept = ctx.param_as<double>("variance_kept");
+    out.variance_kept = read_options(ctx, {RetargetStage::Compare}).variance_kept;
     out.regions = compare_region_spaces(ctx.input_as<ProportionMatch>("warp"),
                                         ctx.input_as<Rig>("deformed"), out.variance_kept);
     ctx.output("spaces", std::move(out));
   }
 };
-
-// Parameters NNLS Solve and Shell Sculpt (whose greedy strategy re-solves) share.
-void declare_solve_params(std::vector<ParamSpec>& specs) {
-  specs.push_back(
-      ParamSpec::real("l2", 1e-6)
-          .range(0, 1e6)
-          .describe("pull of the weights towards 0, relative to the mean diagonal of BᵀB"));
-  specs.push_back(
-      ParamSpec::real("temporal", 0.0)
-          .range(0, 1e6)
-          .describe(
-              "pull towards the previous frame's weights, relative to the mean diagonal of BᵀB"));
-  specs.push_back(ParamSpec::real("shared_region_fraction", 0.25)
-                      .range(0, 1)
-                      .describe("a shape acts in every region holding at least this share of its "
-                                "peak marker energy"));
-}
-
-WeightSolveOptions solve_options(const ComputeContext& ctx) {
-  return {ctx.param_as<double>("l2"), ctx.param_as<double>("temporal")};
-}
 
 class NnlsSolve final : public graph::Node {
  public:
@@ -156,9 +121,7 @@ class NnlsSolve final : public graph::Node {
     add_input("supplement", "Supplement", "Shell Sculpt's result: fit = auto follows its options")
         .optional = true;
     add_output("weights", "Weights", "one row per frame, in [0, 1], named after the rig's shapes");
-    std::vector<ParamSpec> specs;
-    declare_solve_params(specs);
-    for (ParamSpec& s : specs) add_param(std::move(s));
+    for (ParamSpec& spec : option_params({RetargetStage::Solve})) add_param(std::move(spec));
     add_param(ParamSpec::choice("fit", {"auto", "markers", "dense"}, "auto")
                   .describe("markers: fit the marker motion (the paper); dense: fit every target "
                             "vertex against the source's motion at its corresponding point; auto: "
@@ -168,10 +131,10 @@ class NnlsSolve final : public graph::Node {
   void compute(ComputeContext& ctx) const override {
     const ProportionMatch& match = ctx.input_as<ProportionMatch>("warp");
     const Rig& deformed = ctx.input_as<Rig>("deformed");
+    const RetargetOptions o = read_options(ctx, {RetargetStage::Solve});
     Eigen::MatrixXd W;
-    const auto shape_regions =
-        assign_shapes_to_regions(deformed, match.marker_vertices, match.regions,
-                                 ctx.param_as<double>("shared_region_fraction"));
+    const auto shape_regions = assign_shapes_to_regions(deformed, match.marker_vertices,
+                                                        match.regions, o.shared_region_fraction);
     if (dense_fit(ctx)) {
       if (!ctx.has_input("target")) throw graph::PortError("target", "fit = dense needs it");
       // The marker error stays within Shell Sculpt's dense_marker_slack of the marker fit's.
@@ -180,9 +143,9 @@ class NnlsSolve final : public graph::Node {
               ? ctx.input_as<SupplementInfo>("supplement").options.dense_marker_slack
               : RetargetOptions{}.dense_marker_slack;
       W = solve_dense_weights(dense_source(match, ctx.input_as<Rig>("target"), deformed), match,
-                              deformed, shape_regions, solve_options(ctx), slack);
+                              deformed, shape_regions, weight_solve_options(o), slack);
     } else {
-      W = solve_marker_weights(match, deformed, shape_regions, solve_options(ctx));
+      W = solve_marker_weights(match, deformed, shape_regions, weight_solve_options(o));
     }
     ctx.output("weights", make_weights(deformed, match.frame_numbers(), W));
   }
@@ -208,72 +171,14 @@ class ShellSculpt final : public graph::Node {
     add_output("target", "Rig", "the target rig with the supplemental shapes appended");
     add_output("deformed", "Rig", "its deformed twin, same shape order");
     add_output("supplement", "Supplement", "the shapes added (for Error Report)");
-    add_param(
-        ParamSpec::choice("strategy", {"none", "per_frame", "greedy", "clustered"}, "per_frame")
-            .describe("none; per_frame: one shape per problematic frame and region (the "
-                      "paper); greedy: the worst (frame, region) repeatedly, re-solving; "
-                      "clustered: problematic residuals grouped by direction"));
-    add_param(ParamSpec::choice("residuals", {"markers", "dense"}, "markers")
-                  .describe("markers: residual at the region's markers, spread by the shell (the "
-                            "paper); dense: at every region vertex (full-mesh sources)"));
-    add_param(ParamSpec::integer("max_new_shapes", 8)
-                  .range(0, 10000)
-                  .describe("greedy: shapes in all; clustered: per region; per_frame: ignored"));
-    add_param(ParamSpec::real("residual_threshold", 0.0)
-                  .range(0, 1e9)
-                  .describe("marker RMS (source units) under which a frame needs no shape"));
-    add_param(
-        ParamSpec::real("min_residual_fraction", 0.1)
-            .range(0, 1e3)
-            .describe(
-                "... or under this fraction of the source's own marker motion in that region"));
-    add_param(
-        ParamSpec::real("min_excursion_fraction", 0.1)
-            .range(0, 1e3)
-            .describe("per_frame / clustered: no shape from a flagged frame beyond the target's "
-                      "range by at most "
-                      "this fraction of the range's reach (0: every flagged frame, the paper)"));
-    add_param(ParamSpec::real("dense_marker_slack", 0.0)
-                  .range(0, 1e9)
-                  .describe("dense fit: a frame's marker RMS may exceed the marker fit's by at "
-                            "most this fraction"));
-    add_param(
-        ParamSpec::real("shell_ks", 0.01).range(0, 1e6).describe("linear shell stretch stiffness"));
-    add_param(
-        ParamSpec::real("shell_kb", 1.0).range(0, 1e6).describe("linear shell bend stiffness"));
-    add_param(ParamSpec::integer("dense_border_rings", 2)
-                  .range(0, 1000)
-                  .describe("dense: rings at a region's border left to the shell's fade"));
-    add_param(
-        ParamSpec::boolean("dense_fit", true)
-            .describe(
-                "dense: greedy's re-solves fit the whole surface (match NNLS Solve fit = dense)"));
-    add_param(ParamSpec::text("shape_prefix", "supp")
-                  .describe("new shapes are named PREFIX_REGION_fNNNN"));
-    std::vector<ParamSpec> specs;
-    declare_solve_params(specs);
-    for (ParamSpec& s : specs) add_param(std::move(s));
+    for (ParamSpec& spec : option_params({RetargetStage::Sculpt, RetargetStage::Solve}))
+      add_param(std::move(spec));
   }
   void compute(ComputeContext& ctx) const override {
     const ProportionMatch& match = ctx.input_as<ProportionMatch>("warp");
     const Rig& target = ctx.input_as<Rig>("target");
     const Rig& deformed = ctx.input_as<Rig>("deformed");
-    RetargetOptions o;
-    o.strategy = parse_strategy(ctx.param_as<std::string>("strategy"), "strategy");
-    o.residuals = parse_residual_mode(ctx.param_as<std::string>("residuals"), "residuals");
-    o.max_new_shapes = int_param(ctx, "max_new_shapes");
-    o.residual_threshold = ctx.param_as<double>("residual_threshold");
-    o.min_residual_fraction = ctx.param_as<double>("min_residual_fraction");
-    o.min_excursion_fraction = ctx.param_as<double>("min_excursion_fraction");
-    o.dense_marker_slack = ctx.param_as<double>("dense_marker_slack");
-    o.shell.ks = ctx.param_as<double>("shell_ks");
-    o.shell.kb = ctx.param_as<double>("shell_kb");
-    o.dense_border_rings = int_param(ctx, "dense_border_rings");
-    o.dense_fit = ctx.param_as<bool>("dense_fit");
-    o.shape_prefix = ctx.param_as<std::string>("shape_prefix");
-    o.l2 = ctx.param_as<double>("l2");
-    o.temporal = ctx.param_as<double>("temporal");
-    o.shared_region_fraction = ctx.param_as<double>("shared_region_fraction");
+    RetargetOptions o = read_options(ctx, {RetargetStage::Sculpt, RetargetStage::Solve});
     o.tps.regularization = match.warp.regularization;
     std::optional<DenseSource> dense;
     if (o.residuals == ResidualMode::Dense) dense = dense_source(match, target, deformed);

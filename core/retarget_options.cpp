@@ -1,0 +1,84 @@
+#include "core/retarget_options.hpp"
+
+#include <vector>
+
+namespace fg {
+namespace {
+
+constexpr std::string_view kResidualModes[] = {"markers", "dense"};
+constexpr std::string_view kStrategies[] = {"none", "per_frame", "greedy", "clustered"};
+
+using O = RetargetOptions;
+using enum RetargetStage;
+
+// The nodes declare their parameters in this order.
+std::vector<RetargetOption> make_table() {
+  // clang-format off
+  return {
+    option<&O::tps, &TpsOptions::regularization>("tps_lambda", Match, {0, 1e6},
+      "TPS smoothing λ in normalised units (0 interpolates the markers exactly)"),
+    option<&O::neutral_frame>("neutral_frame", Match, {0, 1e9},
+      "frame index taken as the source neutral when no source_neutral is wired"),
+    option<&O::stable_markers>("stable_markers", Match, {},
+      "mocap: comma-separated marker names for removing rigid head motion (empty: none)"),
+
+    option<&O::variance_kept>("variance_kept", Compare, {1e-6, 1},
+      "fraction of the deformed target's variance the kept PCA axes explain"),
+
+    option<&O::l2>("l2", Solve, {0, 1e6},
+      "pull of the weights towards 0, relative to the mean diagonal of BᵀB"),
+    option<&O::temporal>("temporal", Solve, {0, 1e6},
+      "pull towards the previous frame's weights, relative to the mean diagonal of BᵀB"),
+    option<&O::shared_region_fraction>("shared_region_fraction", Solve, {0, 1},
+      "a shape acts in every region holding at least this share of its peak marker energy"),
+
+    option<&O::strategy>("strategy", Sculpt, {},
+      "none; per_frame: one shape per problematic frame and region (the paper); greedy: the worst "
+      "(frame, region) repeatedly, re-solving; clustered: problematic residuals grouped by direction"),
+    option<&O::residuals>("residuals", Sculpt, {},
+      "markers: residual at the region's markers, spread by the shell (the paper); dense: at every "
+      "region vertex (full-mesh sources)"),
+    option<&O::max_new_shapes>("max_new_shapes", Sculpt, {0, 10000},
+      "greedy: shapes in all; clustered: per region; per_frame: ignored"),
+    option<&O::residual_threshold>("residual_threshold", Sculpt, {0, 1e9},
+      "marker RMS (source units) under which a frame needs no shape"),
+    option<&O::min_residual_fraction>("min_residual_fraction", Sculpt, {0, 1e3},
+      "... or under this fraction of the source's own marker motion in that region"),
+    option<&O::min_excursion_fraction>("min_excursion_fraction", Sculpt, {0, 1e3},
+      "per_frame / clustered: no shape from a flagged frame beyond the target's range by at most "
+      "this fraction of the range's reach (0: every flagged frame, the paper)"),
+    option<&O::dense_marker_slack>("dense_marker_slack", Sculpt, {0, 1e9},
+      "dense fit: a frame's marker RMS may exceed the marker fit's by at most this fraction"),
+    option<&O::shell, &ShellOptions::ks>("shell_ks", Sculpt, {0, 1e6},
+      "linear shell stretch stiffness"),
+    option<&O::shell, &ShellOptions::kb>("shell_kb", Sculpt, {0, 1e6},
+      "linear shell bend stiffness"),
+    option<&O::dense_border_rings>("dense_border_rings", Sculpt, {0, 1000},
+      "dense: rings at a region's border left to the shell's fade"),
+    option<&O::dense_fit>("dense_fit", Sculpt, {},
+      "dense: greedy's re-solves fit the whole surface (match NNLS Solve fit = dense)"),
+    option<&O::shape_prefix>("shape_prefix", Sculpt, {},
+      "new shapes are named PREFIX_REGION_fNNNN"),
+  };
+  // clang-format on
+}
+
+}  // namespace
+
+std::span<const std::string_view> option_spellings(ResidualMode) {
+  return kResidualModes;
+}
+std::span<const std::string_view> option_spellings(SupplementalStrategy) {
+  return kStrategies;
+}
+
+std::span<const RetargetOption> retarget_option_table() {
+  static const std::vector<RetargetOption> table = make_table();
+  return table;
+}
+
+void validate_retarget_options(const RetargetOptions& options) {
+  validate_options(retarget_option_table(), options);
+}
+
+}  // namespace fg
