@@ -44,7 +44,7 @@ Positions welded_positions(const aiVector3D* vertices, unsigned count,
 }  // namespace
 
 Rig read_assimp_rig(const std::filesystem::path& path) {
-  if (!std::filesystem::exists(path)) throw InputError(path.string() + ": no such file");
+  check_input_file(path);
   Assimp::Importer importer;
   // No post-processing: quads stay quads, nothing is reordered (see weld_corners).
   const aiScene* scene = importer.ReadFile(path.string(), 0);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/io_gltf.hpp"
 
@@ -27,10 +28,58 @@ void require_debian_tinygltf() {
   }
 }
 
+// tinygltf's file access for a .gltf's external buffers and images: the same checks as every
+// reader (a regular file within the size limit), only files inside the glTF's own folder, and
+// no path expansion (tinygltf's default runs wordexp on the URI).
+struct GltfFiles {
+  fs::path folder;
+};
+
+bool gltf_file_exists(const std::string& file, void*) {
+  std::error_code ec;
+  return fs::is_regular_file(file, ec);
+}
+
+std::string gltf_expand_path(const std::string& file, void*) {
+  return file;
+}
+
+bool gltf_read_file(std::vector<unsigned char>* out, std::string* err, const std::string& file,
+                    void* user_data) {
+  const fs::path& folder = static_cast<const GltfFiles*>(user_data)->folder;
+  const fs::path relative = fs::absolute(file).lexically_normal().lexically_relative(folder);
+  if (relative.empty() || *relative.begin() == "..") {
+    if (err) *err += "'" + file + "' lies outside the glTF file's folder; refused\n";
+    return false;
+  }
+  try {
+    const std::string bytes = read_file(file);
+    out->assign(bytes.begin(), bytes.end());
+    return true;
+  } catch (const InputError& e) {
+    if (err) *err += std::string(e.what()) + "\n";
+    return false;
+  }
+}
+
+bool gltf_write_file(std::string* err, const std::string&, const std::vector<unsigned char>&,
+                     void*) {
+  if (err) *err += "reading a glTF never writes\n";
+  return false;
+}
+
 tinygltf::Model load_model(const fs::path& path) {
-  if (!fs::exists(path)) throw InputError(path.string() + ": no such file");
+  check_input_file(path);
   require_debian_tinygltf();
   tinygltf::TinyGLTF loader;
+  GltfFiles files{fs::absolute(path).parent_path().lexically_normal()};
+  tinygltf::FsCallbacks callbacks{};
+  callbacks.FileExists = &gltf_file_exists;
+  callbacks.ExpandFilePath = &gltf_expand_path;
+  callbacks.ReadWholeFile = &gltf_read_file;
+  callbacks.WriteWholeFile = &gltf_write_file;
+  callbacks.user_data = &files;
+  loader.SetFsCallbacks(callbacks);
   tinygltf::Model model;
   std::string errors;
   std::string warnings;

@@ -1,10 +1,15 @@
 #include "graph/preset.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "graph/builtin_nodes.hpp"
 #include "graph/registry.hpp"
@@ -71,11 +76,19 @@ Json graph_to_json(const Graph& graph, const std::map<std::string, ParamValue>& 
 
 // --- loading ---------------------------------------------------------------------------------
 
+// What one load may expand: references in all (a preset fanning out 4 per level for 30 levels
+// would otherwise load 4^30 files) and nested (a chain of references).
+struct ReferenceBudget {
+  int loaded = 0;
+};
+
 struct LoadScope {
   const Registry& registry;
   std::string source;
   std::string base_dir;
   std::vector<std::string> reference_chain;  // absolute paths being loaded, for cycles
+  ReferenceBudget* budget = nullptr;         // shared by every scope of one load
+  const ReferenceGuard* guard = nullptr;     // asked before a referenced file is opened
 };
 
 [[noreturn]] void fail(const LoadScope& scope, const std::string& message) {
@@ -101,6 +114,56 @@ PresetError parse_failure(const std::string& source, std::string_view text,
     what = what.substr(cut + 2);
   return PresetError(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
                      ": malformed JSON: " + what);
+}
+
+// The preset's text: a regular file (not a FIFO or device, which would block or never end) of at
+// most kMaxPresetBytes, checked on the opened file before anything is read.
+std::string read_preset_text(const fs::path& path, const std::string& what) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0)
+    throw PresetError(what + " '" + path.string() + "'" +
+                      (errno == ENOENT ? "" : std::string(" (") + std::strerror(errno) + ")"));
+  struct stat st {};
+  std::string text;
+  const auto fail_with = [&](const std::string& why) {
+    ::close(fd);
+    throw PresetError(path.string() + ": " + why);
+  };
+  if (::fstat(fd, &st) != 0) fail_with(std::string("cannot stat: ") + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) fail_with("is a folder, not a preset file");
+  if (!S_ISREG(st.st_mode))
+    fail_with("is not a regular file (a FIFO, device or socket); a preset must be one");
+  if (static_cast<std::uintmax_t>(st.st_size) > kMaxPresetBytes)
+    fail_with(std::to_string(st.st_size) + " bytes, more than the " +
+              std::to_string(kMaxPresetBytes) + "-byte limit for a preset");
+  text.resize(static_cast<size_t>(st.st_size));
+  size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t got = ::read(fd, text.data() + done, text.size() - done);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) break;
+    done += static_cast<size_t>(got);
+  }
+  ::close(fd);
+  text.resize(done);
+  return text;
+}
+
+// Parses preset text, refusing nesting deeper than kMaxPresetDepth (a 100k-deep value would
+// otherwise overflow the stack of every recursive walk over it).
+Json parse_preset_json(const std::string& source, std::string_view text) {
+  try {
+    return Json::parse(text, [&](int depth, Json::parse_event_t, Json&) {
+      if (depth > kMaxPresetDepth)
+        throw PresetError(source + ": malformed JSON: nested deeper than " +
+                          std::to_string(kMaxPresetDepth) + " levels");
+      return true;
+    });
+  } catch (const Json::parse_error& e) {
+    throw parse_failure(source, text, e);
+  } catch (const Json::exception& e) {  // e.g. a number too large for a double (4e450)
+    throw PresetError(source + ": malformed JSON: " + e.what());
+  }
 }
 
 ParamValue param_from_json(const LoadScope& scope, const Json& v, const std::string& what) {
@@ -139,20 +202,22 @@ std::unique_ptr<Node> reference_from_file(LoadScope& scope, const std::string& p
       for (const auto& s : scope.reference_chain) chain += s + " -> ";
       fail(scope, "reference cycle: " + chain + key);
     }
-  std::ifstream in(full, std::ios::binary);
-  if (!in) fail(scope, "cannot open referenced preset '" + full.string() + "'");
-  std::stringstream text;
-  text << in.rdbuf();
-  Json j;
+  if (scope.reference_chain.size() > kMaxReferenceDepth)
+    fail(scope, "references nest deeper than " + std::to_string(kMaxReferenceDepth) +
+                    " levels at '" + full.string() + "'");
+  if (scope.budget && ++scope.budget->loaded > kMaxReferences)
+    fail(scope, "the preset expands to more than " + std::to_string(kMaxReferences) +
+                    " references (at '" + full.string() + "')");
+  std::string text;
   try {
-    j = Json::parse(text.str());
-  } catch (const Json::parse_error& e) {
-    throw parse_failure(full.string(), text.str(), e);
-  } catch (const Json::exception& e) {  // e.g. a number too large for a double (4e450)
-    throw PresetError(full.string() + ": malformed JSON: " + e.what());
+    if (scope.guard && *scope.guard) (*scope.guard)(full.string());
+    text = read_preset_text(full, "cannot open referenced preset");
+  } catch (const std::exception& e) {
+    fail(scope, e.what());
   }
-  LoadScope inner{scope.registry, full.string(), full.parent_path().string(),
-                  scope.reference_chain};
+  const Json j = parse_preset_json(full.string(), text);
+  LoadScope inner{scope.registry,        full.string(), full.parent_path().string(),
+                  scope.reference_chain, scope.budget,  scope.guard};
   inner.reference_chain.push_back(key);
   auto node = std::make_unique<ReferenceNode>(graph_from_json(inner, j), path);
   scope.registry.adopt(*node, kReferenceType);
@@ -320,16 +385,11 @@ namespace {
 
 std::unique_ptr<Graph> load_text(const Registry& registry, std::string_view text,
                                  const std::string& source, const std::string& base_dir,
-                                 std::vector<std::string> chain) {
-  Json j;
-  try {
-    j = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    throw parse_failure(source, text, e);
-  } catch (const Json::exception& e) {  // e.g. a number too large for a double (4e450)
-    throw PresetError(source + ": malformed JSON: " + e.what());
-  }
-  LoadScope scope{registry, source, base_dir, std::move(chain)};
+                                 std::vector<std::string> chain,
+                                 const ReferenceGuard* guard = nullptr) {
+  const Json j = parse_preset_json(source, text);
+  ReferenceBudget budget;
+  LoadScope scope{registry, source, base_dir, std::move(chain), &budget, guard};
   return graph_from_json(scope, j);
 }
 
@@ -341,18 +401,28 @@ std::unique_ptr<Graph> load_preset(const Registry& registry, std::string_view te
 }
 
 std::unique_ptr<Graph> load_preset_file(const Registry& registry, const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw PresetError(path + ": cannot open");
-  std::stringstream text;
-  text << in.rdbuf();
-  return load_text(registry, text.str(), path,
+  return load_preset_file(registry, path, ReferenceGuard{});
+}
+
+std::unique_ptr<Graph> load_preset_file(const Registry& registry, const std::string& path,
+                                        const ReferenceGuard& guard) {
+  std::string text;
+  try {
+    text = read_preset_text(path, "cannot open preset");
+  } catch (const PresetError&) {
+    // The historical message for a missing file; the checks' own for the rest.
+    if (!fs::exists(path)) throw PresetError(path + ": cannot open");
+    throw;
+  }
+  return load_text(registry, text, path,
                    fs::absolute(path).parent_path().lexically_normal().string(),
-                   {fs::weakly_canonical(fs::absolute(path)).string()});
+                   {fs::weakly_canonical(fs::absolute(path)).string()}, &guard);
 }
 
 std::unique_ptr<Node> make_reference_node(const Registry& registry, const std::string& path,
                                           const std::string& base_dir) {
-  LoadScope scope{registry, path, base_dir, {}};
+  ReferenceBudget budget;
+  LoadScope scope{registry, path, base_dir, {}, &budget};
   return reference_from_file(scope, path);
 }
 

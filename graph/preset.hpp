@@ -17,6 +17,9 @@
 // throw PresetError naming the node (or file:line:column). Loading never evaluates anything.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -29,6 +32,14 @@ class Registry;
 
 inline constexpr int kPresetFormatVersion = 1;
 
+// Bounds on what loading a preset may take, so a hostile preset fails fast with a message
+// instead of exhausting the stack or memory: the file's size, its JSON nesting (a Group nests
+// about 4 levels), the references one load expands in all and the depth of a reference chain.
+inline constexpr std::uintmax_t kMaxPresetBytes = 16u << 20;
+inline constexpr int kMaxPresetDepth = 256;
+inline constexpr int kMaxReferences = 1000;
+inline constexpr size_t kMaxReferenceDepth = 32;
+
 std::string save_preset(const Graph& graph);
 // Written atomically (temporary file, then rename).
 void save_preset_file(const Graph& graph, const std::string& path);
@@ -39,6 +50,13 @@ std::unique_ptr<Graph> load_preset(const Registry& registry, std::string_view te
                                    const std::string& source = "<preset>",
                                    const std::string& base_dir = "");
 std::unique_ptr<Graph> load_preset_file(const Registry& registry, const std::string& path);
+
+// Called with the absolute path of every preset a Reference node would load, before it is
+// opened; throwing refuses it (the message joins the PresetError). The headless runner confines
+// references to the preset's folder this way.
+using ReferenceGuard = std::function<void(const std::string& path)>;
+std::unique_ptr<Graph> load_preset_file(const Registry& registry, const std::string& path,
+                                        const ReferenceGuard& guard);
 
 // A Reference node for the preset at `path` (relative to base_dir unless absolute).
 std::unique_ptr<Node> make_reference_node(const Registry& registry, const std::string& path,
