@@ -8,14 +8,22 @@
 
 namespace fg {
 
+// A gap of a mocap marker (occluded in frames first..last, frame numbers) filled by the reader.
+struct MarkerGapFill {
+  std::string marker;
+  int first_frame = 0, last_frame = 0;
+  std::string method;  // "linear" (between the recorded frames around it) or "hold" (at an end)
+};
+
 struct Animation {
   enum class Kind { FullMesh, MarkersOnly };
 
   Kind kind = Kind::FullMesh;
   double fps = 30.0;
-  std::vector<int> frame_numbers;   // #F, increasing (as in the file names / the time column)
-  std::vector<Positions> frames;    // #F, each #V×3 (FullMesh) or #M×3 (MarkersOnly)
+  std::vector<int> frame_numbers;         // #F, increasing (as in the file names / the time column)
+  std::vector<Positions> frames;          // #F, each #V×3 (FullMesh) or #M×3 (MarkersOnly)
   std::vector<std::string> marker_names;  // MarkersOnly: #M names, the row order of each frame
+  std::vector<MarkerGapFill> gap_fills;   // MarkersOnly: what the reader filled, by marker
 
   int num_frames() const { return static_cast<int>(frames.size()); }
   // Rows per frame (0 when there are no frames).

@@ -1,6 +1,7 @@
 #include "core/io_csv.hpp"
 
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "core/atomic_file.hpp"
@@ -29,7 +30,7 @@ std::vector<int> CsvTable::integer_column(int c, const std::filesystem::path& pa
   return out;
 }
 
-CsvTable read_numeric_csv(const std::filesystem::path& path) {
+CsvTable read_numeric_csv(const std::filesystem::path& path, bool empty_as_nan) {
   std::string text = read_file(path);
   if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
   const std::vector<std::string_view> lines = split_lines(text);
@@ -64,6 +65,10 @@ CsvTable read_numeric_csv(const std::filesystem::path& path) {
     }
     for (size_t c = 0; c < width; ++c) {
       double value = 0.0;
+      if (empty_as_nan && fields[c].empty()) {
+        data.push_back(std::numeric_limits<double>::quiet_NaN());
+        continue;
+      }
       if (!parse_double(fields[c], value)) {
         throw InputError(file_line(path, line_number) + ": column '" + table.columns[c] +
                          "': cannot read '" + std::string(fields[c]) + "' as a number");

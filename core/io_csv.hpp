@@ -23,6 +23,7 @@ struct CsvTable {
 // Reads a comma-separated file (blank lines skipped; a UTF-8 byte-order mark is ignored). Throws
 // InputError naming the file and line on a missing file, an empty or duplicated column name, a row
 // with the wrong number of fields, a non-numeric or non-finite value, or no data rows.
-CsvTable read_numeric_csv(const std::filesystem::path& path);
+// `empty_as_nan`: an empty field reads as NaN instead (marker mocap: a gap).
+CsvTable read_numeric_csv(const std::filesystem::path& path, bool empty_as_nan = false);
 
 }  // namespace fg

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <map>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -43,10 +45,73 @@ std::vector<int> frames_from_times(const std::vector<double>& times, double fps)
   return frames;
 }
 
+std::string lower(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return text;
+}
+
+// Two markers of one name would make the first column win silently; names that differ only in
+// case are one marker to a person reading the solve (and to some exporters).
+void check_unique_marker_names(const std::vector<std::string>& names, const std::string& where) {
+  std::map<std::string, std::string> seen;  // lower case -> as written
+  for (const std::string& name : names) {
+    const auto [it, added] = seen.emplace(lower(name), name);
+    if (added) continue;
+    if (it->second == name) throw InputError(where + ": marker '" + name + "' appears twice");
+    throw InputError(where + ": markers '" + it->second + "' and '" + name +
+                     "' differ only in case; rename one");
+  }
+}
+
+// Fills the NaN rows (a marker missing in a frame: occluded) of a marker animation: a run of at
+// most max_gap frames between two recorded frames is interpolated linearly in frame number; one
+// at the start or end is held at the nearest recorded position. A longer run (or a marker never
+// recorded) is an error naming the marker and the frames. Every fill is recorded.
+void fill_marker_gaps(Animation& a, int max_gap, const fs::path& path) {
+  const auto F = static_cast<size_t>(a.num_frames());
+  const auto missing = [&](size_t f, Eigen::Index m) { return !a.frames[f].row(m).allFinite(); };
+  for (Eigen::Index m = 0; m < a.points_per_frame(); ++m) {
+    const std::string& name = a.marker_names[static_cast<size_t>(m)];
+    for (size_t f = 0; f < F;) {
+      if (!missing(f, m)) {
+        ++f;
+        continue;
+      }
+      size_t end = f;  // one past the gap
+      while (end < F && missing(end, m)) ++end;
+      const int first = a.frame_numbers[f], last = a.frame_numbers[end - 1];
+      const int length = last - first + 1;
+      if (f == 0 && end == F)
+        throw InputError(path.string() + ": marker '" + name + "' has no recorded frame");
+      if (length > max_gap)
+        throw InputError(path.string() + ": marker '" + name + "' is missing in frames " +
+                         std::to_string(first) + "-" + std::to_string(last) + " (" +
+                         std::to_string(length) + " frames), longer than the largest gap filled (" +
+                         std::to_string(max_gap) + " frames, parameter 'max_gap')");
+      std::string method = "linear";
+      if (f == 0 || end == F) {
+        method = "hold";
+        const Eigen::RowVector3d held = a.frames[f == 0 ? end : f - 1].row(m);
+        for (size_t g = f; g < end; ++g) a.frames[g].row(m) = held;
+      } else {
+        const Eigen::RowVector3d before = a.frames[f - 1].row(m), after = a.frames[end].row(m);
+        const double t0 = a.frame_numbers[f - 1], t1 = a.frame_numbers[end];
+        for (size_t g = f; g < end; ++g) {
+          const double t = (a.frame_numbers[g] - t0) / (t1 - t0);
+          a.frames[g].row(m) = (1.0 - t) * before + t * after;
+        }
+      }
+      a.gap_fills.push_back({name, first, last, method});
+      f = end;
+    }
+  }
+}
+
 }  // namespace
 
-Animation read_marker_csv(const fs::path& path, std::optional<double> fps) {
-  const CsvTable table = read_numeric_csv(path);
+Animation read_marker_csv(const fs::path& path, std::optional<double> fps, int max_gap) {
+  const CsvTable table = read_numeric_csv(path, /*empty_as_nan=*/true);
   const int time_column = table.find_column("time");
   if (time_column < 0) throw InputError(file_line(path, 1) + ": no 'time' column");
   const int frame_column = table.find_column("frame");
@@ -81,6 +146,12 @@ Animation read_marker_csv(const fs::path& path, std::optional<double> fps) {
   }
   if (animation.marker_names.empty()) throw InputError(path.string() + ": no marker columns");
 
+  check_unique_marker_names(animation.marker_names, file_line(path, 1));
+  for (const int c : {time_column, frame_column})
+    for (Eigen::Index r = 0; c >= 0 && r < table.values.rows(); ++r)
+      if (std::isnan(table.values(r, c)))
+        throw InputError(file_line(path, table.lines[static_cast<size_t>(r)]) + ": column '" +
+                         table.columns[static_cast<size_t>(c)] + "' is empty");
   std::vector<double> times(static_cast<size_t>(table.values.rows()));
   for (Eigen::Index r = 0; r < table.values.rows(); ++r)
     times[static_cast<size_t>(r)] = table.values(r, time_column);
@@ -99,13 +170,17 @@ Animation read_marker_csv(const fs::path& path, std::optional<double> fps) {
     Positions P(markers, 3);
     for (Eigen::Index m = 0; m < markers; ++m)
       for (int a = 0; a < 3; ++a) P(m, a) = table.values(r, xyz_columns[static_cast<size_t>(m)][a]);
+    // Any empty coordinate makes the whole marker missing in that frame (a gap).
+    for (Eigen::Index m = 0; m < markers; ++m)
+      if (!P.row(m).allFinite()) P.row(m).setConstant(std::numeric_limits<double>::quiet_NaN());
     animation.frames.push_back(std::move(P));
   }
+  fill_marker_gaps(animation, max_gap, path);
   animation.validate(path.string());
   return animation;
 }
 
-Animation read_marker_trc(const fs::path& path) {
+Animation read_marker_trc(const fs::path& path, int max_gap) {
   const std::string text = read_file(path);
   const std::vector<std::string_view> lines = split_lines(text);
   const auto where = [&](size_t l) { return file_line(path, static_cast<int>(l) + 1); };
@@ -136,6 +211,7 @@ Animation read_marker_trc(const fs::path& path) {
   for (size_t i = 2; i < header.size(); ++i)
     if (!header[i].empty()) animation.marker_names.emplace_back(header[i]);
   if (animation.marker_names.empty()) throw InputError(where(3) + ": no marker names");
+  check_unique_marker_names(animation.marker_names, where(3));
   if (declared_markers >= 0 &&
       declared_markers != static_cast<int>(animation.marker_names.size())) {
     throw InputError(where(3) + ": " + std::to_string(animation.marker_names.size()) +
@@ -147,12 +223,20 @@ Animation read_marker_trc(const fs::path& path) {
   for (size_t l = 5; l < lines.size(); ++l) {
     if (is_blank(lines[l])) continue;
     const std::vector<std::string_view> fields = split_fields(lines[l], '\t');
-    if (fields.size() < 2 + 3 * markers) {
-      // A trailing gap can shorten a row: name the first missing marker.
-      const size_t marker = fields.size() < 2 ? 0 : (fields.size() - 2) / 3;
+    if (fields.size() < 2) {
+      throw InputError(where(l) + ": " + std::to_string(fields.size()) + " fields where " +
+                       std::to_string(2 + 3 * markers) + " are expected (no frame and time)");
+    }
+    if (fields.size() > 2 + 3 * markers) {
+      throw InputError(where(l) + ": " + std::to_string(fields.size()) + " fields where " +
+                       std::to_string(2 + 3 * markers) + " are expected");
+    }
+    if (fields.size() < 2 + 3 * markers && (fields.size() - 2) % 3 != 0) {
+      // Trailing whole markers may be left out (gaps); a marker cut inside is a truncated row.
+      const size_t marker = (fields.size() - 2) / 3;
       throw InputError(where(l) + ": " + std::to_string(fields.size()) + " fields where " +
                        std::to_string(2 + 3 * markers) + " are expected (marker '" +
-                       animation.marker_names[std::min(marker, markers - 1)] + "' is missing)");
+                       animation.marker_names[marker] + "' is missing)");
     }
     int frame = 0;
     if (!parse_int(fields[0], frame))
@@ -160,11 +244,14 @@ Animation read_marker_trc(const fs::path& path) {
     Positions P(static_cast<Eigen::Index>(markers), 3);
     for (size_t m = 0; m < markers; ++m) {
       for (int a = 0; a < 3; ++a) {
-        const std::string_view field = fields[2 + 3 * m + static_cast<size_t>(a)];
+        // Exporters leave an occluded marker's fields empty, or end the row early at a trailing
+        // one: both are a gap, filled below.
+        const size_t at = 2 + 3 * m + static_cast<size_t>(a);
+        const std::string_view field = at < fields.size() ? fields[at] : std::string_view();
         double value = 0.0;
         if (field.empty()) {
-          throw InputError(where(l) + ": marker '" + animation.marker_names[m] +
-                           "' has a gap (empty field) in frame " + std::to_string(frame));
+          P.row(static_cast<Eigen::Index>(m)).setConstant(std::numeric_limits<double>::quiet_NaN());
+          break;
         }
         if (!parse_double(field, value) || !std::isfinite(value)) {
           throw InputError(where(l) + ": marker '" + animation.marker_names[m] +
@@ -176,16 +263,22 @@ Animation read_marker_trc(const fs::path& path) {
     animation.frame_numbers.push_back(frame);
     animation.frames.push_back(std::move(P));
   }
+  if (animation.frames.empty()) throw InputError(path.string() + ": no data rows");
+  for (size_t f = 1; f < animation.frame_numbers.size(); ++f)
+    if (animation.frame_numbers[f] <= animation.frame_numbers[f - 1])
+      throw InputError(path.string() + ": frame " + std::to_string(animation.frame_numbers[f]) +
+                       " does not follow frame " + std::to_string(animation.frame_numbers[f - 1]));
+  fill_marker_gaps(animation, max_gap, path);
   animation.validate(path.string());
   return animation;
 }
 
-Animation read_mocap(const fs::path& path) {
+Animation read_mocap(const fs::path& path, int max_gap) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext == ".csv") return read_marker_csv(path);
-  if (ext == ".trc") return read_marker_trc(path);
+  if (ext == ".csv") return read_marker_csv(path, std::nullopt, max_gap);
+  if (ext == ".trc") return read_marker_trc(path, max_gap);
   throw InputError(path.string() + ": unknown mocap format (expected .csv or .trc)");
 }
 

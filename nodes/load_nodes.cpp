@@ -54,13 +54,13 @@ class LoadRig final : public graph::Node {
   }
 };
 
-Animation read_any_animation(const fs::path& path, double fps) {
+Animation read_any_animation(const fs::path& path, double fps, int max_gap) {
   const std::string ext = path.extension().string();
   const std::optional<double> given = fps > 0 ? std::optional<double>(fps) : std::nullopt;
   if (ext == ".gltf" || ext == ".glb") return read_gltf_animation(path, given);
-  if (ext == ".csv") return read_marker_csv(path, given);
+  if (ext == ".csv") return read_marker_csv(path, given, max_gap);
   if (ext == ".trc") {
-    Animation a = read_marker_trc(path);
+    Animation a = read_marker_trc(path, max_gap);
     if (given) a.fps = *given;
     return a;
   }
@@ -104,6 +104,11 @@ class LoadAnimation final : public graph::Node {
     add_param(ParamSpec::boolean("optional", false)
                   .describe("an empty path or a missing file gives an empty animation instead of "
                             "an error (e.g. a ground truth that may be absent)"));
+    add_param(ParamSpec::integer("max_gap", kDefaultMaxMarkerGap)
+                  .range(0, 1000000)
+                  .describe("marker mocap: the longest gap (occluded marker, in frames) that is "
+                            "filled, linearly between the recorded frames around it or held at "
+                            "the take's ends; a longer gap is an error"));
   }
   void compute(ComputeContext& ctx) const override {
     const std::string& path = ctx.param_as<std::string>("path");
@@ -113,7 +118,8 @@ class LoadAnimation final : public graph::Node {
     }
     const std::string& frames = ctx.param_as<std::string>("frames");
     const FrameRange range = parse_frame_range(frames, "frames");
-    Animation a = read_any_animation(required_path(ctx, "path"), ctx.param_as<double>("fps"));
+    Animation a = read_any_animation(required_path(ctx, "path"), ctx.param_as<double>("fps"),
+                                     static_cast<int>(ctx.param_as<std::int64_t>("max_gap")));
     if (range.first || range.last) a = select_frames(std::move(a), range, frames);
     ctx.output("animation", std::move(a));
   }

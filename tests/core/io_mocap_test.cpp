@@ -23,13 +23,55 @@ TEST(MarkerTrc, ReadsTheStandardHeaderBlock) {
   EXPECT_EQ(read_mocap(testing::fixture("markers.trc")).frames[3], a.frames[3]);
 }
 
-TEST(MarkerTrc, GapNamesTheLineAndMarker) {
+// An occluded marker (its fields empty in frame 3) is filled linearly between frames 2 and 4,
+// and the fill is recorded; with max_gap 0 the same gap is an error naming marker and frames.
+TEST(MarkerTrc, GapsAreFilledUpToMaxGap) {
   TempFolder dir;
   std::string text = testing::read_text(testing::fixture("markers.trc"));
   const size_t row = text.find("3\t0.016667");
-  text.replace(text.find("25.7", row), 4, "");
+  text.replace(text.find("25.7\t-40.6\t80.5", row), 15, "\t\t");
   write_text(dir / "gap.trc", text);
-  EXPECT_INPUT_ERROR(read_marker_trc(dir / "gap.trc"), "gap.trc:9", "'RMouth'", "gap");
+  const Animation a = read_marker_trc(dir / "gap.trc");
+  const Animation full = read_marker_trc(testing::fixture("markers.trc"));
+  EXPECT_TRUE(a.frames[2].row(1).isApprox(0.5 * (full.frames[1].row(1) + full.frames[3].row(1))));
+  EXPECT_EQ(a.frames[2].row(0), full.frames[2].row(0)) << "other markers are untouched";
+  ASSERT_EQ(a.gap_fills.size(), 1u);
+  EXPECT_EQ(a.gap_fills[0].marker, "RMouth");
+  EXPECT_EQ(a.gap_fills[0].first_frame, 3);
+  EXPECT_EQ(a.gap_fills[0].last_frame, 3);
+  EXPECT_EQ(a.gap_fills[0].method, "linear");
+  EXPECT_INPUT_ERROR(read_marker_trc(dir / "gap.trc", 0), "gap.trc", "marker 'RMouth'",
+                     "frames 3-3 (1 frames), longer than the largest gap filled (0 frames");
+}
+
+// A gap at the end of the take is held at the last recorded position; trailing empty markers may
+// be left out of a row, but a marker cut inside (a truncated row) is an error.
+TEST(MarkerTrc, EndGapsAreHeldAndTruncatedRowsRefused) {
+  TempFolder dir;
+  std::string text = testing::read_text(testing::fixture("markers.trc"));
+  text.replace(text.find("\t0.0\t0.3\t100.1"), 15, "");
+  write_text(dir / "end.trc", text);
+  const Animation a = read_marker_trc(dir / "end.trc");
+  EXPECT_EQ(a.frames[3].row(2), a.frames[2].row(2));
+  ASSERT_EQ(a.gap_fills.size(), 1u);
+  EXPECT_EQ(a.gap_fills[0].method, "hold");
+  text = testing::read_text(testing::fixture("markers.trc"));
+  text.replace(text.find("\t0.3\t100.1"), 10, "");
+  write_text(dir / "cut.trc", text);
+  EXPECT_INPUT_ERROR(read_marker_trc(dir / "cut.trc"), "cut.trc:10", "marker 'Nose' is missing");
+}
+
+TEST(MarkerTrc, DuplicateMarkerNamesAreErrors) {
+  TempFolder dir;
+  std::string text = testing::read_text(testing::fixture("markers.trc"));
+  std::string same = text, cased = text;
+  same.replace(same.find("RMouth"), 6, "LMouth");
+  write_text(dir / "same.trc", same);
+  EXPECT_INPUT_ERROR(read_marker_trc(dir / "same.trc"), "same.trc:4", "'LMouth' appears twice");
+  cased.replace(cased.find("RMouth"), 6, "lmouth");
+  write_text(dir / "cased.trc", cased);
+  EXPECT_INPUT_ERROR(read_marker_trc(dir / "cased.trc"), "cased.trc:4",
+                     "markers 'LMouth' and 'lmouth' differ only in case");
 }
 
 TEST(MarkerTrc, HeaderErrorsNameTheFile) {
@@ -66,14 +108,38 @@ TEST(MarkerCsv, RoundTripsThroughWriteMarkerCsv) {
   for (size_t f = 0; f < 3; ++f) EXPECT_EQ(back.frames[f], a.frames[f]);
 }
 
+// A marker missing in frames 2-3 of 5 (one empty coordinate is enough) is interpolated between
+// frames 1 and 4; a gap of 3 frames with max_gap 2 is refused.
+TEST(MarkerCsv, GapsAreFilledLinearlyInFrameNumber) {
+  TempFolder dir;
+  write_text(dir / "g.csv",
+             "frame,time,A_x,A_y,A_z,B_x,B_y,B_z\n1,0,0,0,0,9,9,9\n2,0.1,,,,9,9,9\n"
+             "3,0.2,0,,0,9,9,9\n4,0.3,3,6,9,9,9,9\n5,0.4,,,,9,9,9\n");
+  const Animation a = read_marker_csv(dir / "g.csv");
+  EXPECT_EQ(a.frames[1].row(0), Eigen::RowVector3d(1, 2, 3));
+  EXPECT_EQ(a.frames[2].row(0), Eigen::RowVector3d(2, 4, 6));
+  EXPECT_EQ(a.frames[4].row(0), Eigen::RowVector3d(3, 6, 9));
+  ASSERT_EQ(a.gap_fills.size(), 2u);
+  EXPECT_EQ(a.gap_fills[0].first_frame, 2);
+  EXPECT_EQ(a.gap_fills[0].last_frame, 3);
+  EXPECT_EQ(a.gap_fills[1].method, "hold");
+  EXPECT_INPUT_ERROR(read_marker_csv(dir / "g.csv", std::nullopt, 1), "g.csv", "marker 'A'",
+                     "frames 2-3 (2 frames)");
+  write_text(dir / "never.csv", "time,A_x,A_y,A_z\n0,,,\n0.1,,,\n");
+  EXPECT_INPUT_ERROR(read_marker_csv(dir / "never.csv"), "never.csv", "no recorded frame");
+}
+
 TEST(MarkerCsv, ColumnProblemsAreErrors) {
   TempFolder dir;
   write_text(dir / "a.csv", "frame,A_x,A_y,A_z\n1,0,0,0\n");
   EXPECT_INPUT_ERROR(read_marker_csv(dir / "a.csv"), "a.csv:1", "'time'");
   write_text(dir / "b.csv", "time,A_x,A_y\n0,0,0\n");
   EXPECT_INPUT_ERROR(read_marker_csv(dir / "b.csv"), "b.csv:1", "'A'", "_z");
-  write_text(dir / "c.csv", "time,A_x,A_y,A_z\n0,0,0,0\n0.1,0,,0\n");
-  EXPECT_INPUT_ERROR(read_marker_csv(dir / "c.csv"), "c.csv:3", "'A_y'");
+  write_text(dir / "c.csv", "time,A_x,A_y,A_z\n0,0,0,0\n,0,0,0\n");
+  EXPECT_INPUT_ERROR(read_marker_csv(dir / "c.csv"), "c.csv:3", "column 'time' is empty");
+  write_text(dir / "f.csv", "time,A_x,A_y,A_z,a_x,a_y,a_z\n0,0,0,0,1,1,1\n");
+  EXPECT_INPUT_ERROR(read_marker_csv(dir / "f.csv"), "f.csv:1",
+                     "markers 'A' and 'a' differ only in case");
   write_text(dir / "d.csv", "time,A_x,A_y,A_z\n0.1,0,0,0\n0.1,0,0,0\n");
   EXPECT_INPUT_ERROR(read_marker_csv(dir / "d.csv"), "d.csv:3", "does not follow");
   write_text(dir / "e.csv", "time,A_x,A_y,A_z,junk\n0,0,0,0,1\n");
