@@ -1,6 +1,7 @@
 #include "cli/batch_slurm.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
@@ -50,32 +51,94 @@ std::string first_line(const std::string& text) {
   throw std::runtime_error(message);
 }
 
+// `text` with control characters shown as \n, \r, \t or \xHH, for a message.
+std::string visible(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n')
+      out += "\\n";
+    else if (c == '\r')
+      out += "\\r";
+    else if (c == '\t')
+      out += "\\t";
+    else if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+    } else
+      out += c;
+  }
+  return out;
+}
+
+// Text for a comment or #SBATCH line of the script. sbatch reads directives only up to the first
+// command, so a line break (or any control character: CR, form feed, ...) would end the #SBATCH
+// block and make the rest of the name a shell command. Shell quoting cannot help there: refused.
+const std::string& line_text(const std::string& text, const std::string& what) {
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f)
+      throw InputError(what + " '" + visible(text) +
+                       "' holds a control character, which cannot be written into the #SBATCH "
+                       "and comment lines of batch.sbatch (a line break would end the #SBATCH "
+                       "block and run the rest as a command); rename it");
+  }
+  return text;
+}
+
+// An #SBATCH option's value. sbatch splits a directive line at whitespace, takes quotes as
+// grouping and an unescaped '#' as the start of a comment; a backslash makes the next character
+// literal (src/sbatch/opt.c, _get_argument), so each of those is escaped. `pattern`: a file name
+// where sbatch expands %j, %a, ...: a literal % is %%.
+std::string directive_value(const std::string& value, const std::string& what,
+                            bool pattern = false) {
+  std::string out;
+  for (const char c : line_text(value, what)) {
+    if (c == ' ' || c == '\\' || c == '"' || c == '\'' || c == '#') out += '\\';
+    out += c;
+    if (pattern && c == '%') out += '%';
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string sbatch_script(const BatchManifest& manifest, const SlurmOptions& o,
                           const std::string& binary) {
   const fs::path dir = fs::absolute(o.batch_dir).lexically_normal();
   const size_t count = manifest.shots.size();
+  const std::string manifest_path = manifest.manifest_file.string();
+  const std::string manifest_what = "the manifest path";
+  const std::string dir_what = "the batch folder (--batch-dir)";
   std::ostringstream s;
   s << "#!/bin/bash\n"
-    << "# facegraph batch: one array task per shot of " << manifest.manifest_file.string() << "\n"
+    << "# facegraph batch: one array task per shot of " << line_text(manifest_path, manifest_what)
+    << "\n"
     << "# Task N runs row N (0-based) of the manifest; its log and record are in the row's out\n"
     << "# folder, this task's own output in logs/task-N.out.\n"
-    << "#SBATCH --job-name=facegraph-" << manifest.manifest_file.stem().string() << "\n"
+    << "#SBATCH --job-name="
+    << directive_value("facegraph-" + manifest.manifest_file.stem().string(), manifest_what) << "\n"
     << "#SBATCH --array=0-" << count - 1;
   if (o.max_parallel > 0) s << "%" << o.max_parallel;
-  s << "\n#SBATCH --output=" << (dir / "logs" / "task-%a.out").string() << "\n"
-    << "#SBATCH --chdir=" << dir.string() << "\n";
+  s << "\n#SBATCH --output=" << directive_value((dir / "logs").string(), dir_what, /*pattern=*/true)
+    << "/task-%a.out\n"
+    << "#SBATCH --chdir=" << directive_value(dir.string(), dir_what) << "\n";
   if (o.threads > 0) s << "#SBATCH --cpus-per-task=" << o.threads << "\n";
-  if (!o.partition.empty()) s << "#SBATCH --partition=" << o.partition << "\n";
-  if (!o.time.empty()) s << "#SBATCH --time=" << o.time << "\n";
-  if (!o.mem.empty()) s << "#SBATCH --mem=" << o.mem << "\n";
-  for (const std::string& arg : o.sbatch_args) s << "#SBATCH " << arg << "\n";
+  if (!o.partition.empty())
+    s << "#SBATCH --partition=" << directive_value(o.partition, "--partition") << "\n";
+  if (!o.time.empty()) s << "#SBATCH --time=" << directive_value(o.time, "--time") << "\n";
+  if (!o.mem.empty()) s << "#SBATCH --mem=" << directive_value(o.mem, "--mem") << "\n";
+  for (const std::string& arg : o.sbatch_args)
+    s << "#SBATCH " << line_text(arg, "--sbatch-arg") << "\n";
   s << "set -euo pipefail\n"
     << "exec " << shell_quote(binary) << " batch " << shell_quote(manifest.graph_file.string())
     << " \\\n  --manifest " << shell_quote(manifest.manifest_file.string())
     << " \\\n  --task \"$SLURM_ARRAY_TASK_ID\" --threads \"${SLURM_CPUS_PER_TASK:-1}\""
-    << (o.force ? " --force" : "") << "\n";
+    << (o.force ? " --force" : "");
+  for (const std::string& allowed : manifest.allow_paths)
+    s << " --allow-path " << shell_quote(fs::absolute(allowed).lexically_normal().string());
+  s << "\n";
   return s.str();
 }
 

@@ -3,3 +3,4 @@
 set(cli_batch_manifest_test_LABELS fast farm)
 set(cli_batch_local_test_LABELS slow farm)
 set(cli_batch_slurm_test_LABELS slow farm)
+set(cli_batch_script_test_LABELS slow farm)
