@@ -1,13 +1,15 @@
 # cli/: the headless `facegraph` program. Never depends on Qt.
 # facegraph_runner is the part of it other front ends reuse (the editor, the Python module, the
 # farm batch runner): the face registry, preset loading with --set / --frames / --out, and the run.
-add_library(facegraph_runner STATIC "${CMAKE_CURRENT_SOURCE_DIR}/graph_runner.cpp")
+add_library(facegraph_runner STATIC "${CMAKE_CURRENT_SOURCE_DIR}/graph_runner.cpp"
+                                    "${CMAKE_CURRENT_SOURCE_DIR}/path_policy.cpp")
 target_include_directories(facegraph_runner PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(facegraph_runner PUBLIC facegraph_nodes facegraph_graph facegraph_core
                       PRIVATE nlohmann_json::nlohmann_json TBB::tbb facegraph_warnings)
 
 file(GLOB FACEGRAPH_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
-list(REMOVE_ITEM FACEGRAPH_CLI_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/graph_runner.cpp")
+list(REMOVE_ITEM FACEGRAPH_CLI_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/graph_runner.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/path_policy.cpp")
 # The supplemental preset compiled in for `facegraph retarget` (re-generated when the preset changes).
 set(_preset "${PROJECT_SOURCE_DIR}/samples/supplemental_retarget.json")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_preset}")

@@ -59,6 +59,8 @@ std::vector<std::string> task_command(const BatchManifest& manifest, size_t inde
                                    "--threads",
                                    std::to_string(threads)};
   if (force) argv.push_back("--force");
+  for (const std::string& allowed : manifest.allow_paths)
+    argv.insert(argv.end(), {"--allow-path", allowed});
   return argv;
 }
 

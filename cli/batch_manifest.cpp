@@ -24,14 +24,6 @@ std::string trim(const std::string& s) {
   return s.substr(begin, end - begin + 1);
 }
 
-std::unique_ptr<graph::Graph> load_graph(const fs::path& graph_file) {
-  try {
-    return graph::load_preset_file(face_registry(), graph_file.string());
-  } catch (const graph::PresetError& e) {
-    throw InputError(e.what());
-  }
-}
-
 // One row's shot: name, absolute out folder and the --set values (relative paths made absolute
 // against the manifest's folder, every value checked by its parameter).
 BatchShot parse_shot_row(const CsvRecord& record, const CsvRecord& header,
@@ -129,12 +121,14 @@ std::vector<CsvRecord> parse_csv_records(const std::string& text, const fs::path
 }
 
 BatchManifest read_manifest(const fs::path& graph_file, const fs::path& manifest_file,
-                            bool check_inputs) {
+                            bool check_inputs, const std::vector<std::string>& allow_paths) {
   BatchManifest manifest;
   manifest.graph_file = fs::absolute(graph_file).lexically_normal();
   manifest.manifest_file = fs::absolute(manifest_file).lexically_normal();
+  manifest.allow_paths = allow_paths;
   const fs::path& path = manifest.manifest_file;
-  const std::unique_ptr<graph::Graph> g = load_graph(manifest.graph_file);
+  const std::unique_ptr<graph::Graph> g =
+      load_preset_confined(manifest.graph_file.string(), allow_paths);
 
   const std::vector<CsvRecord> records = parse_csv_records(read_file(path), path);
   if (records.empty()) throw InputError(path.string() + ": empty manifest (no header row)");
@@ -192,6 +186,7 @@ RunOptions shot_run_options(const BatchManifest& manifest, const BatchShot& shot
   options.out = shot.out.string();
   options.threads = threads;
   options.log = "json";
+  options.allow_paths = manifest.allow_paths;
   return options;
 }
 

@@ -20,9 +20,10 @@ struct BatchShot {
 };
 
 struct BatchManifest {
-  std::filesystem::path graph_file;     // absolute preset path
-  std::filesystem::path manifest_file;  // absolute manifest path
-  std::vector<BatchShot> shots;         // in file order
+  std::filesystem::path graph_file;      // absolute preset path
+  std::filesystem::path manifest_file;   // absolute manifest path
+  std::vector<BatchShot> shots;          // in file order
+  std::vector<std::string> allow_paths;  // --allow-path folders, passed on to every shot
 };
 
 // One CSV record: RFC 4180 quoting ("a,b", "say ""hi""", line breaks inside quotes), unquoted
@@ -44,8 +45,10 @@ std::vector<CsvRecord> parse_csv_records(const std::string& text,
 // `out` folders and Path values resolve against the manifest's folder; an empty cell keeps the
 // preset's value. Throws InputError "MANIFEST:LINE: column 'NAME': ...". A task running one row
 // passes check_inputs = false: the other rows' input files are not its concern.
+// `allow_paths` are the --allow-path folders of the path policy (cli/path_policy.hpp).
 BatchManifest read_manifest(const std::filesystem::path& graph_file,
-                            const std::filesystem::path& manifest_file, bool check_inputs = true);
+                            const std::filesystem::path& manifest_file, bool check_inputs = true,
+                            const std::vector<std::string>& allow_paths = {});
 
 // The `facegraph run` options of one shot (its --set list and --out folder).
 RunOptions shot_run_options(const BatchManifest& manifest, const BatchShot& shot, int threads);

@@ -110,7 +110,8 @@ void write_shot_record(const fs::path& out, const ShotRecord& r) {
   const json j = {{"shot", r.shot},       {"status", r.status},    {"exit_code", r.exit_code},
                   {"seconds", r.seconds}, {"key", r.key},          {"job", r.job},
                   {"host", r.host},       {"finished", r.finished}};
-  write_file_atomically(out / kShotRecordFile, j.dump(2) + "\n");
+  write_file_atomically(out / kShotRecordFile,
+                        j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
 }
 
 std::string shot_key(const BatchManifest& manifest, const BatchShot& shot) {

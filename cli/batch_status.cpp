@@ -36,7 +36,8 @@ void write_batch_state(const fs::path& dir, const BatchState& state) {
                   {"manifest", state.manifest_file.string()},
                   {"started", state.started},
                   {"shots", shots}};
-  write_file_atomically(dir / kBatchStateFile, j.dump(2) + "\n");
+  write_file_atomically(dir / kBatchStateFile,
+                        j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
 }
 
 BatchState read_batch_state(const fs::path& dir) {

@@ -19,6 +19,7 @@ struct BatchOptions {
   std::string graph, manifest, engine = "local", batch_dir, status_dir;
   int jobs = 0, task = -1;
   bool wait = false;
+  std::vector<std::string> allow_paths;
   LocalOptions local;
   SlurmOptions slurm;
 };
@@ -39,7 +40,7 @@ void run_batch(BatchOptions& o) {
   if (o.graph.empty() || o.manifest.empty())
     throw InputError("batch: give GRAPH and --manifest FILE (or --status DIR)");
   if (o.task >= 0) {
-    const BatchManifest manifest = read_manifest(o.graph, o.manifest, false);
+    const BatchManifest manifest = read_manifest(o.graph, o.manifest, false, o.allow_paths);
     if (static_cast<size_t>(o.task) >= manifest.shots.size())
       throw InputError("--task " + std::to_string(o.task) + ": " + o.manifest + " has " +
                        std::to_string(manifest.shots.size()) + " shots (tasks 0-" +
@@ -62,7 +63,7 @@ void run_batch(BatchOptions& o) {
   } else if (o.jobs > 0) {
     throw InputError("--jobs applies to --engine local only (use --max-parallel on Slurm)");
   }
-  const BatchManifest manifest = read_manifest(o.graph, o.manifest);
+  const BatchManifest manifest = read_manifest(o.graph, o.manifest, true, o.allow_paths);
   const std::filesystem::path dir = o.batch_dir.empty() ? default_batch_dir(manifest.manifest_file)
                                                         : std::filesystem::path(o.batch_dir);
   if (o.engine == "local") {
@@ -107,6 +108,9 @@ void add_batch_command(CLI::App& app) {
                   "Threads per shot (local 0: cores / jobs; slurm: --cpus-per-task)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--force", o->local.force, "Run shots even if their outputs are up to date");
+  cmd->add_option("--allow-path", o->allow_paths,
+                  "A folder the preset may read or write outside its own folder and a shot's out "
+                  "(repeatable; passed on to every shot, logged in its facegraph.log)");
   cmd->add_option("--batch-dir", o->batch_dir,
                   "Folder of the batch script, task logs and state (default: MANIFEST.batch "
                   "beside the manifest)");

@@ -30,16 +30,27 @@ void add_graph_commands(CLI::App& app) {
       ->check(CLI::IsMember({"text", "json"}))
       ->capture_default_str();
   cmd->add_flag("--quiet", run->quiet, "Print nothing but errors");
+  cmd->add_option("--allow-path", run->allow_paths,
+                  "A folder the preset may read or write outside its own folder and --out "
+                  "(repeatable; each use is logged)");
   cmd->callback([run] {
     if (const int code = run_graph(*run); code != 0) throw ExitCode{code};
   });
 
-  auto file = std::make_shared<std::string>();
-  CLI::App* validate =
-      app.add_subcommand("validate", "Load a graph preset and check it without evaluating");
-  validate->add_option("graph", *file, "Graph preset (.json)")->required();
-  validate->callback([file] {
-    if (const int code = validate_graph(*file); code != 0) throw ExitCode{code};
+  auto check = std::make_shared<RunOptions>();
+  CLI::App* validate = app.add_subcommand(
+      "validate",
+      "Load a graph preset and check it without evaluating; list every file it reads and writes");
+  validate->add_option("graph", check->graph_file, "Graph preset (.json)")->required();
+  validate->add_option("--out", check->out, "Folder for Export nodes' relative paths")
+      ->capture_default_str();
+  validate->add_option("--allow-path", check->allow_paths,
+                       "A folder the preset may read or write outside its own folder and --out "
+                       "(repeatable)");
+  validate->callback([check] {
+    if (const int code = validate_graph(check->graph_file, check->out, check->allow_paths);
+        code != 0)
+      throw ExitCode{code};
   });
 
   auto format = std::make_shared<std::string>("text");

@@ -1,6 +1,7 @@
 // `facegraph sample --out DIR [--seed N] [--frames N]`: writes the procedural sample case.
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -8,6 +9,7 @@
 #include <string>
 
 #include "cli/commands.hpp"
+#include "core/output_set.hpp"
 #include "samples/face_animation.hpp"
 #include "samples/sample_case.hpp"
 #include "samples/sample_manifest.hpp"
@@ -30,11 +32,29 @@ std::string join(const std::vector<std::string>& items) {
 
 void run_sample(const SampleArguments& args) {
   const auto start = std::chrono::steady_clock::now();
+  check_only_own_files(args.out);  // before the work, and again when committing
   samples::SampleOptions options;
   options.seed = args.seed;
   options.frames = args.frames;
   const samples::SampleCase sample = samples::make_sample_case(options);
-  const samples::SampleCaseFiles files = samples::write_sample_case(args.out, sample);
+  // The case is written into a staging folder and moved in as one set; over an earlier sample
+  // it replaces only what that run wrote, and refuses if anything else is there or was edited.
+  OutputSet set(args.out);
+  const samples::SampleCaseFiles staged = samples::write_sample_case(set.staging(), sample);
+  std::vector<std::filesystem::path> entries;
+  for (const auto& entry : std::filesystem::directory_iterator(set.staging()))
+    entries.push_back(entry.path().filename());
+  set.commit(entries, {"facegraph sample", "", /*only_own_files=*/true});
+  const auto final_path = [&](const std::filesystem::path& p) {
+    return set.out() / p.lexically_relative(set.staging());
+  };
+  samples::SampleCaseFiles files = staged;
+  files.dir = set.out();
+  for (std::filesystem::path* p :
+       {&files.source_neutral, &files.source_frames, &files.target_neutral, &files.target_shapes,
+        &files.markers, &files.regions, &files.truth_frames, &files.truth_weights,
+        &files.truth_shapes, &files.manifest})
+    *p = final_path(*p);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

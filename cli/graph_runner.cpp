@@ -1,5 +1,7 @@
 #include "cli/graph_runner.hpp"
 
+#include "cli/path_policy.hpp"
+
 #include <unistd.h>
 
 #include <tbb/global_control.h>
@@ -7,11 +9,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <thread>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/output_set.hpp"
 #include "core/retarget_report.hpp"
 #include "graph/error.hpp"
 #include "graph/evaluator.hpp"
@@ -82,13 +88,33 @@ void check_exposed_inputs(const graph::Graph& g) {
     if (value.empty() && e.param == "regions") continue;  // regions.json is optional
     const fs::path resolved =
         fs::path(value).is_absolute() ? fs::path(value) : fs::path(g.base_dir()) / value;
+    std::error_code ec;
+    const bool dangling = fs::is_symlink(fs::symlink_status(resolved, ec)) && !fs::exists(resolved);
     if (value.empty() || !fs::exists(resolved))
-      throw InputError("parameter '" + e.name + "' (" + g.name(node) + "." + e.param + "): " +
-                       (value.empty()
-                            ? std::string("no file given")
-                            : "'" + resolved.lexically_normal().string() + "' does not exist") +
-                       missing_input_hint(resolved));
+      throw InputError(
+          "parameter '" + e.name + "' (" + g.name(node) + "." + e.param + "): " +
+          (value.empty() ? std::string("no file given")
+           : dangling ? "'" + resolved.lexically_normal().string() + "' is a symbolic link to '" +
+                            fs::read_symlink(resolved, ec).string() + "', which does not exist"
+                      : "'" + resolved.lexically_normal().string() + "' does not exist") +
+          missing_input_hint(resolved));
   }
+}
+
+// One JSON log line. Paths and names are bytes, not always UTF-8: invalid sequences become
+// U+FFFD instead of nlohmann's exception ending the log.
+std::string log_line(const json& j) {
+  return j.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+// Threads beyond the machine's cores only cost memory and start-up (100000 abort): clamped,
+// with a warning. Results do not depend on the count.
+int clamped_threads(int requested, const std::string& command) {
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (requested <= cores) return requested;
+  std::cerr << command << ": warning: --threads " << requested
+            << " is more than this machine's cores; using one thread per core\n";
+  return cores;
 }
 
 // Progress lines: a bar on a terminal, one line per finished node otherwise, or JSON lines.
@@ -108,12 +134,11 @@ class ProgressPrinter final : public graph::GraphObserver {
     ++done_;
     const std::string name = graph_.name(id);
     if (json_) {
-      std::cerr << json{{"event", "node"},
-                        {"node", name},
-                        {"type", graph_.type(id)},
-                        {"state", graph::to_string(state)},
-                        {"done", done_}}
-                       .dump()
+      std::cerr << log_line({{"event", "node"},
+                             {"node", name},
+                             {"type", graph_.type(id)},
+                             {"state", graph::to_string(state)},
+                             {"done", done_}})
                 << "\n";
     } else if (tty_) {
       const size_t width = 30,
@@ -205,17 +230,77 @@ const graph::Registry& face_registry() {
   return *registry;
 }
 
+namespace {
+
+PathPolicy policy_for(const std::string& graph_file, const std::string& out,
+                      const std::vector<std::string>& allow_paths) {
+  PathPolicy policy;
+  policy.preset_dir = fs::absolute(graph_file).parent_path().lexically_normal();
+  policy.out = fs::absolute(out).lexically_normal();
+  for (const std::string& a : allow_paths) {
+    if (a.empty()) throw InputError("--allow-path: give a folder");
+    policy.allowed.push_back(fs::absolute(a).lexically_normal());
+  }
+  return policy;
+}
+
+// References stay inside the preset's folder (or an --allow-path folder) too: refused before
+// the file is opened.
+graph::ReferenceGuard reference_guard(const PathPolicy& policy) {
+  return [policy](const std::string& path) {
+    if (path_inside(path, policy.preset_dir)) return;
+    for (const fs::path& allowed : policy.allowed)
+      if (path_inside(path, allowed)) return;
+    throw InputError("reference '" + path + "' lies outside the preset's folder " +
+                     policy.preset_dir.string() +
+                     "; a preset may read only inside its folder unless --allow-path names a "
+                     "folder holding the path");
+  };
+}
+
+std::unique_ptr<graph::Graph> load_confined(const std::string& graph_file,
+                                            const PathPolicy& policy) {
+  try {
+    return graph::load_preset_file(face_registry(), graph_file, reference_guard(policy));
+  } catch (const graph::PresetError& e) {
+    throw InputError(e.what());
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<graph::Graph> load_preset_confined(const std::string& graph_file,
+                                                   const std::vector<std::string>& allow_paths) {
+  return load_confined(graph_file, policy_for(graph_file, ".", allow_paths));
+}
+
 std::unique_ptr<graph::Graph> prepare_graph(const RunOptions& o) {
   if (o.log != "text" && o.log != "json")
     throw InputError("--log " + o.log + ": expected text or json");
   if (o.threads < 0) throw InputError("--threads must be ≥ 0");
-  std::unique_ptr<graph::Graph> g;
-  try {
-    g = graph::load_preset_file(face_registry(), o.graph_file);
-  } catch (const graph::PresetError& e) {
-    throw InputError(e.what());
-  }
+  PathPolicy policy = policy_for(o.graph_file, o.out, o.allow_paths);
+  std::unique_ptr<graph::Graph> g = load_confined(o.graph_file, policy);
   apply_run_options(*g, o);
+  // What the user typed (--set, a manifest cell) is the user's own, not the preset's.
+  for (const std::string& s : o.sets) {
+    const std::string name = s.substr(0, s.find('='));
+    for (const graph::ExposedParam& e : g->exposed())
+      if (e.name == name) policy.trusted.insert(g->name(e.node) + "." + e.param);
+  }
+  for (const PathUse& use : check_path_policy(*g, policy, o.graph_file)) {
+    if (use.allowed_by.empty() || o.quiet) continue;
+    const std::string access = use.write ? "write" : "read";
+    if (o.log == "json")
+      std::cerr << log_line({{"event", "allowed"},
+                             {"where", use.where},
+                             {"path", use.path.string()},
+                             {"access", access},
+                             {"allow_path", use.allowed_by.string()}})
+                << "\n";
+    else
+      std::cerr << "facegraph: note: --allow-path " << use.allowed_by.string() << " lets "
+                << use.where << " " << access << " " << use.path.string() << "\n";
+  }
   return g;
 }
 
@@ -244,13 +329,76 @@ int run_graph(const RunOptions& o) {
   return run_prepared_graph(*g, o);
 }
 
+namespace {
+
+// The Export nodes whose files land in --out, staged there and committed as one set.
+struct StagedExport {
+  graph::NodeId node;
+  fs::path relative;  // to --out
+  bool report;        // format json: stamped with the run id
+};
+
+std::vector<StagedExport> exports_inside_out(const graph::Graph& g,
+                                             const std::vector<graph::NodeId>& exports,
+                                             const fs::path& out) {
+  const fs::path root = fs::absolute(out).lexically_normal();
+  std::vector<StagedExport> staged;
+  for (graph::NodeId id : exports) {
+    const fs::path path =
+        fs::absolute(std::get<std::string>(g.param(id, "path"))).lexically_normal();
+    const fs::path relative = path.lexically_relative(root);
+    if (relative.empty() || relative == "." || !stays_inside(relative)) continue;
+    staged.push_back({id, relative, std::get<std::string>(g.param(id, "format")) == "json"});
+  }
+  return staged;
+}
+
+// Messages name the final paths, not the staging folder.
+std::string without_staging(std::string text, const OutputSet* set) {
+  if (!set) return text;
+  const std::string from = set->staging().string(), to = set->out().string();
+  for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  return text;
+}
+
+// Every marker gap the Load Animation nodes filled (core/io_mocap.hpp), as report.json lists them.
+json gap_fills_json(const graph::Graph& g, const std::vector<graph::NodeId>& loaders,
+                    const std::vector<graph::EvalResult>& results, size_t first) {
+  json fills = json::array();
+  for (size_t i = 0; i < loaders.size(); ++i) {
+    const graph::EvalResult& r = results[first + i];
+    const auto* a = r.ok() ? graph::value_if<Animation>(*r.value) : nullptr;
+    if (!a) continue;
+    for (const MarkerGapFill& f : a->gap_fills)
+      fills.push_back({{"node", g.name(loaders[i])},
+                       {"marker", f.marker},
+                       {"first_frame", f.first_frame},
+                       {"last_frame", f.last_frame},
+                       {"method", f.method}});
+  }
+  return fills;
+}
+
+// report.json names the run, as the manifest does, so a report read alone still says which; and
+// it lists every mocap gap the loaders filled.
+void stamp_report(const fs::path& report, const std::string& run, const json& gap_fills) {
+  json j = json::parse(read_file(report));
+  j["run"] = run;
+  j["marker_gap_fills"] = gap_fills;
+  write_file_atomically(report, j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+}
+
+}  // namespace
+
 int run_prepared_graph(graph::Graph& graph, const RunOptions& o, const std::string& command) {
   graph::Graph* g = &graph;
   // Core's parallel loops (TBB) and the graph's executor share the thread limit; chunking is
   // fixed by frame counts, so results do not depend on it.
+  const int threads = clamped_threads(o.threads, command);
   std::optional<tbb::global_control> limit;
-  if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, o.threads);
-  const std::unique_ptr<graph::Executor> executor = graph::make_tbb_executor(o.threads);
+  if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, threads);
+  const std::unique_ptr<graph::Executor> executor = graph::make_tbb_executor(threads);
   graph::Cache cache;
   graph::Evaluator evaluator(*g, cache, *executor);
 
@@ -259,15 +407,36 @@ int run_prepared_graph(graph::Graph& graph, const RunOptions& o, const std::stri
   const std::vector<graph::NodeId> reports = nodes_of_type(*g, nodes::kErrorReport);
   for (graph::NodeId id : exports) targets.push_back({id, "path"});
   for (graph::NodeId id : reports) targets.push_back({id, "report"});
+  const size_t first_loader = targets.size();
   if (targets.empty()) {
     std::cerr << command << ": error: " << o.graph_file
               << ": the graph has no Export or Error Report node, nothing to run\n";
     return 2;
   }
 
+  // Every Export inside --out writes into a staging folder there; the files move in together
+  // when all are written (core/output_set.hpp), so --out never holds a mix of two runs.
+  const std::vector<StagedExport> staged = exports_inside_out(*g, exports, o.out);
+  std::unique_ptr<OutputSet> set;
+  try {
+    if (!staged.empty()) set = std::make_unique<OutputSet>(o.out);
+  } catch (const std::exception& e) {
+    std::cerr << command << ": error: " << e.what() << "\n";
+    return 1;
+  }
+  std::map<graph::NodeId, std::string> final_paths;
+  for (const StagedExport& s : staged) {
+    final_paths[s.node] = std::get<std::string>(g->param(s.node, "path"));
+    g->set_param(s.node, "path", set->staged(s.relative).string());
+  }
+
   ProgressPrinter progress(*g, o.log, o.quiet, command);
   g->add_observer(&progress);
   const auto start = std::chrono::steady_clock::now();
+  // The loaders' animations too (already computed upstream): their gap fills go in the report.
+  const std::vector<graph::NodeId> loaders = nodes_of_type(*g, nodes::kLoadAnimation);
+  if (!targets.empty())
+    for (graph::NodeId id : loaders) targets.push_back({id, "animation"});
   const std::vector<graph::EvalResult> results = evaluator.evaluate(targets);
   g->remove_observer(&progress);
   progress.finish();
@@ -275,14 +444,33 @@ int run_prepared_graph(graph::Graph& graph, const RunOptions& o, const std::stri
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::set<std::string> errors;
-  for (const graph::EvalResult& r : results)
+  for (size_t i = 0; i < first_loader; ++i) {
+    const graph::EvalResult& r = results[i];
     // The root cause (the failing node's own message), not every downstream "upstream failed".
     if (!r.ok())
-      errors.insert(r.cancelled ? "evaluation cancelled" : r.cause.empty() ? r.error : r.cause);
+      errors.insert(without_staging(r.cancelled       ? "evaluation cancelled"
+                                    : r.cause.empty() ? r.error
+                                                      : r.cause,
+                                    set.get()));
+  }
+  if (errors.empty() && set) {
+    try {
+      std::vector<fs::path> entries;
+      for (const StagedExport& s : staged) {
+        if (s.report)
+          stamp_report(set->staged(s.relative), set->run_id(),
+                       gap_fills_json(*g, loaders, results, first_loader));
+        entries.push_back(s.relative);
+      }
+      set->commit(entries, {command, fs::absolute(o.graph_file).lexically_normal().string()});
+    } catch (const std::exception& e) {
+      errors.insert(without_staging(e.what(), set.get()));
+    }
+  }
   if (!errors.empty()) {
     for (const std::string& e : errors) {
       if (o.log == "json")
-        std::cerr << json{{"event", "error"}, {"message", e}}.dump() << "\n";
+        std::cerr << log_line({{"event", "error"}, {"message", e}}) << "\n";
       else
         std::cerr << command << ": error: " << e << "\n";
     }
@@ -293,20 +481,31 @@ int run_prepared_graph(graph::Graph& graph, const RunOptions& o, const std::stri
     const auto* report = graph::value_if<nodes::RetargetReport>(*results[i].value);
     if (!report) continue;
     if (o.log == "json") {
-      std::cout
-          << json::parse(retarget_report_json(report->result, report->options))["summary"].dump()
-          << "\n";
+      std::cout << log_line(json::parse(
+                       retarget_report_json(report->result, report->options))["summary"])
+                << "\n";
     } else {
       std::cout << g->name(targets[i].node) << ":\n" << retarget_summary_table(report->result);
     }
   }
   for (size_t i = 0; i < exports.size(); ++i) {
-    const std::string& path = *graph::value_if<std::string>(*results[i].value);
+    const auto final_path = final_paths.find(exports[i]);
+    const std::string& path = final_path != final_paths.end()
+                                  ? final_path->second
+                                  : *graph::value_if<std::string>(*results[i].value);
     if (o.log == "json")
-      std::cout << json{{"event", "wrote"}, {"node", g->name(exports[i])}, {"path", path}}.dump()
+      std::cout << log_line({{"event", "wrote"}, {"node", g->name(exports[i])}, {"path", path}})
                 << "\n";
     else
       std::cout << "wrote " << path << "\n";
+  }
+  if (set) {
+    const std::string manifest = (fs::path(o.out) / kRunManifestName).string();
+    if (o.log == "json")
+      std::cout << log_line({{"event", "run"}, {"run", set->run_id()}, {"manifest", manifest}})
+                << "\n";
+    else
+      std::cout << "run " << set->run_id() << " (" << manifest << ")\n";
   }
   if (o.log == "text") {
     char buf[64];
@@ -316,11 +515,28 @@ int run_prepared_graph(graph::Graph& graph, const RunOptions& o, const std::stri
   return 0;
 }
 
-int validate_graph(const std::string& graph_file) {
+int validate_graph(const std::string& graph_file, const std::string& out,
+                   const std::vector<std::string>& allow_paths) {
   try {
-    const std::unique_ptr<graph::Graph> g = graph::load_preset_file(face_registry(), graph_file);
+    const PathPolicy policy = policy_for(graph_file, out, allow_paths);
+    const std::unique_ptr<graph::Graph> g = load_confined(graph_file, policy);
+    for (graph::NodeId id : nodes_of_type(*g, nodes::kExport)) {
+      const fs::path path = std::get<std::string>(g->param(id, "path"));
+      if (path.is_relative()) g->set_param(id, "path", (fs::path(out) / path).string());
+    }
+    const std::vector<PathUse> uses = check_path_policy(*g, policy, graph_file);
     std::cout << graph_file << ": valid (" << g->nodes().size() << " nodes, " << g->wires().size()
               << " wires; exposed: " << exposed_names(*g) << ")\n";
+    for (const bool write : {false, true}) {
+      std::cout << (write ? "writes" : "reads") << ":\n";
+      for (const PathUse& use : uses)
+        if (use.write == write)
+          std::cout << "  " << use.path.string() << "  (" << use.where
+                    << (use.allowed_by.empty()
+                            ? ""
+                            : ", allowed by --allow-path " + use.allowed_by.string())
+                    << ")\n";
+    }
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "facegraph validate: error: " << e.what() << "\n";

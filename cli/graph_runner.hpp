@@ -24,14 +24,22 @@ struct RunOptions {
   std::vector<std::string> sets;  // NAME=VALUE, NAME an exposed parameter
   std::string frames;             // frame-number range for every Load Animation ("" keeps)
   std::string out = ".";          // relative Export paths go here
-  int threads = 0;                // 0: all cores
+  int threads = 0;                // 0: all cores; more than the cores: clamped, with a warning
   std::string log = "text";       // text | json
   bool quiet = false;
+  // Folders a preset may read or write outside its own folder and --out (cli/path_policy.hpp).
+  std::vector<std::string> allow_paths;
 };
 
-// Loads the preset, applies --set / --frames / --out, checks the exposed input files and
-// returns the graph ready to evaluate. Throws InputError (exit code 2) naming the file, the
-// parameter or the option.
+// Loads a preset whose References must stay inside its folder or an --allow-path folder
+// (checked before each referenced file is opened). Throws InputError.
+std::unique_ptr<graph::Graph> load_preset_confined(const std::string& graph_file,
+                                                   const std::vector<std::string>& allow_paths);
+
+// Loads the preset, applies --set / --frames / --out, checks the exposed input files and the path
+// policy (the preset reads only inside its folder, writes only inside --out, unless
+// --allow-path; each use so allowed is logged) and returns the graph ready to evaluate. Throws
+// InputError (exit code 2) naming the file, the parameter or the option.
 std::unique_ptr<graph::Graph> prepare_graph(const RunOptions& options);
 
 // The part of prepare_graph after loading: --set, --frames, --out and the input-file check on a
@@ -48,8 +56,10 @@ int run_graph(const RunOptions& options);
 int run_prepared_graph(graph::Graph& graph, const RunOptions& options,
                        const std::string& command = "facegraph run");
 
-// Loads and checks a preset without evaluating it: 0 valid, 2 not (message on stderr).
-int validate_graph(const std::string& graph_file);
+// Loads and checks a preset without evaluating it, the path policy included, and lists every
+// file it would read and write (Export paths under `out`): 0 valid, 2 not (message on stderr).
+int validate_graph(const std::string& graph_file, const std::string& out = ".",
+                   const std::vector<std::string>& allow_paths = {});
 
 std::string nodes_text(const graph::Registry& registry);
 std::string nodes_json(const graph::Registry& registry);

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -121,10 +123,22 @@ class BufferBuilder {
   ordered_json accessors_ = ordered_json::array();
 };
 
-std::vector<float> to_float32(const Positions& P) {
+// glTF stores 32-bit floats: a finite double beyond ±3.4e38 (a coordinate of 1e300) would become
+// inf in the file, so it is an error naming the element (`what`: "the neutral", "shape 'X'").
+std::vector<float> to_float32(const Positions& P, const fs::path& path, const std::string& what) {
   std::vector<float> out(static_cast<size_t>(P.size()));
   for (Eigen::Index i = 0; i < P.rows(); ++i)
-    for (int a = 0; a < 3; ++a) out[static_cast<size_t>(i * 3 + a)] = static_cast<float>(P(i, a));
+    for (int a = 0; a < 3; ++a) {
+      const float v = static_cast<float>(P(i, a));
+      if (!std::isfinite(v)) {
+        char value[32];
+        std::snprintf(value, sizeof value, "%.17g", P(i, a));
+        throw InputError(path.string() + ": " + what + " vertex " + std::to_string(i) +
+                         " coordinate " + "xyz"[a] + " = " + value +
+                         " does not fit glTF's 32-bit float (or is not finite)");
+      }
+      out[static_cast<size_t>(i * 3 + a)] = v;
+    }
   return out;
 }
 
@@ -224,8 +238,13 @@ void write_gltf(const fs::path& path, const Rig& rig, const Weights* animation,
         animation->shape_names.size() != static_cast<size_t>(animation->W.cols()))
       throw InputError(path.string() +
                        ": the weights' frame numbers or shape names do not match W");
-    if (!animation->W.allFinite())
-      throw InputError(path.string() + ": the animation holds NaN or infinite weights");
+    for (Eigen::Index f = 0; f < animation->W.rows(); ++f)
+      for (Eigen::Index c = 0; c < animation->W.cols(); ++c)
+        if (!std::isfinite(static_cast<float>(animation->W(f, c))))
+          throw InputError(path.string() + ": the weight of '" +
+                           animation->shape_names[static_cast<size_t>(c)] + "' at frame " +
+                           std::to_string(animation->frame_numbers[static_cast<size_t>(f)]) +
+                           " is NaN, infinite or beyond glTF's 32-bit float");
     for (size_t f = 0; f < animation->frame_numbers.size(); ++f) {
       if (animation->frame_numbers[f] < 0 ||
           (f > 0 && animation->frame_numbers[f] <= animation->frame_numbers[f - 1]))
@@ -235,7 +254,8 @@ void write_gltf(const fs::path& path, const Rig& rig, const Weights* animation,
   }
 
   BufferBuilder buffer;
-  const int position = buffer.add_floats(to_float32(rig.neutral.V), 3, "VEC3", kArrayBuffer, true);
+  const int position = buffer.add_floats(to_float32(rig.neutral.V, path, "the neutral"), 3, "VEC3",
+                                         kArrayBuffer, true);
   const Triangles T = rig.neutral.triangulate();
   std::vector<uint32_t> indices(T.data(), T.data() + T.size());
   const int index_accessor = buffer.add_indices(indices);
@@ -245,8 +265,10 @@ void write_gltf(const fs::path& path, const Rig& rig, const Weights* animation,
   ordered_json mesh = {{"name", "face"}};
   if (rig.num_shapes() > 0) {
     ordered_json targets = ordered_json::array();
-    for (const Positions& delta : rig.deltas) {
-      const std::vector<float> values = to_float32(delta);
+    for (size_t k = 0; k < rig.deltas.size(); ++k) {
+      const Positions& delta = rig.deltas[k];
+      const std::vector<float> values =
+          to_float32(delta, path, "shape '" + rig.shape_names[k] + "'");
       // Sparse pays off below ~3/4 moving vertices (16 bytes per stored row against 12 per row).
       size_t moving = 0;
       for (size_t r = 0; r < values.size() / 3; ++r)

@@ -39,6 +39,8 @@ void write_weights_csv(const std::filesystem::path& path, const Weights& weights
   for (const std::string& name : weights.shape_names) {
     if (name.find_first_of(",\"\n\r") != std::string::npos)
       throw InputError(path.string() + ": shape name '" + name + "' cannot be a CSV column");
+    if (name == "frame")  // the file's own first column: read back, the shape would vanish
+      throw InputError(path.string() + ": shape name 'frame' collides with the frame column");
     out += ',';
     out += name;
   }

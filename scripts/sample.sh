@@ -9,5 +9,6 @@ build="${FACEGRAPH_BUILD_DIR:-$root/build}"
 "$root/scripts/build.sh"
 echo "== facegraph sample --out out/sample"
 "$build/cli/facegraph" sample --out "$root/out/sample"
-echo "== facegraph run samples/supplemental_retarget.json --out out/supplemental"
-"$build/cli/facegraph" run "$root/samples/supplemental_retarget.json" --out "$root/out/supplemental"
+echo "== facegraph run samples/supplemental_retarget.json --out out/supplemental --allow-path out/sample"
+"$build/cli/facegraph" run "$root/samples/supplemental_retarget.json" --out "$root/out/supplemental" \
+  --allow-path "$root/out/sample"

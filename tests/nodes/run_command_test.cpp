@@ -120,8 +120,27 @@ TEST_F(RunCommand, MalformedGraphIsExitCode2) {
   const Outcome o = run("validate " + (out_ / "bad.json").string());
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.output.find("bad.json"), std::string::npos) << o.output;
-  EXPECT_EQ(run("validate " + (kSamples / "supplemental_retarget.json").string()).code, 0);
-  EXPECT_EQ(run("validate " + (kSamples / "base_retarget.json").string()).code, 0);
+  // The sample presets read ../out/sample, outside their folder: valid where that is allowed,
+  // and validate lists every file they would read and write.
+  const std::string allow = " --allow-path " + (kSamples.parent_path() / "out" / "sample").string();
+  EXPECT_EQ(run("validate " + (kSamples / "supplemental_retarget.json").string() + allow).code, 0);
+  const Outcome base = run("validate " + (kSamples / "base_retarget.json").string() + allow +
+                           " --out " + out_.string());
+  EXPECT_EQ(base.code, 0) << base.output;
+  EXPECT_NE(base.output.find(
+                "reads:\n  " +
+                (kSamples.parent_path() / "out" / "sample" / "source" / "neutral.obj").string() +
+                "  (node 'SourceNeutral' parameter 'path', allowed by --allow-path "),
+            std::string::npos)
+      << base.output;
+  EXPECT_NE(base.output.find("writes:\n  " + (out_ / "rig.glb").string() +
+                             "  (node 'ExportRig' parameter 'path')"),
+            std::string::npos)
+      << base.output;
+  const Outcome refused = run("validate " + (kSamples / "base_retarget.json").string());
+  EXPECT_EQ(refused.code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("reads outside the preset's folder"), std::string::npos)
+      << refused.output;
 }
 
 TEST_F(RunCommand, NodesCatalogueAndDocsAreInSync) {
@@ -141,7 +160,8 @@ TEST_F(RunCommand, NodesCatalogueAndDocsAreInSync) {
       << "docs/nodes.md is stale: facegraph nodes --markdown > docs/nodes.md";
 }
 
-// `facegraph retarget CASE` is the supplemental preset on the case's files: the same bytes.
+// `facegraph retarget CASE` is the supplemental preset on the case's files: the same bytes (the
+// reports but for their run ids).
 TEST_F(RunCommand, RetargetIsTheSupplementalPreset) {
   const fs::path c = sample_root() / "out" / "sample";
   const Outcome shortcut = run("retarget " + c.string() + " --frames 1-20 --quiet --out " +
@@ -152,9 +172,15 @@ TEST_F(RunCommand, RetargetIsTheSupplementalPreset) {
                 " --frames 1-20 --quiet --out " + (out_ / "run").string())
                 .code,
             0);
-  for (const char* f :
-       {"rig.glb", "weights.csv", "weights_base.csv", "report.json", "rig/neutral.obj"})
+  for (const char* f : {"rig.glb", "weights.csv", "weights_base.csv", "rig/neutral.obj"})
     EXPECT_EQ(read_file(out_ / "retarget" / f), read_file(out_ / "run" / f)) << f;
+  // The reports differ only in the id of the run that wrote them.
+  auto shortcut_report = nlohmann::json::parse(read_file(out_ / "retarget" / "report.json"));
+  auto run_report = nlohmann::json::parse(read_file(out_ / "run" / "report.json"));
+  EXPECT_NE(shortcut_report["run"], run_report["run"]);
+  shortcut_report.erase("run");
+  run_report.erase("run");
+  EXPECT_EQ(shortcut_report, run_report);
 }
 
 // Its options set the nodes' parameters (checked by their specs) and change the result.

@@ -1,9 +1,10 @@
 # tests/reliability/: bad inputs (the catalogue of docs/bad-inputs.md), crash safety of the
-# outputs under SIGKILL, cancellation under load, and the kept fuzz crash inputs. They run the
-# real `facegraph` program and the test plugins of tests/graph/plugin, so they depend on both.
+# outputs under SIGKILL, whole output sets (SIGTERM, concurrent runs, re-runs), cancellation
+# under load, and the kept fuzz crash inputs. They run the real `facegraph` program and the test plugins of tests/graph/plugin, so they depend on both.
 set(_reliability_libs facegraph_runner facegraph_samples nlohmann_json::nlohmann_json TBB::tbb)
 set(reliability_bad_inputs_test_LABELS slow)
 set(reliability_crash_safety_test_LABELS slow)
+set(reliability_whole_results_test_LABELS slow)
 set(reliability_cancellation_test_LABELS slow threads)
 set(reliability_fuzz_regressions_test_LABELS fast)
 

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 
 #include <functional>
 #include <set>
@@ -51,8 +52,10 @@ const Workspace& workspace() {
     const testing::ProgramResult sample =
         testing::run_program({"sample", "--out", ws.sample().string(), "--frames", "6"}, ws.root);
     if (sample.exit_code != 0) throw std::runtime_error("facegraph sample failed: " + sample.err);
-    const testing::ProgramResult good = testing::run_program(
-        {"run", ws.base_graph().string(), "--out", ws.good().string(), "--quiet"}, ws.root);
+    const testing::ProgramResult good =
+        testing::run_program({"run", ws.base_graph().string(), "--out", ws.good().string(),
+                              "--quiet", "--allow-path", ws.root.string()},
+                             ws.root);
     if (good.exit_code != 0) throw std::runtime_error("the good run failed: " + good.err);
     return ws;
   }();
@@ -88,8 +91,13 @@ struct BadInput {
 // --- making inputs -----------------------------------------------------------------------------
 
 std::vector<std::string> run_base(std::vector<std::string> sets) {
-  std::vector<std::string> args = {"run", workspace().base_graph().string(), "--out",
-                                   workspace().good().string(), "--quiet"};
+  std::vector<std::string> args = {"run",
+                                   workspace().base_graph().string(),
+                                   "--out",
+                                   workspace().good().string(),
+                                   "--quiet",
+                                   "--allow-path",
+                                   workspace().root.string()};
   for (std::string& s : sets) {
     args.push_back("--set");
     args.push_back(std::move(s));
@@ -98,7 +106,8 @@ std::vector<std::string> run_base(std::vector<std::string> sets) {
 }
 
 std::vector<std::string> run_graph(const fs::path& graph) {
-  return {"run", graph.string(), "--out", workspace().good().string(), "--quiet"};
+  return {"run",          graph.string(),           "--out", workspace().good().string(), "--quiet",
+          "--allow-path", workspace().root.string()};
 }
 
 fs::path copy_of(const fs::path& from, const fs::path& to) {
@@ -146,6 +155,65 @@ std::string graph_text(const std::string& nodes, const std::string& wires = "",
                        int format_version = 1) {
   return "{ \"format_version\": " + std::to_string(format_version) + ",\n  \"nodes\": [ " + nodes +
          " ],\n  \"wires\": [ " + wires + " ] }\n";
+}
+
+// `facegraph run GRAPH` with no --allow-path: the path policy as a farm applies it.
+std::vector<std::string> run_confined(const fs::path& graph) {
+  return {"run", graph.string(), "--out", workspace().good().string(), "--quiet"};
+}
+
+// A Load Mesh reading `path` and an Export of format csv writing `export_path` (unwired: the
+// policy refuses before anything runs).
+std::string load_and_export(const std::string& path, const std::string& export_path) {
+  return graph_text(
+      R"({ "name": "Mesh", "type": "Load Mesh", "type_version": 1, "params": { "path": ")" + path +
+      R"(" } }, { "name": "Out", "type": "Export", "type_version": 1, "params": { "format": "csv", "path": ")" +
+      export_path + R"(" } })");
+}
+
+// A one-shot manifest over the workspace's sample, in folder `dir` (created).
+fs::path manifest_in(const fs::path& dir) {
+  const fs::path s = workspace().sample();
+  std::string row = "sh010";
+  for (const fs::path& cell : {dir / "sh010", s / "source" / "neutral.obj", s / "source" / "frames",
+                               s / "target", s / "markers.json", s / "regions.json", s / "truth"})
+    row += ",\"" + cell.string() + "\"";  // quoted: the folder's name may hold a line break
+  write_text(
+      dir / "shots.csv",
+      "shot,out,source_neutral,source_animation,target_rig,markers,regions,truth\n" + row + "\n");
+  return dir / "shots.csv";
+}
+
+std::vector<std::string> batch_slurm(const fs::path& manifest, std::vector<std::string> more = {}) {
+  std::vector<std::string> args = {"batch",      workspace().base_graph().string(),
+                                   "--manifest", manifest.string(),
+                                   "--engine",   "slurm"};
+  args.insert(args.end(), more.begin(), more.end());
+  return args;
+}
+
+// A chain of `count` presets, each referencing the next `fanout` times; returns the first.
+fs::path reference_tree(const fs::path& dir, int count, int fanout) {
+  for (int level = 0; level < count; ++level) {
+    std::string nodes;
+    for (int k = 0; level + 1 < count && k < fanout; ++k)
+      nodes += std::string(k ? ", " : "") + R"({ "name": "R)" + std::to_string(k) +
+               R"(", "type": "Reference", "type_version": 1, "reference": "level)" +
+               std::to_string(level + 1) + R"(.json", "params": {} })";
+    write_text(dir / ("level" + std::to_string(level) + ".json"), graph_text(nodes));
+  }
+  return dir / "level0.json";
+}
+
+void make_fifo(const fs::path& path) {
+  fs::create_directories(path.parent_path());
+  if (::mkfifo(path.c_str(), 0644) != 0) throw std::runtime_error("mkfifo failed");
+}
+
+// A sparse file of `bytes` (no disk used): a giant that must be refused, not read.
+void make_sparse(const fs::path& path, std::uintmax_t bytes) {
+  write_text(path, "");
+  fs::resize_file(path, bytes);
 }
 
 fs::path plugin_folder(const fs::path& dir, const std::string& plugin) {
@@ -339,7 +407,9 @@ const std::vector<BadInput>& catalogue() {
        1,
        "facegraph run: error: SourceAnimation.animation: <tmp>/trc-truncated/markers.trc:10: 7 "
        "fields where 11 are expected (marker 'RMouth' is missing)"},
-      {"marker-csv-gap", "a marker CSV with an empty field (a dropped marker)",
+      {"marker-csv-gap",
+       "a marker CSV with an empty field (a dropped marker): no error since issue 15, the gap is "
+       "filled and listed in report.json's marker_gap_fills",
        [](const fs::path& dir) {
          write_text(dir / "markers.csv",
                     replace_once(read_text(testing::fixture("markers.csv")), "-4.02,", ","));
@@ -347,7 +417,71 @@ const std::vector<BadInput>& catalogue() {
          return reader("read_marker_csv(<tmp>/marker-csv-gap/markers.csv)",
                        [file] { read_mocap(file); });
        },
-       0, "<tmp>/marker-csv-gap/markers.csv:3: column 'LMouth_y': cannot read '' as a number"},
+       0, "(no error)"},
+      {"marker-csv-long-gap", "a marker occluded for 12 frames, longer than max_gap (10)",
+       [](const fs::path& dir) {
+         std::string text = "frame,time,A_x,A_y,A_z\n";
+         for (int f = 1; f <= 20; ++f) {
+           const bool gap = f >= 4 && f <= 15;
+           text +=
+               std::to_string(f) + "," + std::to_string(f / 30.0) + (gap ? ",,," : ",1,2,3") + "\n";
+         }
+         write_text(dir / "markers.csv", text);
+         const fs::path file = dir / "markers.csv";
+         return reader("read_marker_csv(<tmp>/marker-csv-long-gap/markers.csv)",
+                       [file] { read_mocap(file); });
+       },
+       0,
+       "<tmp>/marker-csv-long-gap/markers.csv: marker 'A' is missing in frames 4-15 (12 frames), "
+       "longer than the largest gap filled (10 frames, parameter 'max_gap')"},
+      {"marker-never-recorded", "a marker CSV column that is empty in every frame",
+       [](const fs::path& dir) {
+         write_text(dir / "markers.csv",
+                    "time,A_x,A_y,A_z,B_x,B_y,B_z\n0,1,2,3,,,\n0.1,1,2,3,,,\n");
+         const fs::path file = dir / "markers.csv";
+         return reader("read_marker_csv(<tmp>/marker-never-recorded/markers.csv)",
+                       [file] { read_mocap(file); });
+       },
+       0, "<tmp>/marker-never-recorded/markers.csv: marker 'B' has no recorded frame"},
+      {"trc-duplicate-marker", "a TRC capture naming one marker twice",
+       [](const fs::path& dir) {
+         write_text(dir / "markers.trc",
+                    replace_once(read_text(testing::fixture("markers.trc")), "RMouth", "LMouth"));
+         return program(run_base({"source_animation=" + (dir / "markers.trc").string()}));
+       },
+       1,
+       "facegraph run: error: SourceAnimation.animation: <tmp>/trc-duplicate-marker/markers.trc:4: "
+       "marker 'LMouth' appears twice"},
+      {"trc-case-duplicate-marker",
+       "a TRC capture with two markers whose names differ only in case",
+       [](const fs::path& dir) {
+         write_text(dir / "markers.trc",
+                    replace_once(read_text(testing::fixture("markers.trc")), "RMouth", "lmouth"));
+         return program(run_base({"source_animation=" + (dir / "markers.trc").string()}));
+       },
+       1,
+       "facegraph run: error: SourceAnimation.animation: "
+       "<tmp>/trc-case-duplicate-marker/markers.trc:4: markers 'LMouth' and 'lmouth' differ only "
+       "in case; rename one"},
+      {"marker-csv-case-duplicate", "a marker CSV with columns A_x.. and a_x.. (one marker twice)",
+       [](const fs::path& dir) {
+         write_text(dir / "markers.csv", "time,A_x,A_y,A_z,a_x,a_y,a_z\n0,0,0,0,1,1,1\n");
+         const fs::path file = dir / "markers.csv";
+         return reader("read_marker_csv(<tmp>/marker-csv-case-duplicate/markers.csv)",
+                       [file] { read_mocap(file); });
+       },
+       0,
+       "<tmp>/marker-csv-case-duplicate/markers.csv:1: markers 'A' and 'a' differ only in case; "
+       "rename one"},
+      {"trc-frames-not-increasing", "a TRC capture whose frame numbers go back",
+       [](const fs::path& dir) {
+         write_text(dir / "markers.trc", replace_once(read_text(testing::fixture("markers.trc")),
+                                                      "4\t0.025000", "2\t0.025000"));
+         const fs::path file = dir / "markers.trc";
+         return reader("read_marker_trc(<tmp>/trc-frames-not-increasing/markers.trc)",
+                       [file] { read_mocap(file); });
+       },
+       0, "<tmp>/trc-frames-not-increasing/markers.trc: frame 2 does not follow frame 3"},
       {"weights-csv-column-count", "a weights CSV row with one value too many",
        [](const fs::path& dir) {
          const fs::path file = dir / "weights.csv";
@@ -612,12 +746,8 @@ const std::vector<BadInput>& catalogue() {
          return program(args);
        },
        1,
-       "facegraph run: error: ExportReport.path: <tmp>/out-under-a-file/notes.txt/out/report.json: "
-       "cannot create the folder <tmp>/out-under-a-file/notes.txt/out: Not a directory\nfacegraph "
-       "run: error: ExportRig.path: <tmp>/out-under-a-file/notes.txt/out/rig.glb: cannot create "
-       "the folder <tmp>/out-under-a-file/notes.txt/out: Not a directory\nfacegraph run: error: "
-       "ExportWeights.path: <tmp>/out-under-a-file/notes.txt/out/weights.csv: cannot create the "
-       "folder <tmp>/out-under-a-file/notes.txt/out: Not a directory"},
+       "facegraph run: error: <tmp>/out-under-a-file/notes.txt/out: cannot create the output "
+       "folder: Not a directory"},
       {"disk-full",
        "the disk fills up during export (simulated: a 64 KiB file-size limit, RLIMIT_FSIZE, with "
        "SIGXFSZ ignored, so writes fail with EFBIG as on a full disk)",
@@ -628,6 +758,414 @@ const std::vector<BadInput>& catalogue() {
        },
        1,
        "facegraph run: error: ExportRig.path: <ws>/good/rig.glb: writing failed: File too large"},
+      {"out-is-a-file", "`--out` names an existing file",
+       [](const fs::path& dir) {
+         write_text(dir / "out", "a file\n");
+         std::vector<std::string> args = run_base({});
+         args[3] = (dir / "out").string();
+         return program(args);
+       },
+       1,
+       "facegraph run: error: <tmp>/out-is-a-file/out: cannot create the output folder: Not a "
+       "directory"},
+      {"export-replaces-user-folder",
+       "an OBJ-shapes Export onto a folder holding the user's own files (no earlier run wrote it)",
+       [](const fs::path& dir) {
+         write_text(dir / "out" / "shapes" / "notes.txt", "mine\n");
+         const fs::path rig = workspace().sample() / "target";
+         return program(
+             {"run",
+              graph_file(
+                  dir,
+                  graph_text(
+                      R"({ "name": "Rig", "type": "Load Rig", "type_version": 1, "params": { "path": ")" +
+                          rig.string() +
+                          R"(" } }, { "name": "Out", "type": "Export", "type_version": 1, "params": { "format": "obj_shapes", "path": "shapes" } })",
+                      R"({ "from": "Rig.rig", "to": "Out.rig" })"))
+                  .string(),
+              "--out", (dir / "out").string(), "--quiet", "--allow-path",
+              workspace().root.string()});
+       },
+       1,
+       "facegraph run: error: <tmp>/export-replaces-user-folder/out/shapes: this run would replace "
+       "the folder, but no earlier facegraph run wrote it (no facegraph-run.json names it); move "
+       "it away or choose another output path"},
+      {"export-overwrites-input", "`--out` the case folder, so weights.csv would overwrite truth's",
+       [](const fs::path& dir) {
+         const fs::path truth = copy_of(workspace().sample() / "truth", dir / "truth");
+         std::vector<std::string> args = run_base({"truth=" + truth.string()});
+         args[3] = truth.string();
+         return program(args);
+       },
+       2,
+       "facegraph run: error: <ws>/samples/base.json: node 'ExportRig' parameter 'path': "
+       "'<tmp>/export-overwrites-input/truth/rig.glb' would overwrite what node 'Truth' parameter "
+       "'path' reads ('<tmp>/export-overwrites-input/truth'); choose another --out or path"},
+      {"export-weights-shape-named-frame",
+       "a rig shape named 'frame', the weights CSV's own first column",
+       [](const fs::path& dir) {
+         const fs::path rig = rig_copy(dir);
+         fs::rename(rig / "shapes" / "jawOpen.obj", rig / "shapes" / "frame.obj");
+         return program(run_base({"target_rig=" + rig.string()}));
+       },
+       1,
+       "facegraph run: error: ExportWeights.path: <ws>/good/weights.csv: shape name 'frame' "
+       "collides with the frame column"},
+      {"gltf-coordinate-beyond-float", "a target shape OBJ with a coordinate of 1e300",
+       [](const fs::path& dir) {
+         const fs::path rig = rig_copy(dir);
+         std::string text = read_text(rig / "shapes" / "jawOpen.obj");
+         const size_t v = text.find("\nv ") + 3;
+         text.replace(v, text.find(' ', v) - v, "1e300");
+         write_text(rig / "shapes" / "jawOpen.obj", text);
+         return program(run_graph(graph_file(
+             dir,
+             graph_text(
+                 R"({ "name": "Rig", "type": "Load Rig", "type_version": 1, "params": { "path": ")" +
+                     rig.string() +
+                     R"(" } }, { "name": "Out", "type": "Export", "type_version": 1, "params": { "format": "gltf", "path": "huge.glb" } })",
+                 R"({ "from": "Rig.rig", "to": "Out.rig" })"))));
+       },
+       1,
+       "facegraph run: error: Out.path: <ws>/good/huge.glb: shape 'jawOpen' vertex 0 coordinate x "
+       "= 1.0000000000000001e+300 does not fit glTF's 32-bit float (or is not finite)"},
+      {"threads-huge", "`--threads 100000` (more threads than the machine has cores)",
+       [](const fs::path& dir) {
+         std::vector<std::string> args = run_base({});
+         args[3] = (dir / "out").string();  // it succeeds: not over the good run's folder
+         args.insert(args.end(), {"--threads", "100000"});
+         return program(args);
+       },
+       0,
+       "facegraph run: warning: --threads 100000 is more than this machine's cores; using one "
+       "thread per core"},
+      {"json-log-invalid-utf8", "a path that is not UTF-8 in a run logged as JSON lines",
+       [](const fs::path& dir) {
+         write_text(dir / "bad-\xff.obj", "");
+         std::vector<std::string> args =
+             run_base({"source_neutral=" + (dir / "bad-\xff.obj").string()});
+         args.insert(args.end(), {"--log", "json"});
+         return program(args);
+       },
+       1,
+       "{\"event\":\"error\",\"message\":\"SourceNeutral.mesh: "
+       "<tmp>/json-log-invalid-utf8/bad-\xEF\xBF\xBD.obj: empty mesh (no vertices)\"}"},
+      // Special files and sizes
+      {"input-fifo", "pointed the source neutral at a FIFO (named pipe)",
+       [](const fs::path& dir) {
+         make_fifo(dir / "pipe.obj");
+         return program(run_base({"source_neutral=" + (dir / "pipe.obj").string()}));
+       },
+       1,
+       "facegraph run: error: SourceNeutral.mesh: <tmp>/input-fifo/pipe.obj: is a FIFO (named "
+       "pipe), not a regular file; facegraph reads only regular files"},
+      {"input-dev-zero", "pointed the source neutral at /dev/zero",
+       [](const fs::path&) { return program(run_base({"source_neutral=/dev/zero"})); }, 1,
+       "facegraph run: error: SourceNeutral.mesh: /dev/zero: is a character device, not a regular "
+       "file; facegraph reads only regular files"},
+      {"input-sparse-giant", "a 2 GB sparse file as the source neutral",
+       [](const fs::path& dir) {
+         make_sparse(dir / "giant.obj", std::uintmax_t{2} << 30);
+         return program(run_base({"source_neutral=" + (dir / "giant.obj").string()}));
+       },
+       1,
+       "facegraph run: error: SourceNeutral.mesh: <tmp>/input-sparse-giant/giant.obj: 2147483648 "
+       "bytes, more than the 1073741824-byte limit for an input file (FACEGRAPH_MAX_INPUT_BYTES "
+       "raises it)"},
+      {"input-dangling-symlink", "the source neutral is a symbolic link to a deleted file",
+       [](const fs::path& dir) {
+         fs::create_symlink(dir / "gone.obj", dir / "neutral.obj");
+         return program(run_base({"source_neutral=" + (dir / "neutral.obj").string()}));
+       },
+       2,
+       "facegraph run: error: parameter 'source_neutral' (SourceNeutral.path): "
+       "'<tmp>/input-dangling-symlink/neutral.obj' is a symbolic link to "
+       "'<tmp>/input-dangling-symlink/gone.obj', which does not exist"},
+      {"input-folder-as-file", "gave a folder where an OBJ file goes",
+       [](const fs::path& dir) {
+         fs::create_directories(dir / "neutral.obj");
+         return program(run_base({"source_neutral=" + (dir / "neutral.obj").string()}));
+       },
+       1,
+       "facegraph run: error: SourceNeutral.mesh: <tmp>/input-folder-as-file/neutral.obj: is a "
+       "folder, not a file"},
+      {"markers-fifo", "markers.json is a FIFO",
+       [](const fs::path& dir) {
+         make_fifo(dir / "markers.json");
+         return program(run_base({"markers=" + (dir / "markers.json").string()}));
+       },
+       1,
+       "facegraph run: error: Markers.markers: <tmp>/markers-fifo/markers.json: is a FIFO (named "
+       "pipe), not a regular file; facegraph reads only regular files"},
+      {"gltf-rig-dev-zero", "a glTF rig path that is a character device (a link to /dev/zero)",
+       [](const fs::path& dir) {
+         fs::create_symlink("/dev/zero", dir / "rig.glb");
+         return program(run_base({"target_rig=" + (dir / "rig.glb").string()}));
+       },
+       1,
+       "facegraph run: error: TargetRig.rig: <tmp>/gltf-rig-dev-zero/rig.glb: is a character "
+       "device, not a regular file; facegraph reads only regular files"},
+      {"gltf-buffer-outside", "a .gltf rig whose buffer URI climbs out of its folder",
+       [](const fs::path& dir) {
+         write_text(
+             dir / "rig.gltf",
+             R"({ "asset": { "version": "2.0" }, "buffers": [ { "uri": "../../../../etc/hostname", "byteLength": 4 } ] })");
+         return program(run_base({"target_rig=" + (dir / "rig.gltf").string()}));
+       },
+       1,
+       "facegraph run: error: TargetRig.rig: <tmp>/gltf-buffer-outside/rig.gltf: cannot read glTF: "
+       "File read error : <tmp>/gltf-buffer-outside/../../../../etc/hostname : "
+       "'<tmp>/gltf-buffer-outside/../../../../etc/hostname' lies outside the glTF file's folder; "
+       "refused"},
+      {"preset-fifo", "validated a preset that is a FIFO",
+       [](const fs::path& dir) {
+         make_fifo(dir / "graph.json");
+         return program({"validate", (dir / "graph.json").string()});
+       },
+       2,
+       "facegraph validate: error: <tmp>/preset-fifo/graph.json: is not a regular file (a FIFO, "
+       "device or socket); a preset must be one"},
+      {"preset-dev-zero", "validated /dev/zero as a preset",
+       [](const fs::path&) {
+         return program({"validate", "/dev/zero"});
+       },
+       2,
+       "facegraph validate: error: /dev/zero: is not a regular file (a FIFO, device or socket); a "
+       "preset must be one"},
+      {"preset-sparse-giant", "a 2 GB sparse preset file",
+       [](const fs::path& dir) {
+         make_sparse(dir / "graph.json", std::uintmax_t{2} << 30);
+         return program({"validate", (dir / "graph.json").string()});
+       },
+       2,
+       "facegraph validate: error: <tmp>/preset-sparse-giant/graph.json: 2147483648 bytes, more "
+       "than the 16777216-byte limit for a preset"},
+      {"markers-deep-json", "markers.json nested 100000 levels deep",
+       [](const fs::path& dir) {
+         write_text(dir / "markers.json", std::string(100000, '[') + std::string(100000, ']'));
+         return program(run_base({"markers=" + (dir / "markers.json").string()}));
+       },
+       1,
+       "facegraph run: error: Markers.markers: <tmp>/markers-deep-json/markers.json: malformed "
+       "JSON (nested deeper than 256 levels)"},
+      // Hostile presets
+      {"preset-deep-value", "a preset parameter value nested 100000 levels deep (200 KB)",
+       [](const fs::path& dir) {
+         return program(
+             {"validate",
+              graph_file(
+                  dir,
+                  graph_text(
+                      R"({ "name": "Mesh", "type": "Load Mesh", "type_version": 1, "params": { "path": )" +
+                      std::string(100000, '[') + std::string(100000, ']') + " } }"))
+                  .string()});
+       },
+       2,
+       "facegraph validate: error: <tmp>/preset-deep-value/graph.json: malformed JSON: nested "
+       "deeper than 256 levels"},
+      {"preset-deep-groups", "Groups nested 100000 levels deep",
+       [](const fs::path& dir) {
+         std::string text;
+         for (int i = 0; i < 100000; ++i)
+           text +=
+               R"({"format_version":1,"nodes":[{"name":"G","type":"Group","type_version":1,"graph":)";
+         text += R"({"format_version":1,"nodes":[]})";
+         for (int i = 0; i < 100000; ++i) text += "}]}";
+         write_text(dir / "graph.json", text);
+         return program({"validate", (dir / "graph.json").string()});
+       },
+       2,
+       "facegraph validate: error: <tmp>/preset-deep-groups/graph.json: malformed JSON: nested "
+       "deeper than 256 levels"},
+      {"preset-reference-fanout", "References fanning out 4 per level for 30 levels (4^30 loads)",
+       [](const fs::path& dir) {
+         return program({"validate", reference_tree(dir, 30, 4).string()});
+       },
+       2,
+       "facegraph validate: error: <tmp>/preset-reference-fanout/level27.json: the preset expands "
+       "to more than 1000 references (at '<tmp>/preset-reference-fanout/level28.json')"},
+      {"preset-reference-chain", "a chain of 40 presets, each referencing the next",
+       [](const fs::path& dir) {
+         return program({"validate", reference_tree(dir, 40, 1).string()});
+       },
+       2,
+       "facegraph validate: error: <tmp>/preset-reference-chain/level32.json: references nest "
+       "deeper than 32 levels at '<tmp>/preset-reference-chain/level33.json'"},
+      {"preset-reference-cycle", "two presets that reference each other",
+       [](const fs::path& dir) {
+         write_text(
+             dir / "a.json",
+             graph_text(
+                 R"({ "name": "B", "type": "Reference", "type_version": 1, "reference": "b.json", "params": {} })"));
+         write_text(
+             dir / "b.json",
+             graph_text(
+                 R"({ "name": "A", "type": "Reference", "type_version": 1, "reference": "a.json", "params": {} })"));
+         return program({"validate", (dir / "a.json").string()});
+       },
+       2,
+       "facegraph validate: error: <tmp>/preset-reference-cycle/b.json: reference cycle: "
+       "<tmp>/preset-reference-cycle/a.json -> <tmp>/preset-reference-cycle/b.json -> "
+       "<tmp>/preset-reference-cycle/a.json"},
+      {"preset-reference-fifo", "a Reference to a FIFO beside the preset",
+       [](const fs::path& dir) {
+         make_fifo(dir / "shared.json");
+         return program(
+             {"validate",
+              graph_file(
+                  dir,
+                  graph_text(
+                      R"({ "name": "R", "type": "Reference", "type_version": 1, "reference": "shared.json", "params": {} })"))
+                  .string()});
+       },
+       2,
+       "facegraph validate: error: <tmp>/preset-reference-fifo/graph.json: "
+       "<tmp>/preset-reference-fifo/shared.json: is not a regular file (a FIFO, device or socket); "
+       "a preset must be one"},
+      {"preset-reference-folder", "a Reference to a folder",
+       [](const fs::path& dir) {
+         fs::create_directories(dir / "shared");
+         return program(
+             {"validate",
+              graph_file(
+                  dir,
+                  graph_text(
+                      R"({ "name": "R", "type": "Reference", "type_version": 1, "reference": "shared", "params": {} })"))
+                  .string()});
+       },
+       2,
+       "facegraph validate: error: <tmp>/preset-reference-folder/graph.json: "
+       "<tmp>/preset-reference-folder/shared: is a folder, not a preset file"},
+      {"preset-reference-outside", "a Reference that climbs out of the preset's folder",
+       [](const fs::path& dir) {
+         return program(
+             {"validate",
+              graph_file(
+                  dir,
+                  graph_text(
+                      R"({ "name": "R", "type": "Reference", "type_version": 1, "reference": "../../../../etc/passwd", "params": {} })"))
+                  .string()});
+       },
+       2,
+       "facegraph validate: error: <tmp>/preset-reference-outside/graph.json: reference "
+       "'/etc/passwd' lies outside the preset's folder <tmp>/preset-reference-outside; a preset "
+       "may read only inside its folder unless --allow-path names a folder holding the path"},
+      {"preset-export-absolute", "a preset whose Export writes to an absolute path",
+       [](const fs::path& dir) {
+         write_text(dir / "m.obj", "v 0 0 0\n");
+         return program(
+             run_confined(graph_file(dir, load_and_export("m.obj", "/etc/facegraph.csv"))));
+       },
+       2,
+       "facegraph run: error: <tmp>/preset-export-absolute/graph.json: node 'Out' parameter "
+       "'path': '/etc/facegraph.csv' writes outside --out <ws>/good; a preset may write only "
+       "inside --out unless --allow-path names a folder holding the path"},
+      {"preset-export-escapes",
+       "a preset whose Export climbs out of --out onto the case's markers.json",
+       [](const fs::path& dir) {
+         write_text(dir / "m.obj", "v 0 0 0\n");
+         return program(
+             run_confined(graph_file(dir, load_and_export("m.obj", "../out/sample/markers.json"))));
+       },
+       2,
+       "facegraph run: error: <tmp>/preset-export-escapes/graph.json: node 'Out' parameter 'path': "
+       "'<ws>/out/sample/markers.json' writes outside --out <ws>/good; a preset may write only "
+       "inside --out unless --allow-path names a folder holding the path"},
+      {"preset-load-absolute", "a preset whose loader reads an absolute path (/etc/passwd)",
+       [](const fs::path& dir) {
+         return program(run_confined(graph_file(dir, load_and_export("/etc/passwd", "w.csv"))));
+       },
+       2,
+       "facegraph run: error: <tmp>/preset-load-absolute/graph.json: node 'Mesh' parameter 'path': "
+       "'/etc/passwd' reads outside the preset's folder <tmp>/preset-load-absolute; a preset may "
+       "read only inside its folder unless --allow-path names a folder holding the path"},
+      {"preset-load-escapes", "a preset whose loader climbs out of its folder with ../",
+       [](const fs::path& dir) {
+         return program(
+             run_confined(graph_file(dir, load_and_export("../../../../etc/passwd", "w.csv"))));
+       },
+       2,
+       "facegraph run: error: <tmp>/preset-load-escapes/graph.json: node 'Mesh' parameter 'path': "
+       "'/etc/passwd' reads outside the preset's folder <tmp>/preset-load-escapes; a preset may "
+       "read only inside its folder unless --allow-path names a folder holding the path"},
+      {"preset-load-symlink-out",
+       "a preset reading through a symbolic link in its folder that leads out",
+       [](const fs::path& dir) {
+         fs::create_directory_symlink("/etc", dir / "data");
+         return program(run_confined(graph_file(dir, load_and_export("data/passwd", "w.csv"))));
+       },
+       2,
+       "facegraph run: error: <tmp>/preset-load-symlink-out/graph.json: node 'Mesh' parameter "
+       "'path': '<tmp>/preset-load-symlink-out/data/passwd' reads outside the preset's folder "
+       "<tmp>/preset-load-symlink-out; a preset may read only inside its folder unless "
+       "--allow-path names a folder holding the path"},
+      {"validate-export-outside", "`facegraph validate` of a preset writing outside --out",
+       [](const fs::path& dir) {
+         write_text(dir / "m.obj", "v 0 0 0\n");
+         return program({"validate",
+                         graph_file(dir, load_and_export("m.obj", "../../x.csv")).string(), "--out",
+                         workspace().good().string()});
+       },
+       2,
+       "facegraph validate: error: <tmp>/validate-export-outside/graph.json: node 'Out' parameter "
+       "'path': '/tmp/x.csv' writes outside --out <ws>/good; a preset may write only inside --out "
+       "unless --allow-path names a folder holding the path"},
+      {"allow-path-empty", "`--allow-path` given an empty folder name",
+       [](const fs::path&) {
+         std::vector<std::string> args = run_base({});
+         args.insert(args.end(), {"--allow-path", ""});
+         return program(args);
+       },
+       2, "facegraph run: error: --allow-path: give a folder"},
+      // Generated farm scripts
+      {"sbatch-newline-in-folder",
+       "a shot manifest in a folder whose name holds a line break and a command",
+       [](const fs::path& dir) {
+         return program(batch_slurm(manifest_in(dir / "seq\n#SBATCH --wrap=x\nrm -rf ~")));
+       },
+       2,
+       "facegraph: error: the manifest path '<tmp>/sbatch-newline-in-folder/seq\\n#SBATCH "
+       "--wrap=x\\nrm -rf ~/shots.csv' holds a control character, which cannot be written into the "
+       "#SBATCH and comment lines of batch.sbatch (a line break would end the #SBATCH block and "
+       "run the rest as a command); rename it"},
+      {"sbatch-control-in-partition", "`--partition` with a carriage return",
+       [](const fs::path& dir) {
+         return program(batch_slurm(manifest_in(dir), {"--partition", "anim\rfx"}));
+       },
+       2,
+       "facegraph: error: --partition 'anim\\rfx' holds a control character, which cannot be "
+       "written into the #SBATCH and comment lines of batch.sbatch (a line break would end the "
+       "#SBATCH block and run the rest as a command); rename it"},
+      {"sbatch-arg-newline", "`--sbatch-arg` with a line break and a command",
+       [](const fs::path& dir) {
+         return program(batch_slurm(manifest_in(dir), {"--sbatch-arg=--qos=low\ntouch /tmp/x"}));
+       },
+       2,
+       "facegraph: error: --sbatch-arg '--qos=low\\ntouch /tmp/x' holds a control character, which "
+       "cannot be written into the #SBATCH and comment lines of batch.sbatch (a line break would "
+       "end the #SBATCH block and run the rest as a command); rename it"},
+      // The sample command
+      {"sample-into-user-folder", "`facegraph sample --out` a folder holding the user's files",
+       [](const fs::path& dir) {
+         write_text(dir / "case" / "notes.txt", "mine\n");
+         return program({"sample", "--out", (dir / "case").string(), "--frames", "2"});
+       },
+       2,
+       "facegraph: error: <tmp>/sample-into-user-folder/case: the folder holds "
+       "<tmp>/sample-into-user-folder/case/notes.txt, which an earlier run did not write; choose a "
+       "new or empty folder, or remove it"},
+      {"sample-over-edited-case", "`facegraph sample --out` over a sample case the user has edited",
+       [](const fs::path& dir) {
+         const fs::path c = dir / "case";
+         if (testing::run_program({"sample", "--out", c.string(), "--frames", "2"}, dir).exit_code)
+           throw std::runtime_error("facegraph sample failed");
+         write_text(c / "markers.json", read_text(c / "markers.json") + "\n");
+         return program({"sample", "--out", c.string(), "--frames", "2"});
+       },
+       2,
+       "facegraph: error: <tmp>/sample-over-edited-case/case: the folder holds "
+       "<tmp>/sample-over-edited-case/case/markers.json, which was changed since; choose a new or "
+       "empty folder, or remove it"},
       // Plugins
       {"plugin-throws", "a plugin on FACEGRAPH_PLUGIN_PATH throws while registering its nodes",
        [](const fs::path& dir) {
@@ -731,7 +1269,9 @@ std::string catalogue_markdown(const std::vector<std::string>& commands) {
         "file there is byte-identical and no temporary file is left. `<ws>` is the test's "
         "workspace (a 6-frame `facegraph sample` case in `<ws>/out/sample`, "
         "`samples/base_retarget.json` copied to `<ws>/samples/base.json`, its outputs in "
-        "`<ws>/good`), `<tmp>` the folder of the cases' own files. Exit codes: 0 done, 1 "
+        "`<ws>/good`; its runs pass `--allow-path <ws>`, as the preset reads `../out/sample`, "
+        "while the hostile-preset cases run without it), `<tmp>` the folder of the cases' own "
+        "files. Exit codes: 0 done, 1 "
         "evaluation failed, 2 bad command line, graph file or input. Rows with exit \"reader\" "
         "call the reader directly (it throws `fg::InputError` with this text): no command reads "
         "those files yet.\n\n"
@@ -771,7 +1311,7 @@ TEST(BadInputs, EveryCaseGivesItsMessageAndDamagesNoEarlierOutput) {
     }
     EXPECT_EQ(after.size(), before.size());
   }
-  EXPECT_GE(catalogue().size(), 30u);
+  EXPECT_GE(catalogue().size(), 90u);
 
   const std::string text = catalogue_markdown(commands);
   if (const char* out = std::getenv("FACEGRAPH_WRITE_CATALOGUE"); out && *out)

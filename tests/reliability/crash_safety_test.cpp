@@ -3,9 +3,10 @@
 // times, half of them right after the first temporary file of the atomic writer appears (so
 // mid-export), half after a random delay within an uninterrupted run's duration. After every
 // kill each file under a final name in OUT is byte-identical to the previous good output (the
-// inputs do not change, so a complete new file is identical too), none is missing, and the only
-// other files are the writer's own temporaries "<final>.tmp-<pid>-<n>" of the killed run. The
-// next complete run removes those (core/atomic_file.cpp cleans a dead process's temporaries).
+// inputs do not change, so a complete new file is identical too), none is missing, the manifest
+// facegraph-run.json (whose run id changes) is complete, and the only other files are the killed
+// run's staging folder and temporaries. The next complete run removes those (this host's dead
+// processes' temporaries, core/atomic_file.cpp and core/output_set.cpp).
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -13,6 +14,7 @@
 #include <random>
 #include <thread>
 
+#include "core/output_set.hpp"
 #include "tests/core/temp_folder.hpp"
 #include "tests/nodes/sample_graph.hpp"
 #include "tests/reliability/program.hpp"
@@ -54,7 +56,7 @@ std::string export_graph() {
 bool any_temporary_file(const fs::path& folder) {
   std::error_code ec;
   for (fs::recursive_directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec))
-    if (is_temporary_name(it->path().filename().string())) return true;
+    if (it->is_regular_file() && is_temporary_name(it->path().filename().string())) return true;
   return false;
 }
 
@@ -63,8 +65,14 @@ TEST(CrashSafety, SigkillDuringExportLeavesThePreviousOutputsIntact) {
   const fs::path graph_file = tmp / "export.json";
   write_file_atomically(graph_file, export_graph());
   const fs::path out = tmp / "out";
-  const std::vector<std::string> args = {"run", graph_file.string(), "--out", out.string(),
-                                         "--quiet"};
+  // The graph reads the shared sample by absolute paths, outside its own folder: allowed.
+  const std::vector<std::string> args = {"run",
+                                         graph_file.string(),
+                                         "--out",
+                                         out.string(),
+                                         "--quiet",
+                                         "--allow-path",
+                                         (testing::sample_root() / "out" / "sample").string()};
 
   const Clock::time_point start = Clock::now();
   ASSERT_EQ(testing::run_program(args, tmp.path()).exit_code, 0);
@@ -94,11 +102,13 @@ TEST(CrashSafety, SigkillDuringExportLeavesThePreviousOutputsIntact) {
 
     const std::map<std::string, std::string> now = snapshot(out);
     bool temporaries = false;
+    ASSERT_EQ(read_output_manifest(out)->state, "complete");
     for (const auto& [name, bytes] : now) {
       if (is_temporary_name(name)) {
         temporaries = true;
         continue;
       }
+      if (name == kRunManifestName) continue;
       const auto it = good.find(name);
       ASSERT_NE(it, good.end()) << name << " appeared under a final name";
       ASSERT_TRUE(it->second == bytes) << name << " was damaged";
@@ -115,7 +125,7 @@ TEST(CrashSafety, SigkillDuringExportLeavesThePreviousOutputsIntact) {
   const std::map<std::string, std::string> after = snapshot(out);
   for (const auto& [name, bytes] : after) {
     EXPECT_FALSE(is_temporary_name(name)) << name << " was not cleaned up";
-    EXPECT_TRUE(good.count(name) && good.at(name) == bytes) << name;
+    EXPECT_TRUE(good.count(name) && (name == kRunManifestName || good.at(name) == bytes)) << name;
   }
   EXPECT_EQ(after.size(), good.size());
 }

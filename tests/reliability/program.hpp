@@ -92,9 +92,12 @@ inline std::map<std::string, std::string> snapshot(const std::filesystem::path& 
   return files;
 }
 
-// True for the atomic writer's temporary names ("<final>.tmp-<pid>-<n>", core/atomic_file.cpp).
+// True for the atomic writer's temporary names ("<final>.tmp-<host>-<pid>-<n>",
+// core/atomic_file.cpp) and what lies in a run's staging folder
+// (".facegraph-stage-<host>-<pid>-<n>/", core/output_set.cpp); `name` is a file name or a path
+// relative to the output folder.
 inline bool is_temporary_name(const std::string& name) {
-  return name.find(".tmp-") != std::string::npos;
+  return name.find(".tmp-") != std::string::npos || name.rfind(".facegraph-stage-", 0) == 0;
 }
 
 }  // namespace fg::testing
