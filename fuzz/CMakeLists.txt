@@ -54,6 +54,7 @@ facegraph_add_fuzz_target(case_json LIBS facegraph_core)
 facegraph_add_fuzz_target(obj LIBS facegraph_core)
 facegraph_add_fuzz_target(gltf LIBS facegraph_core)
 facegraph_add_fuzz_target(preset LIBS facegraph_runner)
+facegraph_add_fuzz_target(preset_structure LIBS facegraph_runner)
 
 # Not a fuzz target: writes the glTF seeds of corpus/gltf/ (kept in the repository).
 add_executable(fuzz_make_gltf_seeds "${CMAKE_CURRENT_SOURCE_DIR}/make_gltf_seeds.cpp")

@@ -6,11 +6,14 @@
 #pragma once
 
 #include <cstring>
+#include <fstream>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "cli/graph_runner.hpp"
+#include "cli/path_policy.hpp"
 #include "core/error.hpp"
 #include "core/io_case.hpp"
 #include "core/io_gltf.hpp"
@@ -18,6 +21,7 @@
 #include "core/io_obj.hpp"
 #include "core/io_weights.hpp"
 #include "fuzz/fuzz_input.hpp"
+#include "fuzz/preset_builder.hpp"
 #include "graph/error.hpp"
 #include "graph/preset.hpp"
 
@@ -105,6 +109,48 @@ inline void read_preset_input(const uint8_t* data, size_t size) {
     return;
   }
   graph::load_preset(registry, graph::save_preset(*graph), "saved.json", base_dir);
+}
+
+// The structure-aware preset fuzzer (fuzz/preset_builder.hpp): the bytes choose a main preset
+// and its referenced files, written to a fresh folder; loading it as `facegraph run` does (the
+// References confined to the folder, the path policy checked against an --out inside it), then
+// saving and loading again, may only ever fail with a PresetError or an InputError.
+inline void read_structured_preset_input(const uint8_t* data, size_t size) {
+  static const std::vector<NodeShape> shapes = [] {
+    std::vector<NodeShape> out;
+    const graph::Registry& registry = cli::face_registry();
+    for (const graph::NodeTypeEntry* e : registry.node_types()) {
+      std::unique_ptr<graph::Node> node;
+      try {
+        node = registry.create(e->info->name);
+      } catch (const std::exception&) {
+        continue;  // a Reference needs a file
+      }
+      NodeShape shape{e->info->name, {}, {}, {}};
+      for (const graph::PortSpec& p : node->inputs()) shape.inputs.push_back(p.name);
+      for (const graph::PortSpec& p : node->outputs()) shape.outputs.push_back(p.name);
+      for (const graph::ParamSpec& p : node->params()) shape.params.push_back(p.name);
+      out.push_back(std::move(shape));
+    }
+    return out;
+  }();
+  Choices choices(data, size);
+  const std::filesystem::path dir = scratch_folder() / "structured";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "sub");
+  for (const auto& [name, text] : PresetBuilder(choices, shapes).build())
+    std::ofstream(dir / name, std::ios::binary) << text;
+  const std::string main = (dir / "main.json").string();
+  try {
+    const std::unique_ptr<graph::Graph> g = cli::load_preset_confined(main, {});
+    cli::PathPolicy policy;
+    policy.preset_dir = dir;
+    policy.out = dir / "out";
+    cli::check_path_policy(*g, policy, main);
+    graph::load_preset(cli::face_registry(), graph::save_preset(*g), "saved.json", dir.string());
+  } catch (const InputError&) {
+  } catch (const graph::PresetError&) {
+  }
 }
 
 }  // namespace fg::fuzz

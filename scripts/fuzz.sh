@@ -6,7 +6,7 @@
 # crash inputs to build-sanitize/fuzz/artifacts/<target>/.
 #   scripts/fuzz.sh [SECONDS] [TARGET...]     e.g. scripts/fuzz.sh 600 obj gltf
 #   scripts/fuzz.sh build                     only configure and build (the CI stage 40-fuzz.sh)
-# Targets: marker_csv trc weights_csv case_json obj gltf preset. Exit 1 if any target crashed,
+# Targets: marker_csv trc weights_csv case_json obj gltf preset preset_structure. Exit 1 if any target crashed,
 # after printing each crash input's path and base64 (keep it in tests/data/fuzz_regressions/).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -26,7 +26,7 @@ if [ "$seconds" = print-crashes ]; then
   exit 0
 fi
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(marker_csv trc weights_csv case_json obj gltf preset)
+[ ${#targets[@]} -gt 0 ] || targets=(marker_csv trc weights_csv case_json obj gltf preset preset_structure)
 
 "$root/scripts/configure-sanitizers.sh" "$build"
 cmake --build "$build" --target "${targets[@]/#/fuzz_}" --parallel "$(nproc)"

@@ -10,8 +10,8 @@ export FACEGRAPH_FUZZ_BUILD_DIR="${FACEGRAPH_BUILD_DIR:-$root/build}-sanitize"
 "$root/scripts/fuzz.sh" build
 cmake -S "$root" -B "$FACEGRAPH_FUZZ_BUILD_DIR" -DFACEGRAPH_FUZZ_SECONDS=20 >/dev/null
 find "$FACEGRAPH_FUZZ_BUILD_DIR/fuzz/artifacts" -type f -delete
-# A fuzz target uses one core: run as many at once as there are cores (7 × 20 s in all).
+# A fuzz target uses one core: run as many at once as there are cores (8 × 20 s in all).
 if ! ctest --test-dir "$FACEGRAPH_FUZZ_BUILD_DIR" -L fuzz --output-on-failure --parallel "$(nproc)"; then
-  "$root/scripts/fuzz.sh" print-crashes marker_csv trc weights_csv case_json obj gltf preset
+  "$root/scripts/fuzz.sh" print-crashes marker_csv trc weights_csv case_json obj gltf preset preset_structure
   exit 1
 fi

@@ -22,7 +22,8 @@ const std::map<std::string, ReadInput>& fuzz_targets() {
       {"case_json", fg::fuzz::read_case_json_input},
       {"obj", fg::fuzz::read_obj_input},
       {"gltf", fg::fuzz::read_gltf_input},
-      {"preset", fg::fuzz::read_preset_input}};
+      {"preset", fg::fuzz::read_preset_input},
+      {"preset_structure", fg::fuzz::read_structured_preset_input}};
   return targets;
 }
 
