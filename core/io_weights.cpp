@@ -33,8 +33,12 @@ void write_weights_csv(const std::filesystem::path& path, const Weights& weights
                      std::to_string(weights.frame_numbers.size()) + " frame numbers and " +
                      std::to_string(weights.shape_names.size()) + " shape names");
   }
-  if (!weights.W.allFinite())
-    throw InputError(path.string() + ": refusing to write NaN or infinite weights");
+  for (Eigen::Index f = 0; f < weights.W.rows(); ++f)
+    for (Eigen::Index k = 0; k < weights.W.cols(); ++k)
+      if (!std::isfinite(weights.W(f, k)))
+        throw InputError(path.string() + ": refusing to write NaN or infinite weights (shape '" +
+                         weights.shape_names[static_cast<size_t>(k)] + "' at frame " +
+                         std::to_string(weights.frame_numbers[static_cast<size_t>(f)]) + ")");
   std::string out = "frame";
   for (const std::string& name : weights.shape_names) {
     if (name.find_first_of(",\"\n\r") != std::string::npos)

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <ctime>
 #include <map>
@@ -69,21 +70,37 @@ class FolderLock {
   int fd_ = -1;
 };
 
-// SIGINT, SIGTERM and SIGHUP are held while the files move, so a stop request lands after.
+volatile sig_atomic_t held_signal = 0;
+extern "C" void remember_signal(int signal) {
+  held_signal = signal;
+}
+
+// SIGINT, SIGTERM and SIGHUP wait while the files move: a process-directed signal may land on any
+// thread (the TBB workers too), so masking this thread would not do; their handlers only note the
+// signal, which is raised again with the earlier handling once the commit is done. An ignored
+// signal stays ignored.
 class HeldSignals {
  public:
   HeldSignals() {
-    sigset_t held;
-    sigemptyset(&held);
-    for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&held, s);
-    ::pthread_sigmask(SIG_BLOCK, &held, &previous_);
+    held_signal = 0;
+    for (size_t i = 0; i < kSignals.size(); ++i) {
+      struct sigaction note {};
+      note.sa_handler = remember_signal;
+      sigemptyset(&note.sa_mask);
+      ::sigaction(kSignals[i], nullptr, &previous_[i]);
+      if (previous_[i].sa_handler != SIG_IGN) ::sigaction(kSignals[i], &note, nullptr);
+    }
   }
-  ~HeldSignals() { ::pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
+  ~HeldSignals() {
+    for (size_t i = 0; i < kSignals.size(); ++i) ::sigaction(kSignals[i], &previous_[i], nullptr);
+    if (held_signal != 0) ::raise(held_signal);
+  }
   HeldSignals(const HeldSignals&) = delete;
   HeldSignals& operator=(const HeldSignals&) = delete;
 
  private:
-  sigset_t previous_;
+  static constexpr std::array<int, 3> kSignals = {SIGINT, SIGTERM, SIGHUP};
+  std::array<struct sigaction, 3> previous_{};
 };
 
 void fsync_folder(const fs::path& folder) {
