@@ -1,6 +1,7 @@
 # cli/: the headless `facegraph` program. Never depends on Qt.
-# facegraph_runner is the part of it other front ends reuse (the editor, the Python module, the
-# farm batch runner): the face registry, preset loading with --set / --frames / --out, and the run.
+# facegraph_runner is the part of it the farm batch runner and the preset fuzzers reuse: preset
+# loading with --set / --frames / --out, path confinement, and the run. (The face registry the
+# editor and the Python module share is in nodes/.)
 add_library(facegraph_runner STATIC "${CMAKE_CURRENT_SOURCE_DIR}/graph_runner.cpp"
                                     "${CMAKE_CURRENT_SOURCE_DIR}/path_policy.cpp")
 target_include_directories(facegraph_runner PUBLIC "${PROJECT_SOURCE_DIR}")

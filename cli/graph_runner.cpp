@@ -21,7 +21,6 @@
 #include "core/retarget_report.hpp"
 #include "graph/error.hpp"
 #include "graph/evaluator.hpp"
-#include "graph/plugin.hpp"
 #include "graph/preset.hpp"
 #include "nodes/face_nodes.hpp"
 #include "nodes/face_values.hpp"
@@ -217,17 +216,6 @@ std::string exposed_names(const graph::Graph& g) {
   std::string names;
   for (const graph::ExposedParam& e : g.exposed()) names += (names.empty() ? "" : ", ") + e.name;
   return names.empty() ? "(none)" : names;
-}
-
-const graph::Registry& face_registry() {
-  static const graph::Registry* registry = [] {
-    auto* r = new graph::Registry();
-    nodes::register_face_nodes(*r);
-    for (const graph::PluginReport& report : graph::load_plugins_from_environment(*r))
-      if (!report.ok) std::cerr << "facegraph: warning: " << report.error << "\n";
-    return r;
-  }();
-  return *registry;
 }
 
 namespace {
@@ -443,16 +431,11 @@ int run_prepared_graph(graph::Graph& graph, const RunOptions& o, const std::stri
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
+  const graph::EvalFailures failures = graph::failures_of(
+      {results.begin(), results.begin() + static_cast<std::ptrdiff_t>(first_loader)});
   std::set<std::string> errors;
-  for (size_t i = 0; i < first_loader; ++i) {
-    const graph::EvalResult& r = results[i];
-    // The root cause (the failing node's own message), not every downstream "upstream failed".
-    if (!r.ok())
-      errors.insert(without_staging(r.cancelled       ? "evaluation cancelled"
-                                    : r.cause.empty() ? r.error
-                                                      : r.cause,
-                                    set.get()));
-  }
+  for (const std::string& cause : failures.causes) errors.insert(without_staging(cause, set.get()));
+  if (failures.cancelled) errors.insert(without_staging("evaluation cancelled", set.get()));
   if (errors.empty() && set) {
     try {
       std::vector<fs::path> entries;

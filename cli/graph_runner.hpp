@@ -9,12 +9,11 @@
 
 #include "graph/graph.hpp"
 #include "graph/registry.hpp"
+#include "nodes/face_nodes.hpp"
 
 namespace fg::cli {
 
-// Every built-in face node type, then the plugins on FACEGRAPH_PLUGIN_PATH (a plugin that fails
-// to load is reported on stderr and skipped).
-const graph::Registry& face_registry();
+using nodes::face_registry;  // nodes/face_nodes.hpp
 
 // The graph's exposed parameter names, comma separated ("(none)" when it exposes none).
 std::string exposed_names(const graph::Graph& graph);

@@ -202,21 +202,10 @@ std::string glb_container(std::string json_text, std::string bin) {
 // Rows of `animation` as #F×#K weights in the rig's shape order (shapes it lacks stay 0).
 std::vector<float> animation_values(const Rig& rig, const Weights& animation,
                                     const fs::path& path) {
-  std::vector<int> shape_of_column;
-  for (const std::string& name : animation.shape_names) {
-    const int k = rig.find_shape(name);
-    if (k < 0)
-      throw InputError(path.string() + ": animation column '" + name +
-                       "' is not a shape of the rig");
-    shape_of_column.push_back(k);
-  }
-  const auto K = static_cast<size_t>(rig.num_shapes());
-  std::vector<float> values(static_cast<size_t>(animation.num_frames()) * K, 0.0f);
-  for (Eigen::Index f = 0; f < animation.W.rows(); ++f)
-    for (Eigen::Index c = 0; c < animation.W.cols(); ++c)
-      values[static_cast<size_t>(f) * K +
-             static_cast<size_t>(shape_of_column[static_cast<size_t>(c)])] =
-          static_cast<float>(animation.W(f, c));
+  const Eigen::MatrixXd W = weights_in_rig_order(animation, rig, path.string() + ": animation");
+  std::vector<float> values(static_cast<size_t>(W.size()));
+  Eigen::Map<Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      values.data(), W.rows(), W.cols()) = W.cast<float>();
   return values;
 }
 

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "core/rig.hpp"
+
 namespace fg {
 
 struct Weights {
@@ -16,5 +18,10 @@ struct Weights {
   int num_shapes() const { return static_cast<int>(W.cols()); }
   int find_shape(const std::string& name) const;
 };
+
+// The weights `w` (#F×#K_w, columns named) as #F×#K in the shape order of `rig`, matched by name:
+// shapes `w` does not name stay 0. A column naming no shape of the rig is an InputError
+// "<context>: weight column '<name>' is not a shape of the rig" (no prefix for an empty context).
+Eigen::MatrixXd weights_in_rig_order(const Weights& w, const Rig& rig, const std::string& context);
 
 }  // namespace fg

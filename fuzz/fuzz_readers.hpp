@@ -24,6 +24,7 @@
 #include "fuzz/preset_builder.hpp"
 #include "graph/error.hpp"
 #include "graph/preset.hpp"
+#include "nodes/face_nodes.hpp"
 
 namespace fg::fuzz {
 
@@ -100,7 +101,7 @@ inline void read_gltf_input(const uint8_t* data, size_t size) {
 // The graph-preset loader with every face node type registered. A preset that loads must save,
 // and what it saves must load again (the round trip docs/graph.md promises).
 inline void read_preset_input(const uint8_t* data, size_t size) {
-  const graph::Registry& registry = cli::face_registry();
+  const graph::Registry& registry = nodes::face_registry();
   const std::string base_dir = scratch_folder().string();
   std::unique_ptr<graph::Graph> graph;
   try {
@@ -118,7 +119,7 @@ inline void read_preset_input(const uint8_t* data, size_t size) {
 inline void read_structured_preset_input(const uint8_t* data, size_t size) {
   static const std::vector<NodeShape> shapes = [] {
     std::vector<NodeShape> out;
-    const graph::Registry& registry = cli::face_registry();
+    const graph::Registry& registry = nodes::face_registry();
     for (const graph::NodeTypeEntry* e : registry.node_types()) {
       std::unique_ptr<graph::Node> node;
       try {
@@ -147,7 +148,7 @@ inline void read_structured_preset_input(const uint8_t* data, size_t size) {
     policy.preset_dir = dir;
     policy.out = dir / "out";
     cli::check_path_policy(*g, policy, main);
-    graph::load_preset(cli::face_registry(), graph::save_preset(*g), "saved.json", dir.string());
+    graph::load_preset(nodes::face_registry(), graph::save_preset(*g), "saved.json", dir.string());
   } catch (const InputError&) {
   } catch (const graph::PresetError&) {
   }

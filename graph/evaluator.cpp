@@ -391,4 +391,15 @@ void Evaluator::reset_counters() {
   planned_ = 0;
 }
 
+EvalFailures failures_of(const std::vector<EvalResult>& results) {
+  EvalFailures f;
+  for (const EvalResult& r : results) {
+    if (r.cancelled)
+      f.cancelled = true;
+    else if (!r.ok())
+      f.causes.insert(r.cause.empty() ? r.error : r.cause);
+  }
+  return f;
+}
+
 }  // namespace fg::graph

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,15 @@ struct EvalResult {
   bool cancelled = false;
   bool ok() const { return error.empty() && !cancelled; }
 };
+
+// What went wrong in a set of results, for people: each failure once, by its root cause (the
+// failing node's own message, not each downstream "upstream failed"), in sorted order.
+struct EvalFailures {
+  std::set<std::string> causes;
+  bool cancelled = false;  // some request was cancelled
+  bool ok() const { return causes.empty() && !cancelled; }
+};
+EvalFailures failures_of(const std::vector<EvalResult>& results);
 
 struct EvalCounters {
   std::uint64_t computed = 0;    // compute() calls

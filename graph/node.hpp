@@ -65,6 +65,15 @@ class Node {
   Node() = default;
   PortSpec& add_input(std::string name, std::string type, std::string doc = "");
   PortSpec& add_output(std::string name, std::string type, std::string doc = "");
+  // Typed ports: the wire type is ValueTraits<T>::name, e.g. add_input<Rig>("target", "doc").
+  template <class T>
+  PortSpec& add_input(std::string name, std::string doc = "") {
+    return add_input(std::move(name), std::string(ValueTraits<T>::name), std::move(doc));
+  }
+  template <class T>
+  PortSpec& add_output(std::string name, std::string doc = "") {
+    return add_output(std::move(name), std::string(ValueTraits<T>::name), std::move(doc));
+  }
   ParamSpec& add_param(ParamSpec spec);
   void set_pass_through(std::string_view input, std::string_view output);
 

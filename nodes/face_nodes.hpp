@@ -1,4 +1,4 @@
-// The built-in face node types (../shared/DESIGN.md, "The pipeline of the paper, as nodes"):
+// The built-in face node types (docs/design.md, "The pipeline of the paper, as nodes"):
 // each a thin screen over core/ (core/retarget_stages.hpp runs the same stages as retarget()).
 #pragma once
 
@@ -22,6 +22,11 @@ inline constexpr const char* kExport = "Export";
 
 // The face wire types and every node type above: the built-in plugin.
 void register_face_nodes(graph::Registry& registry);
+
+// The registry the tools share (CLI, editor, Python module): every built-in face node type, then
+// the plugins on FACEGRAPH_PLUGIN_PATH (a plugin that fails to load is reported on stderr and
+// skipped). Made on first use; lives until the program ends.
+const graph::Registry& face_registry();
 
 // Per file (nodes/*_nodes.cpp).
 void register_load_nodes(graph::Registry& registry);

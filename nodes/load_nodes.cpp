@@ -31,7 +31,7 @@ fs::path required_path(const ComputeContext& ctx, const std::string& name) {
 class LoadMesh final : public graph::Node {
  public:
   LoadMesh() {
-    add_output("mesh", "Mesh", "the mesh, faces as in the file");
+    add_output<Mesh>("mesh", "the mesh, faces as in the file");
     add_param(ParamSpec::path("path", "").describe("OBJ file").hint("file:*.obj").track_file());
   }
   void compute(ComputeContext& ctx) const override {
@@ -42,7 +42,7 @@ class LoadMesh final : public graph::Node {
 class LoadRig final : public graph::Node {
  public:
   LoadRig() {
-    add_output("rig", "Rig", "neutral plus named shapes (deltas)");
+    add_output<Rig>("rig", "neutral plus named shapes (deltas)");
     add_param(ParamSpec::path("path", "")
                   .describe("a folder (neutral.obj + shapes/NAME.obj), a .gltf/.glb with morph "
                             "targets, or an .fbx/.dae with blendshapes")
@@ -87,9 +87,9 @@ Animation select_frames(Animation a, const FrameRange& range, const std::string&
 class LoadAnimation final : public graph::Node {
  public:
   LoadAnimation() {
-    add_output("animation", "Animation",
-               "the frames read (an empty animation when optional "
-               "and no file is given)");
+    add_output<Animation>("animation",
+                          "the frames read (an empty animation when optional "
+                          "and no file is given)");
     add_param(ParamSpec::path("path", "")
                   .describe("an OBJ sequence (folder of frame_NNNN.obj, or a printf pattern), a "
                             ".gltf/.glb weights animation, or marker mocap (.csv / .trc)")
@@ -128,7 +128,7 @@ class LoadAnimation final : public graph::Node {
 class LoadMarkers final : public graph::Node {
  public:
   LoadMarkers() {
-    add_output("markers", "Markers", "marker correspondences and target regions");
+    add_output<CaseMarkers>("markers", "marker correspondences and target regions");
     add_param(ParamSpec::path("markers", "")
                   .describe("markers.json: source vertex (or mocap marker) ↔ target vertex, region")
                   .hint("file:*.json")

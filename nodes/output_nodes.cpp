@@ -23,8 +23,8 @@ using graph::ParamSpec;
 class Subdivide final : public graph::Node {
  public:
   Subdivide() {
-    add_input("rig", "Rig", "the rig to refine");
-    add_output("rig", "Rig", "the refined neutral with every shape's delta carried exactly");
+    add_input<Rig>("rig", "the rig to refine");
+    add_output<Rig>("rig", "the refined neutral with every shape's delta carried exactly");
     add_param(ParamSpec::integer("levels", 1).range(0, 3).describe("uniform refinement levels"));
     add_param(ParamSpec::choice("scheme", {"automatic", "catmull_clark", "loop"}, "automatic")
                   .describe("automatic: Loop for all-triangle meshes, Catmull-Clark otherwise"));
@@ -45,11 +45,11 @@ class Subdivide final : public graph::Node {
 class Export final : public graph::Node {
  public:
   Export() {
-    add_input("rig", "Rig", "gltf, obj_shapes, obj_frames (topology)").optional = true;
-    add_input("weights", "Weights", "gltf (the weights animation), csv").optional = true;
-    add_input("animation", "Animation", "obj_frames: the frames to write").optional = true;
-    add_input("report", "Report", "json").optional = true;
-    add_output("path", "String", "the file or folder written");
+    add_input<Rig>("rig", "gltf, obj_shapes, obj_frames (topology)").optional = true;
+    add_input<Weights>("weights", "gltf (the weights animation), csv").optional = true;
+    add_input<Animation>("animation", "obj_frames: the frames to write").optional = true;
+    add_input<RetargetReport>("report", "json").optional = true;
+    add_output<std::string>("path", "the file or folder written");
     add_param(
         ParamSpec::choice("format", {"gltf", "obj_shapes", "obj_frames", "csv", "json"}, "gltf")
             .describe("gltf: rig with morph targets, targetNames and the weights animation "

@@ -41,37 +41,34 @@ std::shared_ptr<const T> shared_input(const ComputeContext& ctx, const char* por
   return std::shared_ptr<const T>(ctx.input(port), &payload);
 }
 
-// Weights (named columns) as a #F×#K matrix in the shape order of `rig`: shapes the weights do
-// not name stay 0.
+// The weights on input `port` in the shape order of `rig` (weights_in_rig_order); a column the
+// rig lacks is an error naming the port.
 Eigen::MatrixXd weights_for_rig(const Weights& w, const Rig& rig, const std::string& port) {
-  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(w.num_frames(), rig.num_shapes());
-  for (int j = 0; j < w.num_shapes(); ++j) {
-    const int k = rig.find_shape(w.shape_names[static_cast<size_t>(j)]);
-    if (k < 0)
-      throw graph::PortError(port, "weight column '" + w.shape_names[static_cast<size_t>(j)] +
-                                       "' is not a shape of the rig");
-    W.col(k) = w.W.col(j);
+  try {
+    return weights_in_rig_order(w, rig, "");
+  } catch (const InputError& e) {
+    throw graph::PortError(port, e.what());
   }
-  return W;
 }
 
 class TpsMatch final : public graph::Node {
  public:
   TpsMatch() {
-    add_input("target", "Rig", "the target rig");
-    add_input("markers", "Markers", "marker correspondences (and target regions)");
-    add_input("source", "Animation", "the source animation (full mesh or mocap markers)");
-    add_input("source_neutral", "Mesh", "the source rest pose; without it frame neutral_frame")
+    add_input<Rig>("target", "the target rig");
+    add_input<CaseMarkers>("markers", "marker correspondences (and target regions)");
+    add_input<Animation>("source", "the source animation (full mesh or mocap markers)");
+    add_input<Mesh>("source_neutral", "the source rest pose; without it frame neutral_frame")
         .optional = true;
-    add_input("neutral_capture", "Animation",
-              "mocap: a separate neutral capture whose first frame is the neutral (instead of "
-              "frame neutral_frame)")
+    add_input<Animation>(
+        "neutral_capture",
+        "mocap: a separate neutral capture whose first frame is the neutral (instead of "
+        "frame neutral_frame)")
         .optional = true;
-    add_output("warp", "Warp",
-               "the TPS (target neutral → source neutral) and the source at the "
-               "markers, shared by the later stages");
-    add_output("target", "Rig", "the target rig with its per-vertex regions");
-    add_output("deformed", "Rig", "the target rig warped to the source's proportions");
+    add_output<ProportionMatch>("warp",
+                                "the TPS (target neutral → source neutral) and the source at the "
+                                "markers, shared by the later stages");
+    add_output<Rig>("target", "the target rig with its per-vertex regions");
+    add_output<Rig>("deformed", "the target rig warped to the source's proportions");
     for (ParamSpec& spec : option_params({RetargetStage::Match})) add_param(std::move(spec));
   }
   void compute(ComputeContext& ctx) const override {
@@ -98,9 +95,9 @@ class TpsMatch final : public graph::Node {
 class PcaCompare final : public graph::Node {
  public:
   PcaCompare() {
-    add_input("warp", "Warp", "from TPS Match");
-    add_input("deformed", "Rig", "the deformed target rig");
-    add_output("spaces", "ExpressionSpace", "per region: axes, ranges, problematic frames");
+    add_input<ProportionMatch>("warp", "from TPS Match");
+    add_input<Rig>("deformed", "the deformed target rig");
+    add_output<ExpressionSpaces>("spaces", "per region: axes, ranges, problematic frames");
     for (ParamSpec& spec : option_params({RetargetStage::Compare})) add_param(std::move(spec));
   }
   void compute(ComputeContext& ctx) const override {
@@ -115,12 +112,12 @@ class PcaCompare final : public graph::Node {
 class NnlsSolve final : public graph::Node {
  public:
   NnlsSolve() {
-    add_input("warp", "Warp", "from TPS Match");
-    add_input("deformed", "Rig", "the deformed target rig (base or augmented)");
-    add_input("target", "Rig", "the target rig (needed by a dense fit)").optional = true;
-    add_input("supplement", "Supplement", "Shell Sculpt's result: fit = auto follows its options")
+    add_input<ProportionMatch>("warp", "from TPS Match");
+    add_input<Rig>("deformed", "the deformed target rig (base or augmented)");
+    add_input<Rig>("target", "the target rig (needed by a dense fit)").optional = true;
+    add_input<SupplementInfo>("supplement", "Shell Sculpt's result: fit = auto follows its options")
         .optional = true;
-    add_output("weights", "Weights", "one row per frame, in [0, 1], named after the rig's shapes");
+    add_output<Weights>("weights", "one row per frame, in [0, 1], named after the rig's shapes");
     for (ParamSpec& spec : option_params({RetargetStage::Solve})) add_param(std::move(spec));
     add_param(ParamSpec::choice("fit", {"auto", "markers", "dense"}, "auto")
                   .describe("markers: fit the marker motion (the paper); dense: fit every target "
@@ -163,14 +160,14 @@ class NnlsSolve final : public graph::Node {
 class ShellSculpt final : public graph::Node {
  public:
   ShellSculpt() {
-    add_input("warp", "Warp", "from TPS Match");
-    add_input("target", "Rig", "the target rig with regions (TPS Match.target)");
-    add_input("deformed", "Rig", "its deformed twin (TPS Match.deformed)");
-    add_input("spaces", "ExpressionSpace", "problematic frames (PCA Compare)");
-    add_input("weights", "Weights", "base weights (NNLS Solve on the deformed rig)");
-    add_output("target", "Rig", "the target rig with the supplemental shapes appended");
-    add_output("deformed", "Rig", "its deformed twin, same shape order");
-    add_output("supplement", "Supplement", "the shapes added (for Error Report)");
+    add_input<ProportionMatch>("warp", "from TPS Match");
+    add_input<Rig>("target", "the target rig with regions (TPS Match.target)");
+    add_input<Rig>("deformed", "its deformed twin (TPS Match.deformed)");
+    add_input<ExpressionSpaces>("spaces", "problematic frames (PCA Compare)");
+    add_input<Weights>("weights", "base weights (NNLS Solve on the deformed rig)");
+    add_output<Rig>("target", "the target rig with the supplemental shapes appended");
+    add_output<Rig>("deformed", "its deformed twin, same shape order");
+    add_output<SupplementInfo>("supplement", "the shapes added (for Error Report)");
     for (ParamSpec& spec : option_params({RetargetStage::Sculpt, RetargetStage::Solve}))
       add_param(std::move(spec));
   }
@@ -198,9 +195,9 @@ class ShellSculpt final : public graph::Node {
 class ApplyWeights final : public graph::Node {
  public:
   ApplyWeights() {
-    add_input("rig", "Rig", "the rig to pose");
-    add_input("weights", "Weights", "weights, columns matched to the rig's shapes by name");
-    add_output("animation", "Animation", "one full-mesh frame per weights row");
+    add_input<Rig>("rig", "the rig to pose");
+    add_input<Weights>("weights", "weights, columns matched to the rig's shapes by name");
+    add_output<Animation>("animation", "one full-mesh frame per weights row");
     add_param(ParamSpec::real("fps", 30.0).range(1e-3, 1000).describe("frame rate of the result"));
   }
   void compute(ComputeContext& ctx) const override {
@@ -221,18 +218,18 @@ class ApplyWeights final : public graph::Node {
 class ErrorReport final : public graph::Node {
  public:
   ErrorReport() {
-    add_input("warp", "Warp", "from TPS Match");
-    add_input("target", "Rig", "the final target rig (augmented, or the base one)");
-    add_input("deformed", "Rig", "its deformed twin");
-    add_input("base_weights", "Weights", "weights before (on the base shapes)");
-    add_input("weights", "Weights", "weights after (on the final rig)");
-    add_input("spaces", "ExpressionSpace", "problematic frames, for the report").optional = true;
-    add_input("supplement", "Supplement", "the shapes added, for the report").optional = true;
-    add_input("truth", "Animation",
-              "ground-truth target frames: full-surface errors "
-              "(an empty animation counts as none)")
+    add_input<ProportionMatch>("warp", "from TPS Match");
+    add_input<Rig>("target", "the final target rig (augmented, or the base one)");
+    add_input<Rig>("deformed", "its deformed twin");
+    add_input<Weights>("base_weights", "weights before (on the base shapes)");
+    add_input<Weights>("weights", "weights after (on the final rig)");
+    add_input<ExpressionSpaces>("spaces", "problematic frames, for the report").optional = true;
+    add_input<SupplementInfo>("supplement", "the shapes added, for the report").optional = true;
+    add_input<Animation>("truth",
+                         "ground-truth target frames: full-surface errors "
+                         "(an empty animation counts as none)")
         .optional = true;
-    add_output("report", "Report", "per-frame marker (and surface) errors, before and after");
+    add_output<RetargetReport>("report", "per-frame marker (and surface) errors, before and after");
   }
   void compute(ComputeContext& ctx) const override {
     const ProportionMatch& match = ctx.input_as<ProportionMatch>("warp");

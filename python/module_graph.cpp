@@ -10,10 +10,10 @@
 #include <mutex>
 #include <set>
 
-#include "cli/graph_runner.hpp"
 #include "graph/builtin_nodes.hpp"
 #include "graph/error.hpp"
 #include "graph/preset.hpp"
+#include "nodes/face_nodes.hpp"
 #include "python/convert.hpp"
 
 namespace fg::python {
@@ -128,7 +128,7 @@ py::dict result_to_python(const graph::EvalResult& r) {
 }  // namespace
 
 ModuleGraph::ModuleGraph(const std::string& preset_path, int threads)
-    : graph_(graph::load_preset_file(cli::face_registry(), preset_path)),
+    : graph_(graph::load_preset_file(nodes::face_registry(), preset_path)),
       executor_(graph::make_tbb_executor(threads)),
       evaluator_(std::make_unique<graph::Evaluator>(*graph_, cache_, *executor_)) {}
 

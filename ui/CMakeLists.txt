@@ -14,7 +14,7 @@ list(REMOVE_ITEM FACEGRAPH_UI_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/main.cpp")
 add_library(facegraph_ui STATIC ${FACEGRAPH_UI_SOURCES})
 target_include_directories(facegraph_ui PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(facegraph_ui
-  PUBLIC facegraph_runner facegraph_graph facegraph_core Qt6::Core Qt6::Gui Qt6::Widgets
+  PUBLIC facegraph_nodes facegraph_graph facegraph_core Qt6::Core Qt6::Gui Qt6::Widgets
   PRIVATE nlohmann_json::nlohmann_json facegraph_warnings)
 if(TARGET facegraph_ui_views)
   target_link_libraries(facegraph_ui PUBLIC facegraph_ui_views)

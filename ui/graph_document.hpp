@@ -25,7 +25,7 @@ class EvaluationWorker;
 class GraphDocument : public QObject {
   Q_OBJECT
  public:
-  // `registry` outlives the document (fg::cli::face_registry() in the application).
+  // `registry` outlives the document (fg::nodes::face_registry() in the application).
   explicit GraphDocument(const graph::Registry& registry, QObject* parent = nullptr);
   ~GraphDocument() override;
 

@@ -20,8 +20,8 @@
 #include <memory>
 #include <set>
 
-#include "cli/graph_runner.hpp"
 #include "graph/evaluator.hpp"
+#include "nodes/face_nodes.hpp"
 #include "ui/attribute_editor.hpp"
 #include "ui/autosave.hpp"
 #include "ui/evaluation_worker.hpp"
@@ -60,7 +60,7 @@ std::vector<graph::Plug> leaf_plugs(const graph::Graph& g) {
 
 }  // namespace
 
-MainWindow::MainWindow(QWidget* parent) : MainWindow(cli::face_registry(), parent) {}
+MainWindow::MainWindow(QWidget* parent) : MainWindow(nodes::face_registry(), parent) {}
 
 MainWindow::MainWindow(const graph::Registry& registry, QWidget* parent)
     : QMainWindow(parent), registry_(registry), prompt_(ask_with_box) {
@@ -349,18 +349,11 @@ void MainWindow::evaluate() {
         evaluating_ = false;
         progress_->hide();
         cancel_button_->hide();
-        bool cancelled = false;
-        std::set<std::string> errors;
-        for (const graph::EvalResult& r : results) {
-          if (r.cancelled)
-            cancelled = true;
-          else if (!r.ok())
-            // The failing node's own message first: downstream errors only say "upstream failed".
-            errors.insert(r.cause.empty() || r.cause == r.error ? r.error
-                                                                : r.cause + "  [" + r.error + "]");
-        }
+        const graph::EvalFailures failures = graph::failures_of(results);
+        const bool cancelled = failures.cancelled;
+        const std::set<std::string>& errors = failures.causes;
         for (const std::string& e : errors) log("error: " + QString::fromStdString(e));
-        const bool ok = !cancelled && errors.empty();
+        const bool ok = failures.ok();
         const QString seconds =
             QString::number(static_cast<double>(timer->elapsed()) / 1000.0, 'f', 2);
         const QString summary = cancelled ? "evaluation cancelled"

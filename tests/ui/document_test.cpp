@@ -8,9 +8,9 @@
 #include <fstream>
 
 #include "../core/temp_folder.hpp"
-#include "cli/graph_runner.hpp"
 #include "graph/evaluator.hpp"
 #include "graph/preset.hpp"
+#include "nodes/face_nodes.hpp"
 #include "test_nodes.hpp"
 #include "ui/autosave.hpp"
 #include "ui/evaluation_worker.hpp"
@@ -183,7 +183,7 @@ TEST(UiDocument, GroupingKeepsResultsAndExposures) {
 }
 
 TEST(UiDocument, GroupsAndUndoesOnTheSamplePreset) {
-  GraphDocument doc(cli::face_registry());
+  GraphDocument doc(nodes::face_registry());
   doc.open(QString(FACEGRAPH_SOURCE_DIR) + "/samples/supplemental_retarget.json");
   const State before = state_of(doc);
   expect_undoable(doc, [&] { return doc.group({"Compare", "BaseSolve", "Sculpt"}); });

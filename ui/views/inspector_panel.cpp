@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <map>
 
+#include "core/error.hpp"
 #include "core/supplemental.hpp"
+#include "core/weights.hpp"
 #include "nodes/face_values.hpp"
 #include "ui/views/error_plot_widget.hpp"
 #include "ui/views/pca_plot_widget.hpp"
@@ -63,21 +65,21 @@ ViewPane rig_pane(const std::string& label, std::shared_ptr<const Rig> rig) {
   return pane;
 }
 
-// The rig posed by each row of `weights` (columns matched to its shapes by name).
+// The rig posed by each row of `weights` (columns matched to its shapes by name; weights naming a
+// shape the rig lacks, made for another rig, leave it at its neutral).
 ViewPane posed_pane(const std::string& label, std::shared_ptr<const Rig> rig,
                     std::shared_ptr<const Weights> weights) {
   ViewPane pane;
   pane.label = label;
   pane.topology = std::shared_ptr<const Mesh>(rig, &rig->neutral);
   pane.num_frames = weights->num_frames();
-  std::vector<int> column(rig->num_shapes(), -1);
-  for (int k = 0; k < rig->num_shapes(); ++k) column[k] = weights->find_shape(rig->shape_names[k]);
-  pane.positions = [rig, weights, column](int f) {
-    Eigen::VectorXd w = Eigen::VectorXd::Zero(rig->num_shapes());
-    for (int k = 0; k < rig->num_shapes(); ++k)
-      if (column[k] >= 0) w(k) = weights->W(f, column[k]);
-    return rig->evaluate(w);
-  };
+  auto W = std::make_shared<Eigen::MatrixXd>();
+  try {
+    *W = weights_in_rig_order(*weights, *rig, label);
+  } catch (const InputError&) {
+    *W = Eigen::MatrixXd::Zero(weights->num_frames(), rig->num_shapes());
+  }
+  pane.positions = [rig, W](int f) { return rig->evaluate(W->row(f).transpose()); };
   pane.vertex_region = rig->regions.vertex_region;
   return pane;
 }
