@@ -1,4 +1,4 @@
-// The JSON files of a retargeting case (../shared/DESIGN.md, "Files of a retargeting case"):
+// The JSON files of a retargeting case (docs/design.md, "Files of a retargeting case"):
 //   markers.json  {"markers": [{"name": "lip_corner_L", "source_vertex": 812,
 //                               "target_vertex": 640, "region": "lower"}, ...]}
 //                 (mocap: "source_marker": "LMouth" instead of "source_vertex")

@@ -1,4 +1,4 @@
-// A retargeting case on disk (../shared/DESIGN.md, "Files of a retargeting case"):
+// A retargeting case on disk (docs/design.md, "Files of a retargeting case"):
 //   case/source/neutral.obj           source rest pose (absent for marker-only mocap)
 //   case/source/frames/frame_0001.obj source animation as an OBJ sequence
 //                                     (or source/animation.glb, or source/markers.csv / .trc)

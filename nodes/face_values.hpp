@@ -1,11 +1,15 @@
-// The face data that flows on wires (../shared/DESIGN.md, "Data that flows on wires"): core types
+// The face data that flows on wires (docs/design.md, "Data that flows on wires"): core types
 // made wire types for the graph engine, with content hashes and byte sizes.
-//   Mesh Rig Animation Weights          core types as they are
-//   Markers                             markers.json + regions.json (CaseMarkers)
-//   Warp                                the TPS match and the source at the markers
-//   (ProportionMatch) ExpressionSpace                     per-region PCA comparison
-//   (ExpressionSpaces) Supplement                          the shapes Shell Sculpt added and its
-//   options Report                              per-frame errors before / after (RetargetReport)
+// clang-format off
+//   wire type        C++ type            content
+//   Mesh Rig         core types as they are
+//   Animation Weights
+//   Markers          CaseMarkers         markers.json + regions.json
+//   Warp             ProportionMatch     the TPS match and the source at the markers
+//   ExpressionSpace  ExpressionSpaces    per-region PCA comparison
+//   Supplement       SupplementInfo      the shapes Shell Sculpt added and its options
+//   Report           RetargetReport      per-frame errors before / after
+// clang-format on
 #pragma once
 
 #include <vector>

@@ -56,7 +56,7 @@ struct SampleCaseFiles {
       markers, truth_frames, truth_weights, truth_shapes, manifest;
 };
 
-// Writes the case layout of DESIGN.md ("Files of a retargeting case") through fg::write_case,
+// Writes the case layout of docs/design.md ("Files of a retargeting case") through fg::write_case,
 // plus truth/weights.csv (the source weights), truth/shapes/NAME.obj (the target's true version of
 // each missing shape) and sample.json (generator options, proportions, shapes, missing shapes
 // with the frames where they peak, per-frame weights). Every file is written atomically.
