@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <unordered_map>
 
 #include "graph/graph_impl.hpp"
@@ -87,106 +88,202 @@ ParamValue resolve_path(const ParamValue& value, const std::string& base_dir) {
   return (std::filesystem::path(base_dir) / p).lexically_normal().string();
 }
 
-}  // namespace
+// Proof that the graph's mutex is held (Blender's LockedNode, for the whole graph): what reads or
+// writes the graph's node records takes one, and one is only made by locking.
+class LockedGraph {
+ public:
+  explicit LockedGraph(Graph::Impl& impl) : impl_(impl), lock_(impl.mutex) {}
+  LockedGraph(const LockedGraph&) = delete;
+  LockedGraph& operator=(const LockedGraph&) = delete;
+  Graph::Impl& impl() const { return impl_; }
 
-Evaluator::Evaluator(Graph& graph, Cache& cache, Executor& executor)
-    : graph_(graph), cache_(cache), executor_(executor) {}
+ private:
+  Graph::Impl& impl_;
+  std::lock_guard<std::mutex> lock_;
+};
 
-EvalResult Evaluator::evaluate(const Plug& output, const CancelToken& parent) {
-  return evaluate(std::vector<Plug>{output}, parent).front();
-}
-
-std::vector<EvalResult> Evaluator::evaluate(const std::vector<Plug>& requests,
-                                            const CancelToken& parent) {
-  Graph::Impl& impl = graph_.impl();
-  const CancelToken token = parent.child();
-  {
-    std::lock_guard lock(tokens_mutex_);
-    tokens_.push_back(token);
+// Keeps an evaluation's cancel token in a list guarded by a mutex, where Evaluator::cancel() and
+// graph edits find it, for as long as it lives.
+class ScopedCancelToken {
+ public:
+  ScopedCancelToken(std::mutex& mutex, std::vector<CancelToken>& list, CancelToken token)
+      : mutex_(mutex), list_(list), token_(std::move(token)) {
+    std::lock_guard lock(mutex_);
+    list_.push_back(token_);
   }
-  std::vector<std::unique_ptr<Task>> tasks;
-  std::unordered_map<NodeId, int> index;
-  std::vector<EvalResult> results(requests.size());
-  std::uint64_t generation = 0;
+  // In the graph's list of running evaluations, while planning holds its lock.
+  ScopedCancelToken(const LockedGraph& locked, CancelToken token)
+      : mutex_(locked.impl().mutex), list_(locked.impl().running), token_(std::move(token)) {
+    list_.push_back(token_);
+  }
+  ScopedCancelToken(const ScopedCancelToken&) = delete;
+  ScopedCancelToken& operator=(const ScopedCancelToken&) = delete;
+  ~ScopedCancelToken() {
+    std::lock_guard lock(mutex_);
+    std::erase_if(list_, [&](const CancelToken& t) { return t.same_as(token_); });
+  }
 
-  // --- plan, under the graph lock: snapshot every node the requests need ---
-  {
-    std::lock_guard lock(impl.mutex);
-    impl.running.push_back(token);
-    generation = impl.generation;
-    std::vector<int> to_expand;
-    auto task_for = [&](NodeId id) -> int {
-      if (auto it = index.find(id); it != index.end()) return it->second;
-      const NodeRecord& r = impl.record(id);
-      auto t = std::make_unique<Task>();
-      t->id = id;
-      t->name = r.name;
-      t->node = r.node;
-      t->outputs.resize(r.node->outputs().size());
-      if (r.clean && !r.error.empty()) {
-        t->resolved = true;
-        t->error = r.error;
-        t->failed_node = r.failed_node;
-        t->cause = r.cause;
-      } else if (r.clean) {
-        t->keys = r.output_keys;
-        bool all_cached = true;
-        for (std::size_t o = 0; o < t->outputs.size() && all_cached; ++o) {
-          if (r.output_keys[o].is_zero()) continue;  // output not produced (disabled node)
-          t->outputs[o] = cache_.find(r.output_keys[o]);
-          all_cached = t->outputs[o] != nullptr;
-        }
-        if (t->outputs.empty()) all_cached = cache_.find(r.output_keys.front()) != nullptr;
-        t->resolved = all_cached;
-        if (all_cached) hits_.fetch_add(1, std::memory_order_relaxed);
-      }
-      if (!t->resolved) {
-        t->params = r.params;
-        for (std::size_t p = 0; p < t->params.size(); ++p)
-          if (r.node->params()[p].kind == ParamKind::Path)
-            t->params[p] = resolve_path(t->params[p], impl.base_dir);
-        t->enabled = r.enabled;
-        t->external = r.external;
-        t->links.resize(r.inputs.size());
-        to_expand.push_back(static_cast<int>(tasks.size()));
-      }
-      planned_.fetch_add(1, std::memory_order_relaxed);
-      tasks.push_back(std::move(t));
-      index.emplace(id, static_cast<int>(tasks.size()) - 1);
-      return static_cast<int>(tasks.size()) - 1;
-    };
+ private:
+  std::mutex& mutex_;
+  std::vector<CancelToken>& list_;
+  CancelToken token_;
+};
+
+struct Counters {
+  std::atomic<std::uint64_t>& computed;
+  std::atomic<std::uint64_t>& hits;
+  std::atomic<std::uint64_t>& planned;
+};
+
+// One call of Evaluator::evaluate. Plan, under the graph lock: a task per node the requests need,
+// a snapshot of its parameters and wires. Run, on the executor, each task once its inputs are
+// done: gather inputs, key, probe the cache, compute, check outputs, store; then commit it to the
+// graph. Answer each request from its task.
+class Evaluation {
+ public:
+  Evaluation(Graph::Impl& impl, Cache& cache, Executor& executor, Counters counters,
+             CancelToken token)
+      : impl_(impl),
+        cache_(cache),
+        executor_(executor),
+        counters_(counters),
+        token_(std::move(token)) {}
+
+  std::vector<EvalResult> run(const std::vector<Plug>& requests) {
+    std::vector<EvalResult> results(requests.size());
+    std::optional<ScopedCancelToken> running;
+    {
+      const LockedGraph locked(impl_);
+      running.emplace(locked, token_);
+      generation_ = locked.impl().generation;
+      plan(locked, requests, results);
+    }
+    run_tasks();
+    running.reset();
+    for (std::size_t q = 0; q < requests.size(); ++q)
+      if (results[q].error.empty()) results[q] = answer(requests[q]);
+    return results;
+  }
+
+ private:
+  // --- plan ---
+
+  void plan(const LockedGraph& locked, const std::vector<Plug>& requests,
+            std::vector<EvalResult>& results) {
     for (std::size_t q = 0; q < requests.size(); ++q) {
-      if (!impl.records.count(requests[q].node)) {
+      if (!locked.impl().records.count(requests[q].node)) {
         results[q].error = "no node with id " + std::to_string(requests[q].node);
         continue;
       }
-      task_for(requests[q].node);
-      while (!to_expand.empty()) {
-        const int ti = to_expand.back();
-        to_expand.pop_back();
-        const NodeRecord& r = impl.record(tasks[ti]->id);
-        for (std::size_t i = 0; i < r.inputs.size(); ++i) {
-          if (!r.inputs[i]) continue;
-          const int si = task_for(r.inputs[i]->node);
-          tasks[ti]->links[i] = Link{si, r.inputs[i]->output};
-          if (!tasks[si]->resolved) {
-            tasks[si]->dependents.push_back(ti);
-            tasks[ti]->pending.fetch_add(1, std::memory_order_relaxed);
-          }
-        }
+      task_for(locked, requests[q].node);
+      while (!to_expand_.empty()) {
+        const int ti = to_expand_.back();
+        to_expand_.pop_back();
+        link_inputs(locked, ti);
+      }
+    }
+  }
+
+  // The task of node `id`, made on first use: resolved at once when the node is clean with its
+  // outputs cached (or clean and failed), else queued for its inputs to be linked.
+  int task_for(const LockedGraph& locked, NodeId id) {
+    if (auto it = index_.find(id); it != index_.end()) return it->second;
+    const NodeRecord& r = locked.impl().record(id);
+    auto t = std::make_unique<Task>();
+    t->id = id;
+    t->name = r.name;
+    t->node = r.node;
+    t->outputs.resize(r.node->outputs().size());
+    if (r.clean && !r.error.empty()) {
+      t->resolved = true;
+      t->error = r.error;
+      t->failed_node = r.failed_node;
+      t->cause = r.cause;
+    } else if (r.clean) {
+      t->keys = r.output_keys;
+      bool all_cached = true;
+      for (std::size_t o = 0; o < t->outputs.size() && all_cached; ++o) {
+        if (r.output_keys[o].is_zero()) continue;  // output not produced (disabled node)
+        t->outputs[o] = cache_.find(r.output_keys[o]);
+        all_cached = t->outputs[o] != nullptr;
+      }
+      if (t->outputs.empty()) all_cached = cache_.find(r.output_keys.front()) != nullptr;
+      t->resolved = all_cached;
+      if (all_cached) counters_.hits.fetch_add(1, std::memory_order_relaxed);
+    }
+    if (!t->resolved) {
+      t->params = r.params;
+      for (std::size_t p = 0; p < t->params.size(); ++p)
+        if (r.node->params()[p].kind == ParamKind::Path)
+          t->params[p] = resolve_path(t->params[p], locked.impl().base_dir);
+      t->enabled = r.enabled;
+      t->external = r.external;
+      t->links.resize(r.inputs.size());
+      to_expand_.push_back(static_cast<int>(tasks_.size()));
+    }
+    counters_.planned.fetch_add(1, std::memory_order_relaxed);
+    tasks_.push_back(std::move(t));
+    index_.emplace(id, static_cast<int>(tasks_.size()) - 1);
+    return static_cast<int>(tasks_.size()) - 1;
+  }
+
+  // Task `ti`'s wires, to the tasks of their sources (each waits for the unresolved ones).
+  void link_inputs(const LockedGraph& locked, int ti) {
+    const NodeRecord& r = locked.impl().record(tasks_[ti]->id);
+    for (std::size_t i = 0; i < r.inputs.size(); ++i) {
+      if (!r.inputs[i]) continue;
+      const int si = task_for(locked, r.inputs[i]->node);
+      tasks_[ti]->links[i] = Link{si, r.inputs[i]->output};
+      if (!tasks_[si]->resolved) {
+        tasks_[si]->dependents.push_back(ti);
+        tasks_[ti]->pending.fetch_add(1, std::memory_order_relaxed);
       }
     }
   }
 
   // --- run: each finished task releases its dependents ---
-  auto notify_state = [&](NodeId id, NodeState s) {
-    impl.notify([&](GraphObserver& o) { o.evaluation_state_changed(id, s); });
-  };
-  auto execute = [&](Task& t) {
+
+  void run_tasks() {
+    std::unique_ptr<TaskGroup> group = executor_.make_group();
+    // The ready tasks are chosen before any runs: once one runs, it may bring a dependent's
+    // pending count to 0 and spawn it itself, and spawning that dependent here too would run it
+    // twice (its second run would release its own dependents early).
+    std::vector<int> ready;
+    for (std::size_t ti = 0; ti < tasks_.size(); ++ti)
+      if (!tasks_[ti]->resolved && tasks_[ti]->pending.load(std::memory_order_relaxed) == 0)
+        ready.push_back(static_cast<int>(ti));
+    TaskGroup& g = *group;
+    for (int ti : ready) g.spawn([this, &g, ti] { run_task(ti, g); });
+    g.wait();
+  }
+
+  void run_task(int ti, TaskGroup& group) {
+    Task& t = *tasks_[ti];
+    execute(t);
+    commit(t);
+    for (int d : t.dependents)
+      if (tasks_[d]->pending.fetch_sub(1, std::memory_order_acq_rel) == 1)
+        group.spawn([this, &group, d] { run_task(d, group); });
+  }
+
+  void execute(Task& t) {
+    const std::vector<ValuePtr> inputs = gather_inputs(t);
+    if (t.cancelled || !t.error.empty()) return;
+    key(t, inputs);
+    if (!t.enabled) return bypass(t, inputs);
+    if (probe_cache(t)) return;
+    compute(t, inputs);
+    check_outputs(t);
+    store(t);
+  }
+
+  // The values on t's wires; an upstream failure or cancellation (or this evaluation's) instead
+  // marks t.
+  std::vector<ValuePtr> gather_inputs(Task& t) const {
     std::vector<ValuePtr> inputs(t.links.size());
     for (std::size_t i = 0; i < t.links.size() && t.error.empty() && !t.cancelled; ++i) {
       if (!t.links[i]) continue;
-      const Task& src = *tasks[t.links[i]->task];
+      const Task& src = *tasks_[t.links[i]->task];
       const std::string& port = t.node->inputs()[i].name;
       if (src.cancelled) {
         t.cancelled = true;
@@ -200,9 +297,13 @@ std::vector<EvalResult> Evaluator::evaluate(const std::vector<Plug>& requests,
         t.failed_node = t.name;
       }
     }
-    if (!t.cancelled && t.error.empty() && token.cancelled()) t.cancelled = true;
-    if (t.cancelled || !t.error.empty()) return;
+    if (!t.cancelled && t.error.empty() && token_.cancelled()) t.cancelled = true;
+    return inputs;
+  }
 
+  // t.keys: per output, the content key of (type, version, enabled, parameters, tracked files,
+  // the instance's own hash, the external value, the input values).
+  static void key(Task& t, const std::vector<ValuePtr>& inputs) {
     const Node& node = *t.node;
     Hasher h;
     h.string(node.type_info().name).i64(node.type_info().version).boolean(t.enabled);
@@ -221,42 +322,43 @@ std::vector<EvalResult> Evaluator::evaluate(const std::vector<Plug>& requests,
     t.keys.assign(std::max<std::size_t>(1, t.outputs.size()), Hash128{});
     for (std::size_t o = 0; o < t.keys.size(); ++o)
       t.keys[o] = Hasher().hash(node_key).u64(o).finish();
+  }
 
-    if (!t.enabled) {  // bypass: forward the pass-through input, produce nothing else
-      const auto [in, out] = *node.pass_through();
-      if (!inputs[in]) {
-        t.error = blame(t, node.inputs()[in].name) +
-                  ": node is disabled and its pass-through input is not connected";
-        t.failed_node = t.name;
-        return;
-      }
-      t.outputs[out] = inputs[in];
-      for (std::size_t o = 0; o < t.outputs.size(); ++o)
-        if (static_cast<int>(o) != out) t.keys[o] = Hash128{};
-      cache_.insert(t.keys[out], t.outputs[out]);
+  // A disabled node forwards its pass-through input and produces nothing else.
+  void bypass(Task& t, const std::vector<ValuePtr>& inputs) {
+    const Node& node = *t.node;
+    const auto [in, out] = *node.pass_through();
+    if (!inputs[in]) {
+      t.error = blame(t, node.inputs()[in].name) +
+                ": node is disabled and its pass-through input is not connected";
+      t.failed_node = t.name;
       return;
     }
+    t.outputs[out] = inputs[in];
+    for (std::size_t o = 0; o < t.outputs.size(); ++o)
+      if (static_cast<int>(o) != out) t.keys[o] = Hash128{};
+    cache_.insert(t.keys[out], t.outputs[out]);
+  }
 
+  // Whether every output is already cached under its key (then t has them).
+  bool probe_cache(Task& t) {
     bool all_cached = true;
     for (std::size_t o = 0; o < t.outputs.size() && all_cached; ++o)
       all_cached = (t.outputs[o] = cache_.find(t.keys[o])) != nullptr;
     if (t.outputs.empty()) all_cached = cache_.find(t.keys[0]) != nullptr;
     if (all_cached) {
-      hits_.fetch_add(1, std::memory_order_relaxed);
-      return;
+      counters_.hits.fetch_add(1, std::memory_order_relaxed);
+      return true;
     }
     std::fill(t.outputs.begin(), t.outputs.end(), nullptr);
+    return false;
+  }
 
-    {
-      // Recorded, not only announced: Graph::state() says Computing while it runs, and a run
-      // cancelled part-way is put back to Dirty by commit().
-      std::lock_guard lock(impl.mutex);
-      if (auto it = impl.records.find(t.id);
-          it != impl.records.end() && impl.generation == generation)
-        it->second.state = NodeState::Computing;
-    }
+  void compute(Task& t, const std::vector<ValuePtr>& inputs) {
+    mark_computing(t.id);
     notify_state(t.id, NodeState::Computing);
-    computed_.fetch_add(1, std::memory_order_relaxed);
+    counters_.computed.fetch_add(1, std::memory_order_relaxed);
+    const Node& node = *t.node;
     ComputeContext::Bindings b;
     b.node = &node;
     b.node_name = &t.name;
@@ -264,9 +366,9 @@ std::vector<EvalResult> Evaluator::evaluate(const std::vector<Plug>& requests,
     b.params = &t.params;
     b.outputs = &t.outputs;
     b.external = &t.external;
-    b.cancel = token;
-    b.progress = [&impl, id = t.id](double f) {
-      impl.notify([&](GraphObserver& o) { o.node_progress(id, f); });
+    b.cancel = token_;
+    b.progress = [this, id = t.id](double f) {
+      impl_.notify([&](GraphObserver& o) { o.node_progress(id, f); });
     };
     b.cache = &cache_;
     b.executor = &executor_;
@@ -282,6 +384,20 @@ std::vector<EvalResult> Evaluator::evaluate(const std::vector<Plug>& requests,
     } catch (...) {
       t.error = node_blame(t) + ": unknown exception";
     }
+  }
+
+  // Recorded, not only announced: Graph::state() says Computing while it runs, and a run
+  // cancelled part-way is put back to Dirty by commit().
+  void mark_computing(NodeId id) {
+    const LockedGraph locked(impl_);
+    Graph::Impl& g = locked.impl();
+    if (auto it = g.records.find(id); it != g.records.end() && g.generation == generation_)
+      it->second.state = NodeState::Computing;
+  }
+
+  // Every declared output set, with its declared type.
+  static void check_outputs(Task& t) {
+    const Node& node = *t.node;
     for (std::size_t o = 0; o < t.outputs.size() && t.error.empty() && !t.cancelled; ++o) {
       const PortSpec& spec = node.outputs()[o];
       if (!t.outputs[o]) {
@@ -291,6 +407,10 @@ std::vector<EvalResult> Evaluator::evaluate(const std::vector<Plug>& requests,
                   std::string(t.outputs[o]->type()) + ", declared " + spec.type;
       }
     }
+  }
+
+  // A computed task's outputs into the cache; a failed one keeps none.
+  void store(Task& t) {
     if (!t.error.empty()) {
       t.failed_node = t.name;
       std::fill(t.outputs.begin(), t.outputs.end(), nullptr);
@@ -299,15 +419,18 @@ std::vector<EvalResult> Evaluator::evaluate(const std::vector<Plug>& requests,
     if (t.cancelled) return;
     if (t.outputs.empty()) cache_.insert(t.keys[0], done_marker());
     for (std::size_t o = 0; o < t.outputs.size(); ++o) cache_.insert(t.keys[o], t.outputs[o]);
-  };
+  }
 
-  auto commit = [&](Task& t) {
+  // The task's outcome into its node record: clean (or failed) with its keys, unless the graph
+  // was edited since planning or the task was cancelled (then a Computing node goes back).
+  void commit(Task& t) {
     NodeState state = NodeState::Dirty;
     {
-      std::lock_guard lock(impl.mutex);
-      auto it = impl.records.find(t.id);
-      if (t.cancelled || impl.generation != generation || it == impl.records.end()) {
-        if (it == impl.records.end() || it->second.state != NodeState::Computing) return;
+      const LockedGraph locked(impl_);
+      Graph::Impl& g = locked.impl();
+      auto it = g.records.find(t.id);
+      if (t.cancelled || g.generation != generation_ || it == g.records.end()) {
+        if (it == g.records.end() || it->second.state != NodeState::Computing) return;
         state = it->second.clean ? NodeState::Clean : NodeState::Dirty;
         it->second.state = state;
       } else {
@@ -321,59 +444,61 @@ std::vector<EvalResult> Evaluator::evaluate(const std::vector<Plug>& requests,
       }
     }
     notify_state(t.id, state);
-  };
-
-  {
-    std::unique_ptr<TaskGroup> group = executor_.make_group();
-    std::function<void(int)> run = [&](int ti) {
-      Task& t = *tasks[ti];
-      execute(t);
-      commit(t);
-      for (int d : t.dependents)
-        if (tasks[d]->pending.fetch_sub(1, std::memory_order_acq_rel) == 1)
-          group->spawn([&run, d] { run(d); });
-    };
-    // The ready tasks are chosen before any runs: once one runs, it may bring a dependent's
-    // pending count to 0 and spawn it itself, and spawning that dependent here too would run it
-    // twice (its second run would release its own dependents early).
-    std::vector<int> ready;
-    for (std::size_t ti = 0; ti < tasks.size(); ++ti)
-      if (!tasks[ti]->resolved && tasks[ti]->pending.load(std::memory_order_relaxed) == 0)
-        ready.push_back(static_cast<int>(ti));
-    for (int ti : ready) group->spawn([&run, ti] { run(ti); });
-    group->wait();
   }
 
-  {
-    std::lock_guard lock(impl.mutex);
-    std::erase_if(impl.running, [&](const CancelToken& t) { return t.same_as(token); });
-  }
-  {
-    std::lock_guard lock(tokens_mutex_);
-    std::erase_if(tokens_, [&](const CancelToken& t) { return t.same_as(token); });
+  void notify_state(NodeId id, NodeState s) {
+    impl_.notify([&](GraphObserver& o) { o.evaluation_state_changed(id, s); });
   }
 
-  for (std::size_t q = 0; q < requests.size(); ++q) {
-    EvalResult& res = results[q];
-    if (!res.error.empty()) continue;
-    const Task& t = *tasks[index.at(requests[q].node)];
+  // --- answer ---
+
+  EvalResult answer(const Plug& request) const {
+    EvalResult res;
+    const Task& t = *tasks_[index_.at(request.node)];
     if (t.cancelled) {
       res.cancelled = true;
     } else if (!t.error.empty()) {
       res.error = t.error;
       res.failed_node = t.failed_node;
       res.cause = t.cause.empty() ? t.error : t.cause;
-    } else if (!requests[q].port.empty()) {
-      const int o = t.node->output_index(requests[q].port);
+    } else if (!request.port.empty()) {
+      const int o = t.node->output_index(request.port);
       if (o < 0) {
-        res.error = blame(t, requests[q].port) + ": no such output";
+        res.error = blame(t, request.port) + ": no such output";
       } else if (!(res.value = t.outputs[o])) {
-        res.error = blame(t, requests[q].port) + ": not produced (the node is disabled)";
+        res.error = blame(t, request.port) + ": not produced (the node is disabled)";
       }
       if (!res.error.empty()) res.failed_node = res.cause = t.name;
     }
+    return res;
   }
-  return results;
+
+  Graph::Impl& impl_;
+  Cache& cache_;
+  Executor& executor_;
+  Counters counters_;
+  const CancelToken token_;
+  std::vector<std::unique_ptr<Task>> tasks_;
+  std::unordered_map<NodeId, int> index_;
+  std::vector<int> to_expand_;  // planned tasks whose inputs are not linked yet
+  std::uint64_t generation_ = 0;
+};
+
+}  // namespace
+
+Evaluator::Evaluator(Graph& graph, Cache& cache, Executor& executor)
+    : graph_(graph), cache_(cache), executor_(executor) {}
+
+EvalResult Evaluator::evaluate(const Plug& output, const CancelToken& parent) {
+  return evaluate(std::vector<Plug>{output}, parent).front();
+}
+
+std::vector<EvalResult> Evaluator::evaluate(const std::vector<Plug>& requests,
+                                            const CancelToken& parent) {
+  const CancelToken token = parent.child();
+  const ScopedCancelToken registered(tokens_mutex_, tokens_, token);
+  Evaluation evaluation(graph_.impl(), cache_, executor_, {computed_, hits_, planned_}, token);
+  return evaluation.run(requests);
 }
 
 void Evaluator::cancel() {
