@@ -60,28 +60,28 @@ Eigen::SparseMatrix<double> selection_rows(const std::vector<int>& vertices, int
   return P;
 }
 
-}  // namespace
+// Vertex roles in the system: zero (outside the region, or held), free (solved), prescribed.
+enum Role : char { kZero = 0, kFree = 1, kPrescribed = 2 };
 
-LinearShell::LinearShell(const Mesh& rest, const std::vector<int>& region_vertices,
-                         const std::vector<int>& constrained_vertices, const ShellOptions& options)
-    : impl_(std::make_unique<Impl>()) {
-  require_options(options);
-  rest.validate("rest");
+void require_vertex(int v, std::size_t i, int n, const char* what) {
+  if (v < 0 || v >= n)
+    throw InputError(std::string(what) + "[" + std::to_string(i) + "]: vertex " +
+                     std::to_string(v) + " out of range (the mesh has " + std::to_string(n) +
+                     " vertices)");
+}
+
+// Free inside the region, then zero on the inner rings and the outer border when asked, then
+// prescribed at the constrained vertices (throws InputError on a bad or repeated index).
+std::vector<char> vertex_roles(const Mesh& rest, const VertexAdjacency& adjacency,
+                               const std::vector<int>& region_vertices,
+                               const std::vector<int>& constrained_vertices,
+                               const ShellOptions& options) {
   const int n = rest.num_vertices();
-  impl_->vertex_count = n;
-  impl_->constrained = constrained_vertices;
-
-  // Vertex roles: 0 zero (outside / held), 1 free, 2 prescribed.
-  enum Role : char { kZero = 0, kFree = 1, kPrescribed = 2 };
   std::vector<char> role(n, kZero);
   for (std::size_t i = 0; i < region_vertices.size(); ++i) {
-    const int v = region_vertices[i];
-    if (v < 0 || v >= n)
-      throw InputError("region_vertices[" + std::to_string(i) + "]: vertex " + std::to_string(v) +
-                       " out of range (the mesh has " + std::to_string(n) + " vertices)");
-    role[v] = kFree;
+    require_vertex(region_vertices[i], i, n, "region_vertices");
+    role[region_vertices[i]] = kFree;
   }
-  const VertexAdjacency adjacency = vertex_adjacency(rest);
   if (options.inner_zero_rings > 0) {
     std::vector<int> outside;
     for (int v = 0; v < n; ++v)
@@ -97,26 +97,20 @@ LinearShell::LinearShell(const Mesh& rest, const std::vector<int>& region_vertic
   }
   for (std::size_t i = 0; i < constrained_vertices.size(); ++i) {
     const int v = constrained_vertices[i];
-    if (v < 0 || v >= n)
-      throw InputError("constrained_vertices[" + std::to_string(i) + "]: vertex " +
-                       std::to_string(v) + " out of range (the mesh has " + std::to_string(n) +
-                       " vertices)");
+    require_vertex(v, i, n, "constrained_vertices");
     if (role[v] == kPrescribed)
       throw InputError("constrained_vertices[" + std::to_string(i) + "]: vertex " +
                        std::to_string(v) + " is listed twice");
     role[v] = kPrescribed;
   }
+  return role;
+}
 
-  const Triangles T = rest.triangulate();
-  const Eigen::SparseMatrix<double> L = cotangent_laplacian(rest.V, T, options.cotangent);
-  const Eigen::VectorXd mass = lumped_mass(rest.V, T);
-
-  // A free vertex without area (isolated, or only on degenerate triangles) has no equation.
-  for (int v = 0; v < n; ++v)
-    if (role[v] == kFree && !(mass[v] > 0)) role[v] = kZero;
-
-  // Floating islands: connected pieces of free vertices with no non-free neighbour would be
-  // determined only up to a constant; hold them at zero.
+// Floating islands: connected pieces of free vertices with no non-free neighbour would be
+// determined only up to a constant; they are held at zero. Returns how many there were.
+int hold_floating_islands(const VertexAdjacency& adjacency, std::vector<char>& role) {
+  const int n = static_cast<int>(role.size());
+  int held = 0;
   std::vector<int> component(n, -1);
   for (int seed = 0; seed < n; ++seed) {
     if (role[seed] != kFree || component[seed] >= 0) continue;
@@ -136,28 +130,37 @@ LinearShell::LinearShell(const Mesh& rest, const std::vector<int>& region_vertic
       }
     }
     if (!anchored) {
-      ++impl_->held_islands;
+      ++held;
       for (const int v : members) role[v] = kZero;
     }
   }
-  for (int v = 0; v < n; ++v)
-    if (role[v] == kFree) impl_->free.push_back(v);
-  if (impl_->free.empty()) return;
+  return held;
+}
 
-  // Scale-free mass: divided by the mean vertex area of the mesh.
+// M⁻¹ made scale-free: the mean vertex area of the mesh over each vertex's (0 where it has none).
+Eigen::VectorXd scale_free_inverse_mass(const Eigen::VectorXd& mass) {
   double mass_sum = 0;
   int mass_count = 0;
-  for (int v = 0; v < n; ++v)
+  for (Eigen::Index v = 0; v < mass.size(); ++v)
     if (mass[v] > 0) mass_sum += mass[v], ++mass_count;
   const double mean_mass = mass_sum / mass_count;
-  Eigen::VectorXd inverse_mass(n);
-  for (int v = 0; v < n; ++v) inverse_mass[v] = mass[v] > 0 ? mean_mass / mass[v] : 0.0;
+  Eigen::VectorXd inverse_mass(mass.size());
+  for (Eigen::Index v = 0; v < mass.size(); ++v)
+    inverse_mass[v] = mass[v] > 0 ? mean_mass / mass[v] : 0.0;
+  return inverse_mass;
+}
 
-  // A = ks·L + kb·L·M⁻¹·L restricted: A(f,f) = ks·L(f,f) + kb·L(:,f)ᵀ M⁻¹ L(:,f), and the same
-  // with the constrained columns for the right-hand side (zero-held columns drop out).
-  const Eigen::SparseMatrix<double> L_free = select_columns(L, impl_->free);
-  const Eigen::SparseMatrix<double> L_constrained = select_columns(L, impl_->constrained);
-  const Eigen::SparseMatrix<double> P_free = selection_rows(impl_->free, n);
+// A = ks·L + kb·L·M⁻¹·L restricted: A(f,f) = ks·L(f,f) + kb·L(:,f)ᵀ M⁻¹ L(:,f), and the same
+// with the constrained columns for the right-hand side (zero-held columns drop out). Returns
+// {A(free, free), A(free, constrained)}.
+std::pair<Eigen::SparseMatrix<double>, Eigen::SparseMatrix<double>> restricted_system(
+    const Eigen::SparseMatrix<double>& L, const Eigen::VectorXd& inverse_mass,
+    const std::vector<int>& free, const std::vector<int>& constrained,
+    const ShellOptions& options) {
+  const Eigen::SparseMatrix<double> L_free = select_columns(L, free);
+  const Eigen::SparseMatrix<double> L_constrained = select_columns(L, constrained);
+  const Eigen::SparseMatrix<double> P_free =
+      selection_rows(free, static_cast<int>(inverse_mass.size()));
   const Eigen::SparseMatrix<double> weighted_free = inverse_mass.asDiagonal() * L_free;
   Eigen::SparseMatrix<double> A_ff = options.ks * (P_free * L_free);
   Eigen::SparseMatrix<double> A_fc = options.ks * (P_free * L_constrained);
@@ -165,21 +168,58 @@ LinearShell::LinearShell(const Mesh& rest, const std::vector<int>& region_vertic
     A_ff += options.kb * Eigen::SparseMatrix<double>(weighted_free.transpose() * L_free);
     A_fc += options.kb * Eigen::SparseMatrix<double>(weighted_free.transpose() * L_constrained);
   }
-  impl_->coupling = std::move(A_fc);
+  return {std::move(A_ff), std::move(A_fc)};
+}
 
-  impl_->factor.compute(A_ff);
-  if (impl_->factor.info() != Eigen::Success)
-    throw SolveError("LinearShell: the factorisation of the " + std::to_string(impl_->free.size()) +
+// Factors A(free, free) into `factor`; SolveError when it fails or is singular.
+void factor_free_system(Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& factor,
+                        const Eigen::SparseMatrix<double>& A_ff) {
+  const std::string free_count = std::to_string(A_ff.rows());
+  factor.compute(A_ff);
+  if (factor.info() != Eigen::Success)
+    throw SolveError("LinearShell: the factorisation of the " + free_count +
                      " free vertices' system failed");
-  const Eigen::VectorXd pivots = impl_->factor.vectorD();
+  const Eigen::VectorXd pivots = factor.vectorD();
   const double largest = pivots.cwiseAbs().maxCoeff();
   // SPD pivots are bounded below by the smallest eigenvalue (≈ h⁴-relative for the bending
   // term, ~1e-10 at 100k vertices); an unanchored or degenerate system gives ~1e-16.
   if (!(pivots.minCoeff() > 1e-14 * largest))
-    throw SolveError("LinearShell: the system of the " + std::to_string(impl_->free.size()) +
+    throw SolveError("LinearShell: the system of the " + free_count +
                      " free vertices is singular (pivot ratio " +
                      std::to_string(pivots.minCoeff() / largest) +
                      "); check for degenerate triangles in the region");
+}
+
+}  // namespace
+
+LinearShell::LinearShell(const Mesh& rest, const std::vector<int>& region_vertices,
+                         const std::vector<int>& constrained_vertices, const ShellOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  require_options(options);
+  rest.validate("rest");
+  const int n = rest.num_vertices();
+  impl_->vertex_count = n;
+  impl_->constrained = constrained_vertices;
+  const VertexAdjacency adjacency = vertex_adjacency(rest);
+  std::vector<char> role =
+      vertex_roles(rest, adjacency, region_vertices, constrained_vertices, options);
+
+  const Triangles T = rest.triangulate();
+  const Eigen::SparseMatrix<double> L = cotangent_laplacian(rest.V, T, options.cotangent);
+  const Eigen::VectorXd mass = lumped_mass(rest.V, T);
+
+  // A free vertex without area (isolated, or only on degenerate triangles) has no equation.
+  for (int v = 0; v < n; ++v)
+    if (role[v] == kFree && !(mass[v] > 0)) role[v] = kZero;
+  impl_->held_islands = hold_floating_islands(adjacency, role);
+  for (int v = 0; v < n; ++v)
+    if (role[v] == kFree) impl_->free.push_back(v);
+  if (impl_->free.empty()) return;
+
+  auto [A_ff, A_fc] =
+      restricted_system(L, scale_free_inverse_mass(mass), impl_->free, impl_->constrained, options);
+  impl_->coupling = std::move(A_fc);
+  factor_free_system(impl_->factor, A_ff);
 }
 
 LinearShell::~LinearShell() = default;
