@@ -224,6 +224,153 @@ std::unique_ptr<Node> reference_from_file(LoadScope& scope, const std::string& p
   return node;
 }
 
+// node name → (old port name → new), from the nodes' upgraders, for the wires to follow.
+using PortRenames = std::map<std::string, std::map<std::string, std::string>>;
+
+// Node `n`'s parameters as saved at `version`, upgraded to the registered `current` version.
+NodeUpgrade upgrade_node(const LoadScope& scope, const Json& n, const std::string& what,
+                         const std::string& type, int version, int current) {
+  NodeUpgrade upgrade;
+  if (auto p = n.find("params"); p != n.end()) {
+    if (!p->is_object()) fail(scope, what + ": \"params\" must be an object");
+    for (const auto& [key, value] : p->items())
+      upgrade.params[key] = param_from_json(scope, value, what + " parameter '" + key + "'");
+  }
+  for (int v = version; v < current; ++v) {
+    const Upgrader* up = scope.registry.upgrader(type, v);
+    if (!up)
+      fail(scope, what + ": type '" + type + "' version " + std::to_string(v) +
+                      " has no upgrader to version " + std::to_string(v + 1));
+    std::map<std::string, std::string> before = upgrade.renamed_ports;
+    upgrade.renamed_ports.clear();
+    try {
+      (*up)(upgrade);
+    } catch (const std::exception& e) {
+      fail(scope, what + ": upgrading '" + type + "' from version " + std::to_string(v) +
+                      " failed: " + e.what());
+    }
+    // Compose renames: a port renamed a->b then b->c ends as a->c.
+    for (auto& [old_name, new_name] : before)
+      if (auto it = upgrade.renamed_ports.find(new_name); it != upgrade.renamed_ports.end())
+        new_name = it->second;
+    for (const auto& [old_name, new_name] : upgrade.renamed_ports)
+      before.emplace(old_name, new_name);
+    upgrade.renamed_ports = std::move(before);
+  }
+  return upgrade;
+}
+
+// A node of `type`: a group (its nested graph), a reference (its file) or a registered type.
+std::unique_ptr<Node> make_node(LoadScope& scope, const Json& n, const std::string& what,
+                                const std::string& name, const std::string& type) {
+  if (type == kGroupType) {
+    const Json& inner = member(scope, n, "graph", what, &Json::is_object, "an object");
+    LoadScope nested = scope;
+    nested.source = scope.source + " (group '" + name + "')";
+    auto node = std::make_unique<GroupNode>(graph_from_json(nested, inner));
+    scope.registry.adopt(*node, kGroupType);
+    return node;
+  }
+  if (type == kReferenceType)
+    return reference_from_file(scope,
+                               member(scope, n, "reference", what, &Json::is_string, "a string"));
+  return scope.registry.create(type);
+}
+
+// Entry `i` of "nodes" into `graph`, with its parameters upgraded and its port renames noted.
+void add_node_from_json(LoadScope& scope, Graph& graph, const Json& n, std::size_t i,
+                        PortRenames& renames) {
+  const std::string where = "node #" + std::to_string(i + 1);
+  if (!n.is_object()) fail(scope, where + ": must be an object");
+  const std::string name = member(scope, n, "name", where, &Json::is_string, "a string");
+  const std::string what = "node '" + name + "'";
+  const std::string type = member(scope, n, "type", what, &Json::is_string, "a string");
+  const int version =
+      member(scope, n, "type_version", what, &Json::is_number_integer, "an integer").get<int>();
+  const NodeTypeEntry* entry = scope.registry.find(type);
+  if (!entry)
+    fail(scope, what + ": unknown node type '" + type +
+                    "' (is a plugin missing from FACEGRAPH_PLUGIN_PATH?)");
+  const int current = entry->info->version;
+  if (version > current)
+    fail(scope, what + ": type '" + type + "' version " + std::to_string(version) +
+                    " is newer than this build's version " + std::to_string(current));
+
+  const NodeUpgrade upgrade = upgrade_node(scope, n, what, type, version, current);
+  renames[name] = upgrade.renamed_ports;
+  std::unique_ptr<Node> node = make_node(scope, n, what, name, type);
+  try {
+    const NodeId id = graph.add_node(std::move(node), name);
+    for (const auto& [key, value] : upgrade.params) {
+      if (graph.node(id)->param_index(key) < 0)
+        fail(scope, what + ": type '" + type + "' version " + std::to_string(current) +
+                        " has no parameter '" + key + "'");
+      graph.set_param(id, key, value);
+    }
+    if (auto e = n.find("enabled"); e != n.end()) {
+      if (!e->is_boolean()) fail(scope, what + ": \"enabled\" must be true or false");
+      graph.set_enabled(id, e->get<bool>());
+    }
+  } catch (const EditError& e) {
+    fail(scope, e.what());
+  }
+}
+
+// "Node.port" after the node's upgraders renamed its ports.
+std::string renamed_plug(const PortRenames& renames, const std::string& plug) {
+  const auto dot = plug.find('.');
+  if (dot == std::string::npos) return plug;
+  const std::string node = plug.substr(0, dot), port = plug.substr(dot + 1);
+  auto map = renames.find(node);
+  if (map == renames.end()) return plug;
+  auto it = map->second.find(port);
+  return it == map->second.end() ? plug : node + "." + it->second;
+}
+
+void add_wires(const LoadScope& scope, Graph& graph, const Json& j, const PortRenames& renames) {
+  auto w = j.find("wires");
+  if (w == j.end()) return;
+  if (!w->is_array()) fail(scope, "\"wires\" must be an array");
+  for (const Json& wire : *w) {
+    if (!wire.is_object()) fail(scope, "each wire must be an object");
+    const std::string from = member(scope, wire, "from", "wire", &Json::is_string, "a string");
+    const std::string to = member(scope, wire, "to", "wire", &Json::is_string, "a string");
+    try {
+      graph.connect(graph.plug(renamed_plug(renames, from)), graph.plug(renamed_plug(renames, to)));
+    } catch (const EditError& e) {
+      fail(scope, "wire " + from + " -> " + to + ": " + e.what());
+    }
+  }
+}
+
+void add_exposed(const LoadScope& scope, Graph& graph, const Json& j) {
+  auto x = j.find("exposed");
+  if (x == j.end()) return;
+  if (!x->is_object()) fail(scope, "\"exposed\" must be an object");
+  for (const auto& [public_name, target] : x->items()) {
+    if (!target.is_string()) fail(scope, "exposed '" + public_name + "' must be \"node.param\"");
+    try {
+      const Plug p = graph.plug(target.get<std::string>());
+      graph.expose(public_name, p.node, p.port);
+    } catch (const EditError& e) {
+      fail(scope, "exposed '" + public_name + "': " + e.what());
+    }
+  }
+}
+
+// The editor's node positions ("ui" block); anything malformed there is ignored.
+void read_positions(Graph& graph, const Json& j) {
+  auto ui = j.find("ui");
+  if (ui == j.end() || !ui->is_object()) return;
+  auto pos = ui->find("positions");
+  if (pos == ui->end() || !pos->is_object()) return;
+  for (const auto& [name, xy] : pos->items()) {
+    const NodeId id = graph.find(name);
+    if (id != kNoNode && xy.is_array() && xy.size() == 2 && xy[0].is_number() && xy[1].is_number())
+      graph.set_position(id, xy[0].get<double>(), xy[1].get<double>());
+  }
+}
+
 std::unique_ptr<Graph> graph_from_json(LoadScope& scope, const Json& j) {
   if (!j.is_object()) fail(scope, "a preset must be a JSON object");
   const Json& format =
@@ -234,130 +381,13 @@ std::unique_ptr<Graph> graph_from_json(LoadScope& scope, const Json& j) {
                     ")");
   auto graph = std::make_unique<Graph>(scope.registry);
   graph->set_base_dir(scope.base_dir);
-  std::map<std::string, std::map<std::string, std::string>> renamed_ports;  // node -> old -> new
-
+  PortRenames renames;
   const Json& nodes = member(scope, j, "nodes", "preset", &Json::is_array, "an array");
-  for (std::size_t i = 0; i < nodes.size(); ++i) {
-    const Json& n = nodes[i];
-    const std::string where = "node #" + std::to_string(i + 1);
-    if (!n.is_object()) fail(scope, where + ": must be an object");
-    const std::string name = member(scope, n, "name", where, &Json::is_string, "a string");
-    const std::string what = "node '" + name + "'";
-    const std::string type = member(scope, n, "type", what, &Json::is_string, "a string");
-    const int version =
-        member(scope, n, "type_version", what, &Json::is_number_integer, "an integer").get<int>();
-    const NodeTypeEntry* entry = scope.registry.find(type);
-    if (!entry)
-      fail(scope, what + ": unknown node type '" + type +
-                      "' (is a plugin missing from FACEGRAPH_PLUGIN_PATH?)");
-    const int current = entry->info->version;
-    if (version > current)
-      fail(scope, what + ": type '" + type + "' version " + std::to_string(version) +
-                      " is newer than this build's version " + std::to_string(current));
-
-    NodeUpgrade upgrade;
-    if (auto p = n.find("params"); p != n.end()) {
-      if (!p->is_object()) fail(scope, what + ": \"params\" must be an object");
-      for (const auto& [key, value] : p->items())
-        upgrade.params[key] = param_from_json(scope, value, what + " parameter '" + key + "'");
-    }
-    for (int v = version; v < current; ++v) {
-      const Upgrader* up = scope.registry.upgrader(type, v);
-      if (!up)
-        fail(scope, what + ": type '" + type + "' version " + std::to_string(v) +
-                        " has no upgrader to version " + std::to_string(v + 1));
-      std::map<std::string, std::string> before = upgrade.renamed_ports;
-      upgrade.renamed_ports.clear();
-      try {
-        (*up)(upgrade);
-      } catch (const std::exception& e) {
-        fail(scope, what + ": upgrading '" + type + "' from version " + std::to_string(v) +
-                        " failed: " + e.what());
-      }
-      // Compose renames: a port renamed a->b then b->c ends as a->c.
-      for (auto& [old_name, new_name] : before)
-        if (auto it = upgrade.renamed_ports.find(new_name); it != upgrade.renamed_ports.end())
-          new_name = it->second;
-      for (const auto& [old_name, new_name] : upgrade.renamed_ports)
-        before.emplace(old_name, new_name);
-      upgrade.renamed_ports = std::move(before);
-    }
-    renamed_ports[name] = upgrade.renamed_ports;
-
-    std::unique_ptr<Node> node;
-    if (type == kGroupType) {
-      const Json& inner = member(scope, n, "graph", what, &Json::is_object, "an object");
-      LoadScope nested = scope;
-      nested.source = scope.source + " (group '" + name + "')";
-      node = std::make_unique<GroupNode>(graph_from_json(nested, inner));
-      scope.registry.adopt(*node, kGroupType);
-    } else if (type == kReferenceType) {
-      node = reference_from_file(scope,
-                                 member(scope, n, "reference", what, &Json::is_string, "a string"));
-    } else {
-      node = scope.registry.create(type);
-    }
-    NodeId id = kNoNode;
-    try {
-      id = graph->add_node(std::move(node), name);
-      for (const auto& [key, value] : upgrade.params) {
-        if (graph->node(id)->param_index(key) < 0)
-          fail(scope, what + ": type '" + type + "' version " + std::to_string(current) +
-                          " has no parameter '" + key + "'");
-        graph->set_param(id, key, value);
-      }
-      if (auto e = n.find("enabled"); e != n.end()) {
-        if (!e->is_boolean()) fail(scope, what + ": \"enabled\" must be true or false");
-        graph->set_enabled(id, e->get<bool>());
-      }
-    } catch (const EditError& e) {
-      fail(scope, e.what());
-    }
-  }
-
-  auto renamed = [&](const std::string& plug) {
-    const auto dot = plug.find('.');
-    if (dot == std::string::npos) return plug;
-    const std::string node = plug.substr(0, dot), port = plug.substr(dot + 1);
-    auto map = renamed_ports.find(node);
-    if (map == renamed_ports.end()) return plug;
-    auto it = map->second.find(port);
-    return it == map->second.end() ? plug : node + "." + it->second;
-  };
-  if (auto w = j.find("wires"); w != j.end()) {
-    if (!w->is_array()) fail(scope, "\"wires\" must be an array");
-    for (const Json& wire : *w) {
-      if (!wire.is_object()) fail(scope, "each wire must be an object");
-      const std::string from = member(scope, wire, "from", "wire", &Json::is_string, "a string");
-      const std::string to = member(scope, wire, "to", "wire", &Json::is_string, "a string");
-      try {
-        graph->connect(graph->plug(renamed(from)), graph->plug(renamed(to)));
-      } catch (const EditError& e) {
-        fail(scope, "wire " + from + " -> " + to + ": " + e.what());
-      }
-    }
-  }
-  if (auto x = j.find("exposed"); x != j.end()) {
-    if (!x->is_object()) fail(scope, "\"exposed\" must be an object");
-    for (const auto& [public_name, target] : x->items()) {
-      if (!target.is_string()) fail(scope, "exposed '" + public_name + "' must be \"node.param\"");
-      try {
-        const Plug p = graph->plug(target.get<std::string>());
-        graph->expose(public_name, p.node, p.port);
-      } catch (const EditError& e) {
-        fail(scope, "exposed '" + public_name + "': " + e.what());
-      }
-    }
-  }
-  if (auto ui = j.find("ui"); ui != j.end() && ui->is_object()) {
-    if (auto pos = ui->find("positions"); pos != ui->end() && pos->is_object())
-      for (const auto& [name, xy] : pos->items()) {
-        const NodeId id = graph->find(name);
-        if (id != kNoNode && xy.is_array() && xy.size() == 2 && xy[0].is_number() &&
-            xy[1].is_number())
-          graph->set_position(id, xy[0].get<double>(), xy[1].get<double>());
-      }
-  }
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    add_node_from_json(scope, *graph, nodes[i], i, renames);
+  add_wires(scope, *graph, j, renames);
+  add_exposed(scope, *graph, j);
+  read_positions(*graph, j);
   return graph;
 }
 
