@@ -278,8 +278,10 @@ RegionSculptor make_region_sculptor(const Mesh& target_neutral, int region,
 
 Positions sculpt_supplemental_delta(const RegionSculptor& sculptor, const TpsWarp& warp,
                                     const TpsWarp& swapped, const Positions& deformed_residual) {
+  TpsInverseOptions inverse;
+  inverse.closest_where_folded = true;
   const Positions rest_residual =
-      inverse_tps_displacement(warp, sculptor.rest_points, deformed_residual, {}, &swapped);
+      inverse_tps_displacement(warp, sculptor.rest_points, deformed_residual, inverse, &swapped);
   return sculptor.shell.solve(rest_residual);
 }
 

@@ -120,7 +120,8 @@ RegionSculptor make_region_sculptor(const Mesh& target_neutral, int region,
 
 // The new shape's delta on the target rig (#V×3): the residual measured on the deformed target
 // (#C×3, rows of sculptor.constrained) brought back to the target's proportions by the inverse
-// warp, e = T⁻¹(T(p) + r) − p at the rest points, then spread by the shell.
+// warp, e = T⁻¹(T(p) + r) − p at the rest points, then spread by the shell. Where the warp
+// folds, the closest point is taken (TpsInverseOptions::closest_where_folded).
 Positions sculpt_supplemental_delta(const RegionSculptor& sculptor, const TpsWarp& warp,
                                     const TpsWarp& swapped, const Positions& deformed_residual);
 

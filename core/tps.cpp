@@ -293,8 +293,11 @@ Positions inverse_tps_displacement(const TpsWarp& forward, const Positions& p, c
       final_residual[static_cast<size_t>(i)] = norm;
     }
   });
+  int folded = 0;
   for (Eigen::Index i = 0; i < p.rows(); ++i) {
     if (final_residual[static_cast<size_t>(i)] > failure) {
+      ++folded;
+      if (options.closest_where_folded) continue;
       std::ostringstream msg;
       msg << "inverse_tps_displacement: point " << i << " cannot be mapped back (residual "
           << final_residual[static_cast<size_t>(i)] << " after " << options.max_iterations
@@ -302,6 +305,7 @@ Positions inverse_tps_displacement(const TpsWarp& forward, const Positions& p, c
       throw SolveError(msg.str());
     }
   }
+  if (options.folded) *options.folded = folded;
   return q - p;
 }
 

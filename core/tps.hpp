@@ -58,6 +58,11 @@ struct TpsInverseOptions {
   int max_iterations = 30;
   // Convergence: ‖T(p + e) − (T(p) + r)‖ ≤ tolerance · (RMS size of the warp's targets).
   double tolerance = 1e-12;
+  // Where the warp folds (no inverse exists), keep the point whose image is closest to the goal
+  // instead of throwing, and count such points in *folded (when given). Sculpting takes this: an
+  // interpolating TPS through sparse markers can fold far from them on strongly different faces.
+  bool closest_where_folded = false;
+  int* folded = nullptr;
 };
 
 // The fit swapped: from the forward warp's targets back to its sources, with the same λ.
@@ -73,7 +78,7 @@ TpsWarp fit_swapped_tps(const TpsWarp& forward);
 // the Jacobian is singular), per point until ‖T(p + e) − (T(p) + r)‖ ≤ tolerance · size (size:
 // RMS spread of the warp's targets) or no step improves it. Throws SolveError naming the point
 // whose residual stays above max(tolerance, 1e-7) · size (the warp folds there, so no inverse
-// exists). Parallel over points (TBB).
+// exists), unless options.closest_where_folded. Parallel over points (TBB).
 Positions inverse_tps_displacement(const TpsWarp& forward, const Positions& p, const Positions& r,
                                    const TpsInverseOptions& options = {},
                                    const TpsWarp* swapped = nullptr);
