@@ -21,6 +21,7 @@
 #include "graph/error.hpp"
 #include "graph/preset.hpp"
 #include "nodes/face_nodes.hpp"
+#include "nodes/option_params.hpp"
 
 namespace fg::cli {
 namespace {
@@ -45,6 +46,7 @@ struct RetargetArgs {
   std::map<std::string, std::string> values;  // flag → text, for the options given
   std::string neutral_capture;
   bool marker_fit = false;
+  bool paper = false;
 };
 
 // Node type `type`'s parameter `param`, or null if it has none.
@@ -85,6 +87,16 @@ int run_retarget(RetargetArgs& a) {
     g = graph::load_preset(face_registry(), supplemental_preset_text(),
                            "samples/supplemental_retarget.json (built in)");
     point_at_case(*g, a.case_dir);
+    if (a.paper) {  // core's paper_options(), where they differ from the defaults
+      const RetargetOptions paper = paper_options();
+      for (const RetargetOption& option : retarget_option_table()) {
+        if (option.get(paper) == option.default_value()) continue;
+        for (const char* type : kOptionNodeTypes)
+          if (find_param_spec(type, option.name))
+            set_on_type(*g, type, std::string(option.name),
+                        nodes::to_param_value(option.get(paper)));
+      }
+    }
     for (const RetargetOption& option : retarget_option_table()) {
       const std::string flag = flag_of(option.name);
       const auto given = a.values.find(flag);
@@ -133,6 +145,10 @@ void add_retarget_command(CLI::App& app) {
                graph::format_param(spec.default_value) + ")")
         ->type_name(graph::to_string(spec.kind));
   }
+  cmd->add_flag("--paper", args->paper,
+                "The paper's exact method (Kim et al. 2011) instead of the defaults: marker "
+                "residuals spread by the shell, one shape per problematic frame and region; "
+                "options given as well still apply");
   cmd->add_flag("--marker-fit", args->marker_fit,
                 "Dense mode: solve the final weights at the markers, not on the whole surface");
   cmd->add_option("--neutral-capture", args->neutral_capture,

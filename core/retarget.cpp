@@ -52,7 +52,36 @@ Positions RetargetResult::target_frame(int f, bool final_weights) const {
   return target.evaluate(w);
 }
 
-RetargetResult retarget(const RetargetCase& c, const RetargetOptions& o) {
+RetargetOptions paper_options() {
+  RetargetOptions o;
+  o.residuals = ResidualMode::Markers;
+  o.marker_field = MarkerField::Shell;
+  o.strategy = SupplementalStrategy::PerFrame;
+  o.min_residual_fraction = 0;
+  o.min_excursion_fraction = 0;
+  return o;
+}
+
+ResidualMode resolve_residual_mode(ResidualMode mode, Animation::Kind source_kind,
+                                   bool has_source_neutral, int source_vertices,
+                                   int target_vertices) {
+  if (mode != ResidualMode::Auto) return mode;
+  const bool correspondable = has_source_neutral || source_vertices == target_vertices;
+  return source_kind == Animation::Kind::FullMesh && correspondable ? ResidualMode::Dense
+                                                                    : ResidualMode::Markers;
+}
+
+SupplementalStrategy resolve_strategy(SupplementalStrategy strategy, ResidualMode residuals) {
+  if (strategy != SupplementalStrategy::Auto) return strategy;
+  return residuals == ResidualMode::Dense ? SupplementalStrategy::Greedy
+                                          : SupplementalStrategy::None;
+}
+
+RetargetResult retarget(const RetargetCase& c, const RetargetOptions& options) {
+  RetargetOptions o = options;
+  o.residuals = resolve_residual_mode(o.residuals, c.source.kind, c.source_neutral.has_value(),
+                                      c.source.points_per_frame(), c.target.num_vertices());
+  o.strategy = resolve_strategy(o.strategy, o.residuals);
   validate_retarget_options(o);
   if (o.residuals == ResidualMode::Dense && c.source.kind != Animation::Kind::FullMesh)
     throw InputError(
@@ -93,10 +122,10 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& o) {
   res.added = std::move(s.added);
   timer.lap("supplemental");
 
+  // Solved again even after greedy, whose re-solves use the dense normal equations: the final
+  // weights are NNLS Solve's, bit for bit, in the graph and here.
   Eigen::MatrixXd W = W_base;
-  if (s.weights.size() > 0) {
-    W = std::move(s.weights);  // greedy solved the augmented rig last
-  } else if (!res.added.empty() || dense_fit) {
+  if (!res.added.empty() || dense_fit) {
     W = dense_fit
             ? solve_dense_weights(*dense, m, res.deformed, res.shape_regions,
                                   weight_solve_options(o), o.dense_marker_slack)
@@ -110,6 +139,8 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& o) {
   res.has_truth = c.truth.has_value();
   res.frames = frame_reports(m, res.spaces, res.target, W_base, R_base, W, R_final,
                              c.truth ? &*c.truth : nullptr);
+  attach_held_out_errors(res.frames, m, res.deformed, res.base_weights.num_shapes(),
+                         res.shape_regions, weight_solve_options(o));
   timer.lap("report");
   return res;
 }
@@ -136,6 +167,12 @@ ErrorSummary summarize(const RetargetResult& result, ErrorKind kind,
       case ErrorKind::SurfaceBase:
         if (!fr.surface_base) throw InputError("summarize: the case has no truth frames");
         e = fr.surface_base->rms;
+        break;
+      case ErrorKind::HeldOutBase:
+        e = fr.held_out_base;
+        break;
+      case ErrorKind::HeldOutFinal:
+        e = fr.held_out_final;
         break;
       case ErrorKind::SurfaceFinal:
         if (!fr.surface_final) throw InputError("summarize: the case has no truth frames");

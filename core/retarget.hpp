@@ -28,10 +28,22 @@ namespace fg {
 
 // Where the residual a new shape is built from is measured.
 enum class ResidualMode {
-  Markers,  // the paper: at the region's markers only, spread by the shell
+  Markers,  // at the region's markers only, given a field by RetargetOptions::marker_field
   Dense,    // every region vertex (full-mesh sources only), the shell only fades the border;
             // the final solve then fits the whole surface (RetargetOptions::dense_fit) without
             // letting a frame's marker error exceed the marker fit's (dense_marker_slack)
+  Auto,     // dense where the source allows it (a full-mesh source with a neutral mesh, or the
+            // target's vertex count), else markers (marker-only mocap): resolve_residual_mode
+};
+
+// How a residual known at the markers only becomes a field over the face.
+enum class MarkerField {
+  // The non-negative combination of the region's own target shapes that best matches the
+  // residual at the markers (target_delta_field): between the markers the face moves the way the
+  // rig's own expressions move it. Measured on held-out ICT identity pairs it is the only marker
+  // field that does not make marker-only retargets worse (README, Accuracy).
+  TargetDeltas,
+  Shell,  // the paper: the residual brought back by the inverse TPS and spread by the linear shell
 };
 
 // Which (frame, region) pairs get a new shape.
@@ -42,6 +54,12 @@ enum class SupplementalStrategy {
               // after each shape, until max_new_shapes or residual_threshold
   Clustered,  // per region: problematic frames (and frames above residual_threshold) grouped by
               // residual direction into at most max_new_shapes clusters, one shape per cluster
+  // Greedy where the residual is known on the whole surface (dense residuals), none where it is
+  // known at the markers only: on held-out ICT identity pairs no marker-residual method measured
+  // (the paper's shell, the target-delta field, per_frame or greedy) avoided making some faces
+  // worse than the base solve, so marker-only sources get no shapes unless asked for
+  // (resolve_strategy; README, Accuracy).
+  Auto,
 };
 
 // Parse / print the CLI spellings: "markers" | "dense"; "none" | "per_frame" | "greedy" |
@@ -61,9 +79,10 @@ struct RetargetOptions {
   // A small λ makes the rank-deficient region blocks well posed.
   double l2 = 1e-6;
   double temporal = 0.0;
-  ResidualMode residuals = ResidualMode::Markers;
-  SupplementalStrategy strategy = SupplementalStrategy::PerFrame;
-  int max_new_shapes = 8;  // greedy: in all; clustered: per region; per_frame: ignored
+  ResidualMode residuals = ResidualMode::Auto;
+  MarkerField marker_field = MarkerField::TargetDeltas;
+  SupplementalStrategy strategy = SupplementalStrategy::Auto;
+  int max_new_shapes = 16;  // greedy: in all; clustered: per region; per_frame: ignored
   // Marker RMS (source units) under which a frame needs no shape: greedy stops there, clustered
   // adds frames above it to the problematic ones, per_frame skips problematic frames under it.
   double residual_threshold = 0.0;
@@ -114,6 +133,11 @@ struct FrameReport {
                                          // base: marker solve on the original rig
   std::optional<ErrorStats> surface_base, surface_final;  // all target vertices vs truth
   std::vector<std::string> problematic_regions;           // regions that flagged this frame
+  // The quality estimate without ground truth: marker RMS at markers held out of the solve
+  // (held_out_marker_errors), on the base rig and on the final one, and the final one per region
+  // (region name, RMS) in the markers' region order.
+  double held_out_base = 0, held_out_final = 0;
+  std::vector<std::pair<std::string, double>> held_out_final_regions;
 };
 
 struct RetargetResult {
@@ -134,6 +158,21 @@ struct RetargetResult {
   Positions target_frame(int f, bool final_weights = true) const;
 };
 
+// The paper's exact method (Kim et al. 2011), one switch away from the defaults: marker residuals
+// spread by the shell, one shape per problematic frame and region, every flagged frame taken.
+RetargetOptions paper_options();
+
+// ResidualMode::Auto made concrete for a source: Dense for a full-mesh source that has a neutral
+// mesh or the target's vertex count (a surface correspondence can be made), else Markers. Other
+// modes are returned as they are.
+ResidualMode resolve_residual_mode(ResidualMode mode, Animation::Kind source_kind,
+                                   bool has_source_neutral, int source_vertices,
+                                   int target_vertices);
+
+// SupplementalStrategy::Auto made concrete for the (resolved) residual mode: Greedy for Dense,
+// None for Markers. Other strategies are returned as they are.
+SupplementalStrategy resolve_strategy(SupplementalStrategy strategy, ResidualMode residuals);
+
 // Runs the method on `c`. Throws InputError naming the option or case part on bad input (e.g.
 // dense residuals without a full-mesh source, stable markers that do not exist), SolveError on a
 // numerical failure.
@@ -145,7 +184,14 @@ struct ErrorSummary {
   double worst = 0;
   int worst_frame_number = 0;
 };
-enum class ErrorKind { MarkerBase, MarkerFinal, SurfaceBase, SurfaceFinal };
+enum class ErrorKind {
+  MarkerBase,
+  MarkerFinal,
+  SurfaceBase,
+  SurfaceFinal,
+  HeldOutBase,  // FrameReport::held_out_base
+  HeldOutFinal,
+};
 // Over `frames` (indices; all when empty) of the per-frame RMS. Surface kinds need truth.
 ErrorSummary summarize(const RetargetResult& result, ErrorKind kind,
                        const std::vector<int>& frames = {});

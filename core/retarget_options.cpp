@@ -5,8 +5,9 @@
 namespace fg {
 namespace {
 
-constexpr std::string_view kResidualModes[] = {"markers", "dense"};
-constexpr std::string_view kStrategies[] = {"none", "per_frame", "greedy", "clustered"};
+constexpr std::string_view kResidualModes[] = {"markers", "dense", "auto"};
+constexpr std::string_view kMarkerFields[] = {"target_deltas", "shell"};
+constexpr std::string_view kStrategies[] = {"none", "per_frame", "greedy", "clustered", "auto"};
 
 using O = RetargetOptions;
 using enum RetargetStage;
@@ -33,11 +34,15 @@ std::vector<RetargetOption> make_table() {
       "a shape acts in every region holding at least this share of its peak marker energy"),
 
     option<&O::strategy>("strategy", Sculpt, {},
-      "none; per_frame: one shape per problematic frame and region (the paper); greedy: the worst "
-      "(frame, region) repeatedly, re-solving; clustered: problematic residuals grouped by direction"),
+      "auto: greedy for dense residuals, none for marker residuals; none; per_frame: one shape per "
+      "problematic frame and region (the paper); greedy: the worst (frame, region) repeatedly, "
+      "re-solving; clustered: problematic residuals grouped by direction"),
     option<&O::residuals>("residuals", Sculpt, {},
-      "markers: residual at the region's markers, spread by the shell (the paper); dense: at every "
-      "region vertex (full-mesh sources)"),
+      "auto: dense for full-mesh sources, markers for marker-only ones; markers: residual at the "
+      "region's markers (the paper); dense: at every region vertex (full-mesh sources)"),
+    option<&O::marker_field>("marker_field", Sculpt, {},
+      "marker residuals: target_deltas: the field of the best non-negative mix of the region's "
+      "own shapes; shell: spread by the linear shell (the paper)"),
     option<&O::max_new_shapes>("max_new_shapes", Sculpt, {0, 10000},
       "greedy: shapes in all; clustered: per region; per_frame: ignored"),
     option<&O::residual_threshold>("residual_threshold", Sculpt, {0, 1e9},
@@ -67,6 +72,9 @@ std::vector<RetargetOption> make_table() {
 
 std::span<const std::string_view> option_spellings(ResidualMode) {
   return kResidualModes;
+}
+std::span<const std::string_view> option_spellings(MarkerField) {
+  return kMarkerFields;
 }
 std::span<const std::string_view> option_spellings(SupplementalStrategy) {
   return kStrategies;

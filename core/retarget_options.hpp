@@ -30,5 +30,6 @@ void validate_retarget_options(const RetargetOptions& options);
 // The spellings of the enum options, index = enum value (the node's choices, the CLI's values).
 std::span<const std::string_view> option_spellings(ResidualMode);
 std::span<const std::string_view> option_spellings(SupplementalStrategy);
+std::span<const std::string_view> option_spellings(MarkerField);
 
 }  // namespace fg

@@ -32,11 +32,11 @@ json options_json(const RetargetOptions& o) {
   return j;
 }
 
-std::string format_row(const char* label, const ErrorSummary& markers,
+std::string format_row(const char* label, const ErrorSummary& markers, const ErrorSummary& held_out,
                        const ErrorSummary* surface) {
   char buf[256];
-  int n = std::snprintf(buf, sizeof buf, "%-13s %12.6g %12.6g @f%-5d", label, markers.mean,
-                        markers.worst, markers.worst_frame_number);
+  int n = std::snprintf(buf, sizeof buf, "%-13s %12.6g %12.6g @f%-5d %13.6g", label, markers.mean,
+                        markers.worst, markers.worst_frame_number, held_out.mean);
   if (surface && n > 0 && n < static_cast<int>(sizeof buf)) {
     std::snprintf(buf + n, sizeof buf - static_cast<size_t>(n), " %12.6g %12.6g @f%d",
                   surface->mean, surface->worst, surface->worst_frame_number);
@@ -62,6 +62,8 @@ std::string retarget_report_json(const RetargetResult& r, const RetargetOptions&
                   {"problematic_frames", problematic},
                   {"marker_rms_base", summary_json(summarize(r, ErrorKind::MarkerBase))},
                   {"marker_rms_final", summary_json(summarize(r, ErrorKind::MarkerFinal))}};
+  summary["held_out_marker_rms_base"] = summary_json(summarize(r, ErrorKind::HeldOutBase));
+  summary["held_out_marker_rms_final"] = summary_json(summarize(r, ErrorKind::HeldOutFinal));
   if (r.has_truth) {
     summary["surface_rms_base"] = summary_json(summarize(r, ErrorKind::SurfaceBase));
     summary["surface_rms_final"] = summary_json(summarize(r, ErrorKind::SurfaceFinal));
@@ -101,6 +103,11 @@ std::string retarget_report_json(const RetargetResult& r, const RetargetOptions&
               {"marker_base", stats_json(fr.marker_base)},
               {"marker_final", stats_json(fr.marker_final)},
               {"problematic_regions", fr.problematic_regions}};
+    f["held_out_marker_rms_base"] = fr.held_out_base;
+    f["held_out_marker_rms_final"] = fr.held_out_final;
+    json by_region = json::object();
+    for (const auto& [region, rms] : fr.held_out_final_regions) by_region[region] = rms;
+    f["held_out_marker_rms_final_regions"] = by_region;
     if (fr.surface_base) f["surface_base"] = stats_json(*fr.surface_base);
     if (fr.surface_final) f["surface_final"] = stats_json(*fr.surface_final);
     frames.push_back(f);
@@ -127,7 +134,8 @@ void write_retarget_outputs(const std::filesystem::path& out, const RetargetResu
 std::string retarget_summary_table(const RetargetResult& r) {
   std::string out;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%-13s %12s %12s %7s", "", "marker mean", "marker worst", "");
+  std::snprintf(buf, sizeof buf, "%-13s %12s %12s %7s %13s", "", "marker mean", "marker worst", "",
+                "held-out mean");
   out += buf;
   if (r.has_truth) {
     std::snprintf(buf, sizeof buf, " %12s %12s  (surface vs truth)", "surface mean",
@@ -137,9 +145,10 @@ std::string retarget_summary_table(const RetargetResult& r) {
   out += "\n";
   const ErrorSummary sb = r.has_truth ? summarize(r, ErrorKind::SurfaceBase) : ErrorSummary{};
   const ErrorSummary sf = r.has_truth ? summarize(r, ErrorKind::SurfaceFinal) : ErrorSummary{};
-  out += format_row("base", summarize(r, ErrorKind::MarkerBase), r.has_truth ? &sb : nullptr);
-  out +=
-      format_row("supplemental", summarize(r, ErrorKind::MarkerFinal), r.has_truth ? &sf : nullptr);
+  out += format_row("base", summarize(r, ErrorKind::MarkerBase),
+                    summarize(r, ErrorKind::HeldOutBase), r.has_truth ? &sb : nullptr);
+  out += format_row("supplemental", summarize(r, ErrorKind::MarkerFinal),
+                    summarize(r, ErrorKind::HeldOutFinal), r.has_truth ? &sf : nullptr);
   int problematic = 0;
   for (const FrameReport& fr : r.frames) problematic += fr.problematic_regions.empty() ? 0 : 1;
   std::snprintf(buf, sizeof buf, "%d of %zu frames problematic; %zu shapes added", problematic,

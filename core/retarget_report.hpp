@@ -23,7 +23,8 @@ std::string retarget_report_json(const RetargetResult& result, const RetargetOpt
 void write_retarget_outputs(const std::filesystem::path& out, const RetargetResult& result,
                             const RetargetOptions& options, double fps);
 
-// A few lines for the terminal: base vs supplemental marker RMS (mean / worst frame), surface RMS
+// A few lines for the terminal: base vs supplemental marker RMS (mean / worst frame), the mean
+// held-out marker RMS (the estimate without ground truth), surface RMS
 // against the truth when the case has it, problematic frames and shapes added.
 std::string retarget_summary_table(const RetargetResult& result);
 

@@ -4,6 +4,9 @@
 #include <cstdio>
 #include <set>
 
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
 #include "core/bounded_lsq.hpp"
 #include "core/error.hpp"
 #include "core/mesh_topology.hpp"
@@ -53,6 +56,51 @@ std::string frame_tag(int frame_number) {
   return buf;
 }
 
+// The dense fit's normal equations, G = BᵀB (#K×#K) and C = BᵀD (#K×#F) for the dense basis B
+// (the deformed rig's deltas, #3V×#K) and the dense source D: greedy adds one column per shape,
+// and appending its row and column costs one pass over the new column instead of forming both
+// products again for every re-solve.
+struct DenseNormalEquations {
+  Eigen::MatrixXd G, C;
+
+  static Eigen::Map<const Eigen::VectorXd> column(const Positions& delta) {
+    return {delta.data(), 3 * delta.rows()};
+  }
+  void build(const Rig& deformed, const Eigen::MatrixXd& D) {
+    const Eigen::Index K = deformed.num_shapes();
+    G.resize(0, 0);
+    C.resize(0, D.cols());
+    for (Eigen::Index k = 0; k < K; ++k) append(deformed, k, D);
+  }
+  // Shape k of `deformed` (its columns 0..k−1 already in).
+  void append(const Rig& deformed, Eigen::Index k, const Eigen::MatrixXd& D) {
+    const auto b = column(deformed.deltas[static_cast<size_t>(k)]);
+    G.conservativeResize(k + 1, k + 1);
+    for (Eigen::Index j = 0; j <= k; ++j)
+      G(k, j) = G(j, k) = b.dot(column(deformed.deltas[static_cast<size_t>(j)]));
+    C.conservativeResize(k + 1, D.cols());
+    C.row(k) = b.transpose() * D;
+  }
+  // The bounded dense fit of every frame from G and C alone: a #K×#K square root S of G
+  // (SᵀS = G) and data E with SᵀE = C pose the same problem as B and D (same Gram matrix, same
+  // linear term), so solve_all_frames returns the same minimisers.
+  Eigen::MatrixXd solve(const WeightSolveOptions& options) const {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(G);
+    const Eigen::VectorXd values = eigen.eigenvalues();
+    const double floor = 1e-14 * std::max(values.maxCoeff(), 0.0);
+    Eigen::MatrixXd S = Eigen::MatrixXd::Zero(G.rows(), G.cols());
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(G.rows(), C.cols());
+    const Eigen::MatrixXd VtC = eigen.eigenvectors().transpose() * C;
+    for (Eigen::Index i = 0; i < values.size(); ++i) {
+      if (!(values(i) > floor)) continue;  // C has no part along a null direction of G
+      const double root = std::sqrt(values(i));
+      S.row(i) = root * eigen.eigenvectors().col(i).transpose();
+      E.row(i) = VtC.row(i) / root;
+    }
+    return solve_all_frames(S, E, options);
+  }
+};
+
 // The supplemental stage's working state: the growing rigs and the sculptors built on first use.
 struct Sculpting {
   const ProportionMatch& m;
@@ -99,6 +147,30 @@ struct Sculpting {
   // One new shape for frame f and region r from weights W (#F×#K of out.deformed) whose marker
   // residuals are R (#3M×#F).
   void add_shape(const Eigen::MatrixXd& W, const Eigen::MatrixXd& R, int f, int r) {
+    const Positions delta = o.residuals == ResidualMode::Markers &&
+                                    o.marker_field == MarkerField::TargetDeltas
+                                ? target_delta_shape(R, f, r)
+                                : sculpted_shape(W, R, f, r);
+    const Positions twin = warp_delta(m.warp, out.target.neutral.V, out.deformed.neutral.V, delta);
+    append(delta, twin, R, f, r);
+  }
+
+  // The residual's field from a mix of the region's own shapes (MarkerField::TargetDeltas).
+  Positions target_delta_shape(const Eigen::MatrixXd& R, int f, int r) const {
+    const std::vector<int>& markers = m.regions.markers[static_cast<size_t>(r)];
+    std::vector<int> vertices, shapes;
+    for (int mk : markers) vertices.push_back(m.marker_vertices[static_cast<size_t>(mk)]);
+    for (int k = 0; k < out.deformed.num_shapes(); ++k) {
+      const std::vector<int>& mine = out.shape_regions[static_cast<size_t>(k)];
+      if (std::find(mine.begin(), mine.end(), r) != mine.end()) shapes.push_back(k);
+    }
+    return target_delta_field(out.target, out.deformed, shapes, vertices,
+                              marker_rows(R.col(f), markers), o.l2);
+  }
+
+  // The residual brought back by the inverse warp and spread by the region's shell (the paper's
+  // sculpting; dense residuals too).
+  Positions sculpted_shape(const Eigen::MatrixXd& W, const Eigen::MatrixXd& R, int f, int r) {
     const RegionSculptor& sculptor = sculptor_for(r);
     Positions residual;
     if (o.residuals == ResidualMode::Markers) {
@@ -114,9 +186,12 @@ struct Sculpting {
       residual = dense_expression_residual(dense->correspondence, source_delta, predicted,
                                            sculptor.constrained);
     }
-    const Positions delta = sculpt_supplemental_delta(sculptor, m.warp, m.swapped, residual);
-    const Positions twin = warp_delta(m.warp, out.target.neutral.V, out.deformed.neutral.V, delta);
+    return sculpt_supplemental_delta(sculptor, m.warp, m.swapped, residual);
+  }
 
+  // Appends the shape made from frame f and region r to both rigs and the record.
+  void append(const Positions& delta, const Positions& twin, const Eigen::MatrixXd& R, int f,
+              int r) {
     const int frame_number = m.frame_numbers()[static_cast<size_t>(f)];
     const std::string& region = m.regions.names[static_cast<size_t>(r)];
     const std::string base_name = o.shape_prefix + "_" + region + "_" + frame_tag(frame_number);
@@ -125,7 +200,10 @@ struct Sculpting {
       name = base_name + "_" + std::to_string(n);
     out.target.add_shape_delta(name, delta, "supplemental shape");
     out.deformed.add_shape_delta(name, twin, "supplemental shape");
-    out.shape_regions.push_back({r});
+    // By marker energy, as every later solve (NNLS Solve) assigns it: a shell shape stays in its
+    // region, a mix of the rig's shapes may reach the next one.
+    out.shape_regions.push_back(
+        shape_regions_of(twin, m.marker_vertices, m.regions, o.shared_region_fraction));
 
     AddedShape added;
     added.name = name;
@@ -137,13 +215,22 @@ struct Sculpting {
     out.added.push_back(added);
   }
 
-  // The solve after the base one: the dense fit when asked for, else at the markers.
-  Eigen::MatrixXd solve() const {
-    if (o.residuals == ResidualMode::Dense && o.dense_fit)
-      return solve_dense_weights(*dense, m, out.deformed, out.shape_regions,
-                                 weight_solve_options(o), o.dense_marker_slack);
+  // The solve after the base one: the dense fit when asked for (from the normal equations kept up
+  // to date with the rig), else at the markers.
+  Eigen::MatrixXd solve() {
+    if (o.residuals == ResidualMode::Dense && o.dense_fit) {
+      if (normal.G.rows() == 0) normal.build(out.deformed, dense->D);
+      for (Eigen::Index k = normal.G.rows(); k < out.deformed.num_shapes(); ++k)
+        normal.append(out.deformed, k, dense->D);
+      const WeightSolveOptions so = weight_solve_options(o);
+      return limit_marker_error(marker_basis(out.deformed, m.marker_vertices, m.regions), m.D,
+                                solve_marker_weights(m, out.deformed, out.shape_regions, so),
+                                normal.solve(so), o.dense_marker_slack);
+    }
     return solve_marker_weights(m, out.deformed, out.shape_regions, weight_solve_options(o));
   }
+
+  DenseNormalEquations normal;
 };
 
 }  // namespace
@@ -264,6 +351,12 @@ ProportionMatch match_proportions(const Rig& target, const MarkerSet& markers,
   return m;
 }
 
+ResidualMode resolve_residual_mode(const ProportionMatch& match, const Rig& target,
+                                   ResidualMode mode) {
+  return resolve_residual_mode(mode, match.source->kind, match.source_neutral.has_value(),
+                               match.source->points_per_frame(), target.num_vertices());
+}
+
 Rig with_match_regions(Rig rig, const ProportionMatch& match) {
   rig.regions = match.vertex_regions;
   return rig;
@@ -355,6 +448,68 @@ Eigen::MatrixXd marker_residuals(const ProportionMatch& m, const Rig& deformed,
   return m.D - marker_basis(deformed, m.marker_vertices, m.regions) * W.transpose();
 }
 
+Eigen::MatrixXd held_out_marker_errors(const ProportionMatch& m, const Rig& deformed,
+                                       const std::vector<std::vector<int>>& shape_regions,
+                                       const WeightSolveOptions& options, int folds) {
+  if (folds < 2) throw InputError("held-out validation needs at least 2 folds");
+  const int M = m.markers.size(), R = m.regions.size(), F = m.num_frames();
+  const Eigen::MatrixXd B = marker_basis(deformed, m.marker_vertices, m.regions, shape_regions);
+  std::vector<int> fold_of(static_cast<size_t>(M), 0);
+  for (const std::vector<int>& region : m.regions.markers)
+    for (size_t i = 0; i < region.size(); ++i)
+      fold_of[static_cast<size_t>(region[i])] = static_cast<int>(i) % folds;
+  Eigen::MatrixXd squared = Eigen::MatrixXd::Zero(M, F);  // per marker and frame
+  for (int k = 0; k < folds; ++k) {
+    Eigen::MatrixXd B_kept = B, D_kept = m.D;
+    for (int mk = 0; mk < M; ++mk)
+      if (fold_of[static_cast<size_t>(mk)] == k) {
+        B_kept.middleRows(3 * mk, 3).setZero();
+        D_kept.middleRows(3 * mk, 3).setZero();
+      }
+    const Eigen::MatrixXd E = m.D - B * solve_all_frames(B_kept, D_kept, options).transpose();
+    for (int mk = 0; mk < M; ++mk)
+      if (fold_of[static_cast<size_t>(mk)] == k)
+        squared.row(mk) = E.middleRows(3 * mk, 3).colwise().squaredNorm();
+  }
+  Eigen::MatrixXd out(F, R + 1);
+  for (int r = 0; r < R; ++r) {
+    const std::vector<int>& region = m.regions.markers[static_cast<size_t>(r)];
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(F);
+    for (int mk : region) sum += squared.row(mk).transpose();
+    out.col(r) = (sum / std::max<double>(1, static_cast<double>(region.size()))).cwiseSqrt();
+  }
+  out.col(R) = (squared.colwise().sum().transpose() / std::max(1, M)).cwiseSqrt();
+  return out;
+}
+
+void attach_held_out_errors(std::vector<FrameReport>& frames, const ProportionMatch& m,
+                            const Rig& deformed, int base_shapes,
+                            const std::vector<std::vector<int>>& shape_regions,
+                            const WeightSolveOptions& options) {
+  if (static_cast<int>(frames.size()) != m.num_frames() || base_shapes > deformed.num_shapes() ||
+      static_cast<int>(shape_regions.size()) != deformed.num_shapes())
+    throw InputError("held-out errors: frame, shape or region counts do not match the rig");
+  Rig base = deformed;
+  base.shape_names.resize(static_cast<size_t>(base_shapes));
+  base.deltas.resize(static_cast<size_t>(base_shapes));
+  const std::vector<std::vector<int>> base_regions(shape_regions.begin(),
+                                                   shape_regions.begin() + base_shapes);
+  const Eigen::MatrixXd before = held_out_marker_errors(m, base, base_regions, options);
+  const Eigen::MatrixXd after = base_shapes == deformed.num_shapes()
+                                    ? before
+                                    : held_out_marker_errors(m, deformed, shape_regions, options);
+  const Eigen::Index R = m.regions.size();
+  for (size_t f = 0; f < frames.size(); ++f) {
+    const Eigen::Index row = static_cast<Eigen::Index>(f);
+    frames[f].held_out_base = before(row, R);
+    frames[f].held_out_final = after(row, R);
+    frames[f].held_out_final_regions.clear();
+    for (Eigen::Index r = 0; r < R; ++r)
+      frames[f].held_out_final_regions.emplace_back(m.regions.names[static_cast<size_t>(r)],
+                                                    after(row, r));
+  }
+}
+
 Weights make_weights(const Rig& rig, const std::vector<int>& frame_numbers,
                      const Eigen::MatrixXd& W) {
   Weights out;
@@ -367,9 +522,12 @@ Weights make_weights(const Rig& rig, const std::vector<int>& frame_numbers,
 Supplement add_supplemental_shapes(const ProportionMatch& m, const Rig& target, const Rig& deformed,
                                    std::vector<std::vector<int>> shape_regions,
                                    const std::vector<RegionExpressionSpace>& spaces,
-                                   const Eigen::MatrixXd& W_base, const RetargetOptions& o,
+                                   const Eigen::MatrixXd& W_base, const RetargetOptions& options,
                                    const DenseSource* dense) {
-  validate_retarget_options(o);
+  validate_retarget_options(options);
+  RetargetOptions o = options;
+  o.residuals = resolve_residual_mode(m, target, o.residuals);
+  o.strategy = resolve_strategy(o.strategy, o.residuals);
   if (o.residuals == ResidualMode::Dense && !dense)
     throw InputError("residuals=dense: no dense source was given");
   const int F = m.num_frames();
@@ -382,8 +540,9 @@ Supplement add_supplemental_shapes(const ProportionMatch& m, const Rig& target, 
                      std::to_string(W_base.cols()) + ", expected " + std::to_string(F) + "×" +
                      std::to_string(deformed.num_shapes()) + " (frames × shapes)");
 
-  Supplement out{target, deformed, std::move(shape_regions), {}, {}};
-  Sculpting s{m, o, dense, out, std::vector<std::optional<RegionSculptor>>(static_cast<size_t>(R))};
+  Supplement out{target, deformed, std::move(shape_regions), {}};
+  Sculpting s{m, o, dense, out, std::vector<std::optional<RegionSculptor>>(static_cast<size_t>(R)),
+              {}};
   const Eigen::MatrixXd R_base = marker_residuals(m, deformed, W_base);
   auto region_rms = [&](const Eigen::MatrixXd& Rm, int f, int r) {
     return marker_error_stats(Rm.col(f), m.regions.markers[static_cast<size_t>(r)]).rms;
@@ -400,6 +559,7 @@ Supplement add_supplemental_shapes(const ProportionMatch& m, const Rig& target, 
            needs_shape(R_base, p.frame, r);
   };
   switch (o.strategy) {
+    case SupplementalStrategy::Auto:  // resolved above
     case SupplementalStrategy::None:
       break;
     case SupplementalStrategy::PerFrame:
@@ -449,7 +609,6 @@ Supplement add_supplemental_shapes(const ProportionMatch& m, const Rig& target, 
         W = s.solve();
         Rm = marker_residuals(m, out.deformed, W);
       }
-      if (!out.added.empty()) out.weights = W;
       break;
     }
   }

@@ -72,6 +72,10 @@ ProportionMatch match_proportions(const Rig& target, const MarkerSet& markers,
                                   const SourceMarkerOptions& source_options,
                                   const TpsOptions& tps_options);
 
+// ResidualMode::Auto made concrete for the match's source (core/retarget.hpp).
+ResidualMode resolve_residual_mode(const ProportionMatch& match, const Rig& target,
+                                   ResidualMode mode);
+
 // `rig` with the match's vertex regions, and its warped twin (the deformed target).
 Rig with_match_regions(Rig rig, const ProportionMatch& match);
 Rig deform_rig(const ProportionMatch& match, const Rig& target_with_regions);
@@ -115,6 +119,25 @@ Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const ProportionMa
 Eigen::MatrixXd marker_residuals(const ProportionMatch& match, const Rig& deformed,
                                  const Eigen::MatrixXd& W);
 
+// Leave-markers-out validation of the marker solve on `deformed`: the markers are split into
+// `folds` groups (every region's markers spread over all groups); per group every frame is solved
+// again without those markers and the error is taken at them. Each marker is held out once, so
+// per frame this is the marker error of a solve that never saw the marker it is measured at —
+// the only evidence of accuracy away from the fitted markers a marker-only source gives.
+// Shapes sculpted from marker residuals saw every marker, so on a supplemental rig the figure is
+// somewhat optimistic. Returns #F×(#R + 1): per region RMS, then the RMS over all markers.
+Eigen::MatrixXd held_out_marker_errors(const ProportionMatch& match, const Rig& deformed,
+                                       const std::vector<std::vector<int>>& shape_regions,
+                                       const WeightSolveOptions& options, int folds = 5);
+
+// Fills every frame's held_out_* fields (core/retarget.hpp) from held_out_marker_errors on the
+// base rig (the first `base_shapes` shapes of `deformed`) and on the whole of it. shape_regions
+// #K lists for `deformed`.
+void attach_held_out_errors(std::vector<FrameReport>& frames, const ProportionMatch& match,
+                            const Rig& deformed, int base_shapes,
+                            const std::vector<std::vector<int>>& shape_regions,
+                            const WeightSolveOptions& options);
+
 Weights make_weights(const Rig& rig, const std::vector<int>& frame_numbers,
                      const Eigen::MatrixXd& W);
 
@@ -124,11 +147,9 @@ struct Supplement {
   Rig target, deformed;                         // augmented
   std::vector<std::vector<int>> shape_regions;  // #K augmented
   std::vector<AddedShape> added;
-  // The weights of the strategy's last solve on the augmented rig (greedy re-solves after each
-  // shape); empty when it did not solve.
-  Eigen::MatrixXd weights;
 };
-// `dense` is needed for residuals = dense (and for the dense fit of greedy's re-solves).
+// `dense` is needed for residuals = dense (and for the dense fit of greedy's re-solves); Auto is
+// resolved for the match's source first.
 Supplement add_supplemental_shapes(const ProportionMatch& match, const Rig& target,
                                    const Rig& deformed, std::vector<std::vector<int>> shape_regions,
                                    const std::vector<RegionExpressionSpace>& spaces,

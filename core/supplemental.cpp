@@ -5,6 +5,7 @@
 #include <limits>
 #include <numeric>
 
+#include "core/bounded_lsq.hpp"
 #include "core/error.hpp"
 
 namespace fg {
@@ -64,25 +65,31 @@ Regions target_vertex_regions(const Rig& rig, const MarkerSet& markers,
   return out;
 }
 
+std::vector<int> shape_regions_of(const Positions& delta, const std::vector<int>& marker_vertices,
+                                  const MarkerRegions& regions, double shared_fraction) {
+  if (!(shared_fraction >= 0 && shared_fraction <= 1))
+    throw InputError("shared_region_fraction must lie in [0, 1]");
+  std::vector<double> energy(static_cast<size_t>(regions.size()), 0.0);
+  for (size_t m = 0; m < marker_vertices.size(); ++m)
+    energy[static_cast<size_t>(regions.marker_region[m])] +=
+        delta.row(marker_vertices[m]).squaredNorm();
+  std::vector<int> out;
+  const double most = energy.empty() ? 0.0 : *std::max_element(energy.begin(), energy.end());
+  if (!(most > 0)) return out;
+  for (int r = 0; r < regions.size(); ++r)
+    if (energy[static_cast<size_t>(r)] >= shared_fraction * most ||
+        energy[static_cast<size_t>(r)] == most)
+      out.push_back(r);
+  return out;
+}
+
 std::vector<std::vector<int>> assign_shapes_to_regions(const Rig& rig,
                                                        const std::vector<int>& marker_vertices,
                                                        const MarkerRegions& regions,
                                                        double shared_fraction) {
-  if (!(shared_fraction >= 0 && shared_fraction <= 1))
-    throw InputError("shared_region_fraction must lie in [0, 1]");
-  std::vector<std::vector<int>> out(static_cast<size_t>(rig.num_shapes()));
-  for (int k = 0; k < rig.num_shapes(); ++k) {
-    std::vector<double> energy(static_cast<size_t>(regions.size()), 0.0);
-    for (size_t m = 0; m < marker_vertices.size(); ++m)
-      energy[static_cast<size_t>(regions.marker_region[m])] +=
-          rig.deltas[static_cast<size_t>(k)].row(marker_vertices[m]).squaredNorm();
-    const double most = *std::max_element(energy.begin(), energy.end());
-    if (!(most > 0)) continue;
-    for (int r = 0; r < regions.size(); ++r)
-      if (energy[static_cast<size_t>(r)] >= shared_fraction * most ||
-          energy[static_cast<size_t>(r)] == most)
-        out[static_cast<size_t>(k)].push_back(r);
-  }
+  std::vector<std::vector<int>> out;
+  for (const Positions& delta : rig.deltas)
+    out.push_back(shape_regions_of(delta, marker_vertices, regions, shared_fraction));
   return out;
 }
 
@@ -283,6 +290,39 @@ Positions sculpt_supplemental_delta(const RegionSculptor& sculptor, const TpsWar
   const Positions rest_residual =
       inverse_tps_displacement(warp, sculptor.rest_points, deformed_residual, inverse, &swapped);
   return sculptor.shell.solve(rest_residual);
+}
+
+Positions target_delta_field(const Rig& target, const Rig& deformed, const std::vector<int>& shapes,
+                             const std::vector<int>& marker_vertices, const Positions& residual,
+                             double l2) {
+  if (residual.rows() != static_cast<Eigen::Index>(marker_vertices.size()))
+    throw InputError("target_delta_field: " + std::to_string(residual.rows()) +
+                     " residual rows for " + std::to_string(marker_vertices.size()) + " markers");
+  Positions field = Positions::Zero(target.num_vertices(), 3);
+  const Eigen::Index rows = 3 * residual.rows();
+  Eigen::MatrixXd B(rows, static_cast<Eigen::Index>(shapes.size()));
+  for (size_t j = 0; j < shapes.size(); ++j)
+    for (size_t i = 0; i < marker_vertices.size(); ++i)
+      B.block<3, 1>(3 * static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+          deformed.deltas[static_cast<size_t>(shapes[j])].row(marker_vertices[i]).transpose();
+  std::vector<Eigen::Index> live;
+  for (Eigen::Index j = 0; j < B.cols(); ++j)
+    if (B.col(j).squaredNorm() > 0) live.push_back(j);
+  if (live.empty()) return field;
+  Eigen::MatrixXd B_live(rows, static_cast<Eigen::Index>(live.size()));
+  for (size_t j = 0; j < live.size(); ++j) B_live.col(static_cast<Eigen::Index>(j)) = B.col(live[j]);
+  Eigen::VectorXd d(rows);
+  for (Eigen::Index i = 0; i < residual.rows(); ++i) d.segment<3>(3 * i) = residual.row(i).transpose();
+  BoundedLsqOptions options;
+  // Unbounded above in effect: the combination may ask for more of an expression than weight 1.
+  options.upper = 1e6;
+  options.l2 = l2 * B_live.colwise().squaredNorm().mean();
+  const Eigen::VectorXd c = BoundedLsqSolver(B_live, options).solve(d).w;
+  for (size_t j = 0; j < live.size(); ++j)
+    if (c(static_cast<Eigen::Index>(j)) > 0)
+      field += c(static_cast<Eigen::Index>(j)) *
+               target.deltas[static_cast<size_t>(shapes[static_cast<size_t>(live[j])])];
+  return field;
 }
 
 Positions warp_delta(const TpsWarp& warp, const Positions& neutral, const Positions& warped_neutral,

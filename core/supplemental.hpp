@@ -43,6 +43,9 @@ Regions target_vertex_regions(const Rig& rig, const MarkerSet& markers,
 // `shared_fraction` × that maximum (so 1 keeps each shape in one region, 0 puts every moving shape
 // everywhere). A shape that does not move any marker belongs to no region (its weight stays 0).
 // marker_vertices  #M vertex of each marker on `rig`.  Returns #K sorted region lists.
+// The same for one shape's delta (#V×3).
+std::vector<int> shape_regions_of(const Positions& delta, const std::vector<int>& marker_vertices,
+                                  const MarkerRegions& regions, double shared_fraction);
 std::vector<std::vector<int>> assign_shapes_to_regions(const Rig& rig,
                                                        const std::vector<int>& marker_vertices,
                                                        const MarkerRegions& regions,
@@ -124,6 +127,19 @@ RegionSculptor make_region_sculptor(const Mesh& target_neutral, int region,
 // folds, the closest point is taken (TpsInverseOptions::closest_where_folded).
 Positions sculpt_supplemental_delta(const RegionSculptor& sculptor, const TpsWarp& warp,
                                     const TpsWarp& swapped, const Positions& deformed_residual);
+
+// A new shape's delta on the target rig (#V×3) from a residual known at markers only, with the
+// target's own shapes as the prior for the field between them: the non-negative combination c of
+// `shapes` (indices into both rigs) whose deformed deltas best match the residual at the markers,
+//   min_c ‖Σ_k c_k deformed_k(markers) − residual‖² + l2·mean(diag)·‖c‖²,  c ≥ 0,
+// taken on the target's deltas, Σ_k c_k target_k. A combination of the rig's expressions moves the
+// skin between the markers the way the rig does, where a shell only interpolates them; what no
+// combination explains stays in the residual (for later shapes, or unexplained).
+// marker_vertices  #Mr target vertices of the markers;  residual  #Mr×3 in the deformed space.
+// Returns zero when `shapes` is empty.
+Positions target_delta_field(const Rig& target, const Rig& deformed, const std::vector<int>& shapes,
+                             const std::vector<int>& marker_vertices, const Positions& residual,
+                             double l2);
 
 // The warped twin of a target delta (#V×3) on the deformed rig: T(n + delta) − T(n), with
 // `warped_neutral` = T(n) (#V×3). Rows where delta is zero stay exactly zero.

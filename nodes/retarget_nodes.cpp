@@ -177,6 +177,9 @@ class ShellSculpt final : public graph::Node {
     const Rig& deformed = ctx.input_as<Rig>("deformed");
     RetargetOptions o = read_options(ctx, {RetargetStage::Sculpt, RetargetStage::Solve});
     o.tps.regularization = match.warp.regularization;
+    // Concrete from here on, so NNLS Solve's fit = auto and the report see what ran.
+    o.residuals = resolve_residual_mode(match, target, o.residuals);
+    o.strategy = resolve_strategy(o.strategy, o.residuals);
     std::optional<DenseSource> dense;
     if (o.residuals == ResidualMode::Dense) dense = dense_source(match, target, deformed);
     const Eigen::MatrixXd W_base =
@@ -259,6 +262,10 @@ class ErrorReport final : public graph::Node {
     report.result.frames = frame_reports(match, report.result.spaces, target, W_base,
                                          marker_residuals(match, deformed, W_base), W_final,
                                          marker_residuals(match, deformed, W_final), truth);
+    attach_held_out_errors(report.result.frames, match, deformed, base.num_shapes(),
+                           assign_shapes_to_regions(deformed, match.marker_vertices, match.regions,
+                                                    report.options.shared_region_fraction),
+                           weight_solve_options(report.options));
     report.result.base_weights = base;
     report.result.weights = final_weights;
     report.result.has_truth = truth != nullptr;

@@ -56,7 +56,7 @@ TEST_F(RetargetIct, DenseResidualsCutFullFaceErrorByAThird) {
 }
 
 TEST_F(RetargetIct, MarkerModeLowersMarkerErrorAndOracleBoundsTheBase) {
-  const RetargetResult markers = retarget(ict_->c);
+  const RetargetResult markers = retarget(ict_->c, paper_options());
   EXPECT_LT(summarize(markers, ErrorKind::MarkerFinal).mean,
             summarize(markers, ErrorKind::MarkerBase).mean);
   RetargetOptions none;

@@ -33,7 +33,7 @@ class RetargetSynthetic : public ::testing::Test {
 testing::SyntheticRetargetCase* RetargetSynthetic::sample_ = nullptr;
 
 TEST_F(RetargetSynthetic, PerFrameFlagsTheMissingPeaksAndHalvesTheirMarkerError) {
-  const RetargetResult r = retarget(sample_->c);
+  const RetargetResult r = retarget(sample_->c, paper_options());
   const std::vector<int> flagged = flagged_frames(r);
   for (size_t j = 0; j < sample_->missing_peak_frames.size(); ++j) {
     const int f = sample_->missing_peak_frames[j];
@@ -82,7 +82,8 @@ TEST_F(RetargetSynthetic, RunsAreRepeatable) {
 }
 
 TEST_F(RetargetSynthetic, NewShapesStayInTheirRegion) {
-  const RetargetResult r = retarget(sample_->c);
+  // The shell's shapes (the paper's); a target-delta field mixes whole shapes of the rig.
+  const RetargetResult r = retarget(sample_->c, paper_options());
   for (size_t i = 0; i < r.added.size(); ++i) {
     const int k = sample_->c.target.num_shapes() + static_cast<int>(i);
     const int region = r.regions.find(r.added[i].region);
@@ -178,14 +179,14 @@ TEST_F(RetargetSynthetic, MarkerOnlySourceRemovesHeadMotion) {
         0.02 * std::cos(static_cast<double>(f));
     mocap.source.frames[f] = head.apply(P);
   }
-  RetargetOptions o;
+  RetargetOptions o = paper_options();
   Positions neutral(static_cast<Eigen::Index>(rows.size()), 3);
   for (size_t i = 0; i < rows.size(); ++i)
     neutral.row(static_cast<Eigen::Index>(i)) = sample_->c.source_neutral->V.row(rows[i]);
   o.neutral_markers = neutral;
   // The grid's corners barely move in any expression.
   o.stable_markers = {"m0_0", "m24_0", "m0_24", "m24_24", "m12_0", "m0_12", "m24_12"};
-  const RetargetResult with_mesh = retarget(sample_->c);
+  const RetargetResult with_mesh = retarget(sample_->c, paper_options());
   const RetargetResult r = retarget(mocap, o);
   EXPECT_NEAR(summarize(r, ErrorKind::MarkerBase).mean,
               summarize(with_mesh, ErrorKind::MarkerBase).mean,

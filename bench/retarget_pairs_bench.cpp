@@ -1,0 +1,190 @@
+// Issue 13's acceptance bench: full-face accuracy on held-out ICT identity pairs
+// (tests/core/ict_pairs.hpp), each run as a mesh source and as a marker-only capture.
+//
+//   bench_retarget_pairs                 the held-out pairs: base, paper, default, oracle (and
+//                                        marker-only greedy, the opt-in for mocap)
+//   bench_retarget_pairs --tuning        the tuning pairs instead
+//   bench_retarget_pairs --all-variants  also the research variants
+//   bench_retarget_pairs --seed N        one pair
+//
+// Figures: full-face RMS against the truth (mean over frames of the per-frame RMS over every
+// target vertex), its ratio to the base retarget of the same source and to the oracle (the target
+// with all 53 shapes, base solve at the markers), frames more than 5% worse than the base, shapes
+// added, wall time of retarget().
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/retarget.hpp"
+#include "tests/core/ict_pairs.hpp"
+
+namespace {
+
+using fg::RetargetOptions;
+using fg::RetargetResult;
+
+struct Variant {
+  std::string label;
+  bool mocap;
+  std::function<void(RetargetOptions&)> set;
+  bool research = false;  // printed with --all-variants only
+};
+
+RetargetOptions base_options() {
+  RetargetOptions o;
+  o.strategy = fg::SupplementalStrategy::None;
+  o.residuals = fg::ResidualMode::Markers;
+  return o;
+}
+
+const std::vector<Variant>& variants() {
+  using fg::ResidualMode;
+  using fg::SupplementalStrategy;
+  static const std::vector<Variant> v = {
+      {"mesh  base", false, [](RetargetOptions& o) { o = base_options(); }},
+      {"mesh  paper", false, [](RetargetOptions& o) { o = fg::paper_options(); }},
+      {"mesh  default", false, [](RetargetOptions&) {}},
+      {"mesh  dense per_frame", false,
+       [](RetargetOptions& o) {
+         o.residuals = ResidualMode::Dense;
+         o.strategy = SupplementalStrategy::PerFrame;
+       },
+       true},
+      {"mesh  dense greedy 16", false,
+       [](RetargetOptions& o) {
+         o.residuals = ResidualMode::Dense;
+         o.strategy = SupplementalStrategy::Greedy;
+         o.max_new_shapes = 16;
+       },
+       true},
+      {"mocap base", true, [](RetargetOptions& o) { o = base_options(); }},
+      {"mocap paper", true, [](RetargetOptions& o) { o = fg::paper_options(); }},
+      {"mocap default", true, [](RetargetOptions&) {}},
+      {"mocap greedy", true,
+       [](RetargetOptions& o) { o.strategy = SupplementalStrategy::Greedy; }},
+      {"mocap greedy shell", true,
+       [](RetargetOptions& o) {
+         o.strategy = SupplementalStrategy::Greedy;
+         o.marker_field = fg::MarkerField::Shell;
+       },
+       true},
+  };
+  return v;
+}
+
+double mean_surface(const RetargetResult& r) {
+  return fg::summarize(r, fg::ErrorKind::SurfaceFinal).mean;
+}
+
+// Spearman rank correlation of two equally long series (ties by order; the series are continuous).
+double spearman(const std::vector<double>& a, const std::vector<double>& b) {
+  auto ranks = [](const std::vector<double>& x) {
+    std::vector<size_t> order(x.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t p, size_t q) { return x[p] < x[q]; });
+    Eigen::VectorXd r(static_cast<Eigen::Index>(x.size()));
+    for (size_t i = 0; i < order.size(); ++i) r(static_cast<Eigen::Index>(order[i])) = double(i);
+    return r;
+  };
+  Eigen::VectorXd ra = ranks(a), rb = ranks(b);
+  ra.array() -= ra.mean();
+  rb.array() -= rb.mean();
+  return ra.dot(rb) / std::sqrt(ra.squaredNorm() * rb.squaredNorm());
+}
+
+struct Row {
+  double held_out_base = 0, held_out_final = 0;  // mean held-out marker RMS
+  double rho = 0;  // held-out marker error against the true full-face error, per frame
+  double rms = 0;
+  double ms = 0;
+  int worse = 0;
+  size_t added = 0;
+};
+
+Row run(const fg::RetargetCase& c, RetargetOptions o, const fg::testing::IctPair& p, bool mocap,
+        const RetargetResult* base) {
+  if (mocap) {
+    o.neutral_markers = p.mocap_neutral;
+    o.stable_markers = p.stable_markers;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const RetargetResult r = fg::retarget(c, o);
+  Row row;
+  row.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+               .count();
+  row.rms = mean_surface(r);
+  row.added = r.added.size();
+  std::vector<double> held_out, truth;
+  for (const fg::FrameReport& fr : r.frames) {
+    held_out.push_back(fr.held_out_final);
+    truth.push_back(fr.surface_final->rms);
+  }
+  row.rho = spearman(held_out, truth);
+  row.held_out_base = fg::summarize(r, fg::ErrorKind::HeldOutBase).mean;
+  row.held_out_final = fg::summarize(r, fg::ErrorKind::HeldOutFinal).mean;
+  if (base)
+    for (size_t f = 0; f < r.frames.size(); ++f)
+      row.worse += r.frames[f].surface_final->rms > 1.05 * base->frames[f].surface_final->rms;
+  return row;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool tuning = false, all = false;
+  std::string filter;
+  std::vector<std::uint64_t> seeds;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--tuning")) tuning = true;
+    if (!std::strcmp(argv[i], "--all-variants")) all = true;
+    if (!std::strcmp(argv[i], "--filter") && i + 1 < argc) filter = argv[++i];
+    if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seeds.push_back(std::stoull(argv[++i]));
+  }
+  if (!fg::testing::ict_data_available()) {
+    std::printf("ICT data not found under %s: nothing to measure\n", FACEGRAPH_DATA_DIR);
+    return 0;
+  }
+  if (seeds.empty()) {
+    if (tuning)
+      seeds.assign(fg::testing::kTuningPairSeeds.begin(), fg::testing::kTuningPairSeeds.end());
+    else
+      seeds.assign(fg::testing::kHeldOutPairSeeds.begin(), fg::testing::kHeldOutPairSeeds.end());
+  }
+  std::printf("%-8s %-24s %9s %7s %7s %6s %5s %6s %8s %8s %8s\n", "pair", "method", "surface",
+              "/base", "/oracle", "worse", "new", "rho", "ms", "heldout", "/base");
+  for (std::uint64_t seed : seeds) {
+    const fg::testing::IctPair p = fg::testing::make_ict_pair(seed);
+    const fg::RetargetResult oracle = fg::retarget(fg::testing::ict_pair_oracle_case(p),
+                                                   base_options());
+    const double oracle_rms = mean_surface(oracle);
+    RetargetOptions bo = base_options();
+    const RetargetResult mesh_base = fg::retarget(p.mesh, bo);
+    bo.neutral_markers = p.mocap_neutral;
+    bo.stable_markers = p.stable_markers;
+    const RetargetResult mocap_base = fg::retarget(p.mocap, bo);
+    std::printf("%-8s scale %.3f, dropped:", p.label().c_str(), p.scale);
+    for (const auto& d : p.dropped) std::printf(" %s", d.c_str());
+    std::printf("\n");
+    for (const Variant& v : variants()) {
+      if (v.research && !all) continue;
+      if (!filter.empty() && v.label.find(filter) == std::string::npos) continue;
+      RetargetOptions o;
+      v.set(o);
+      const RetargetResult& base = v.mocap ? mocap_base : mesh_base;
+      const Row row = run(v.mocap ? p.mocap : p.mesh, o, p, v.mocap, &base);
+      std::printf("%-8s %-24s %9.5f %7.3f %7.3f %6d %5zu %6.3f %8.0f %8.4f %8.3f\n", "",
+                  v.label.c_str(), row.rms, row.rms / mean_surface(base), row.rms / oracle_rms,
+                  row.worse, row.added, row.rho, row.ms, row.held_out_final,
+                  row.held_out_final / row.held_out_base);
+    }
+    std::printf("%-8s %-24s %9.5f %7.3f %7.3f\n", "", "oracle", oracle_rms,
+                oracle_rms / mean_surface(mesh_base), 1.0);
+    std::fflush(stdout);
+  }
+  return 0;
+}
