@@ -73,7 +73,7 @@ ResidualMode resolve_residual_mode(ResidualMode mode, Animation::Kind source_kin
 
 SupplementalStrategy resolve_strategy(SupplementalStrategy strategy, ResidualMode residuals) {
   if (strategy != SupplementalStrategy::Auto) return strategy;
-  return residuals == ResidualMode::Dense ? SupplementalStrategy::Greedy
+  return residuals == ResidualMode::Dense ? SupplementalStrategy::PerFrame
                                           : SupplementalStrategy::None;
 }
 

@@ -54,8 +54,10 @@ enum class SupplementalStrategy {
               // after each shape, until max_new_shapes or residual_threshold
   Clustered,  // per region: problematic frames (and frames above residual_threshold) grouped by
               // residual direction into at most max_new_shapes clusters, one shape per cluster
-  // Greedy where the residual is known on the whole surface (dense residuals), none where it is
-  // known at the markers only: on held-out ICT identity pairs no marker-residual method measured
+  // Per_frame where the residual is known on the whole surface (dense residuals: within 1.07× the
+  // oracle on held-out ICT pairs like greedy, but no frame of the procedural sample made worse,
+  // where greedy's largest residuals include expressions the target has in its own style), none
+  // where it is known at the markers only: on held-out ICT identity pairs no marker-residual method measured
   // (the paper's shell, the target-delta field, per_frame or greedy) avoided making some faces
   // worse than the base solve, so marker-only sources get no shapes unless asked for
   // (resolve_strategy; README, Accuracy).
@@ -169,7 +171,7 @@ ResidualMode resolve_residual_mode(ResidualMode mode, Animation::Kind source_kin
                                    bool has_source_neutral, int source_vertices,
                                    int target_vertices);
 
-// SupplementalStrategy::Auto made concrete for the (resolved) residual mode: Greedy for Dense,
+// SupplementalStrategy::Auto made concrete for the (resolved) residual mode: PerFrame for Dense,
 // None for Markers. Other strategies are returned as they are.
 SupplementalStrategy resolve_strategy(SupplementalStrategy strategy, ResidualMode residuals);
 

@@ -34,7 +34,7 @@ std::vector<RetargetOption> make_table() {
       "a shape acts in every region holding at least this share of its peak marker energy"),
 
     option<&O::strategy>("strategy", Sculpt, {},
-      "auto: greedy for dense residuals, none for marker residuals; none; per_frame: one shape per "
+      "auto: per_frame for dense residuals, none for marker residuals; none; per_frame: one shape per "
       "problematic frame and region (the paper); greedy: the worst (frame, region) repeatedly, "
       "re-solving; clustered: problematic residuals grouped by direction"),
     option<&O::residuals>("residuals", Sculpt, {},

@@ -103,6 +103,7 @@ TEST_F(RetargetSynthetic, NewShapesStayInTheirRegion) {
 TEST_F(RetargetSynthetic, StrategyNoneKeepsTheBaseSolve) {
   RetargetOptions o;
   o.strategy = SupplementalStrategy::None;
+  o.residuals = ResidualMode::Markers;  // dense residuals fit the final weights on the surface
   const RetargetResult r = retarget(sample_->c, o);
   EXPECT_TRUE(r.added.empty());
   EXPECT_EQ(r.weights.W, r.base_weights.W);
