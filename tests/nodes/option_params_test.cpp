@@ -71,9 +71,15 @@ TEST(OptionParams, EveryOptionTakesPartInTheSupplementHash) {
       case OptionKind::Names:
         d.set(o, std::vector<std::string>{"other"});
         break;
-      case OptionKind::Choice:
-        d.set(o, std::string(d.choices.back()));
+      case OptionKind::Choice: {  // the first spelling that is not the default
+        const std::string current = std::get<std::string>(d.default_value());
+        for (std::string_view choice : d.choices)
+          if (choice != current) {
+            d.set(o, std::string(choice));
+            break;
+          }
         break;
+      }
     }
     EXPECT_NE(hash(o), defaults) << d.name;
   }
