@@ -734,7 +734,7 @@ const std::vector<BadInput>& catalogue() {
        },
        2,
        "facegraph retarget: error: --strategy: \"greddy\" is not one of: none, per_frame, greedy, "
-       "clustered"},
+       "clustered, auto"},
       // Outputs
       {"out-under-a-file",
        "`--out` below a path that is a file, not a folder (ENOTDIR; tests run as root, where a "
