@@ -223,9 +223,8 @@ struct Sculpting {
       for (Eigen::Index k = normal.G.rows(); k < out.deformed.num_shapes(); ++k)
         normal.append(out.deformed, k, dense->D);
       const WeightSolveOptions so = weight_solve_options(o);
-      return limit_marker_error(marker_basis(out.deformed, m.marker_vertices, m.regions), m.D,
-                                solve_marker_weights(m, out.deformed, out.shape_regions, so),
-                                normal.solve(so), o.dense_marker_slack);
+      return limit_to_marker_fit(m, out.deformed, out.shape_regions, so, normal.solve(so),
+                                 o.dense_marker_slack);
     }
     return solve_marker_weights(m, out.deformed, out.shape_regions, weight_solve_options(o));
   }
@@ -421,6 +420,15 @@ DenseSource dense_source(const ProportionMatch& m, const Rig& target, const Rig&
   return out;
 }
 
+Eigen::MatrixXd limit_to_marker_fit(const ProportionMatch& m, const Rig& deformed,
+                                    const std::vector<std::vector<int>>& shape_regions,
+                                    const WeightSolveOptions& options, const Eigen::MatrixXd& W,
+                                    double marker_slack) {
+  return limit_marker_error(marker_basis(deformed, m.marker_vertices, m.regions), m.D,
+                            solve_marker_weights(m, deformed, shape_regions, options), W,
+                            marker_slack);
+}
+
 Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const Rig& deformed,
                                     const WeightSolveOptions& options) {
   const Eigen::Index rows = dense.D.rows();
@@ -438,9 +446,8 @@ Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const ProportionMa
                                     const Rig& deformed,
                                     const std::vector<std::vector<int>>& shape_regions,
                                     const WeightSolveOptions& options, double marker_slack) {
-  return limit_marker_error(marker_basis(deformed, m.marker_vertices, m.regions), m.D,
-                            solve_marker_weights(m, deformed, shape_regions, options),
-                            solve_dense_weights(dense, deformed, options), marker_slack);
+  return limit_to_marker_fit(m, deformed, shape_regions, options,
+                             solve_dense_weights(dense, deformed, options), marker_slack);
 }
 
 Eigen::MatrixXd marker_residuals(const ProportionMatch& m, const Rig& deformed,
@@ -448,12 +455,10 @@ Eigen::MatrixXd marker_residuals(const ProportionMatch& m, const Rig& deformed,
   return m.D - marker_basis(deformed, m.marker_vertices, m.regions) * W.transpose();
 }
 
-Eigen::MatrixXd held_out_marker_errors(const ProportionMatch& m, const Rig& deformed,
-                                       const std::vector<std::vector<int>>& shape_regions,
+Eigen::MatrixXd held_out_marker_errors(const ProportionMatch& m, const Eigen::MatrixXd& B,
                                        const WeightSolveOptions& options, int folds) {
   if (folds < 2) throw InputError("held-out validation needs at least 2 folds");
   const int M = m.markers.size(), R = m.regions.size(), F = m.num_frames();
-  const Eigen::MatrixXd B = marker_basis(deformed, m.marker_vertices, m.regions, shape_regions);
   std::vector<int> fold_of(static_cast<size_t>(M), 0);
   for (const std::vector<int>& region : m.regions.markers)
     for (size_t i = 0; i < region.size(); ++i)
@@ -489,15 +494,11 @@ void attach_held_out_errors(std::vector<FrameReport>& frames, const ProportionMa
   if (static_cast<int>(frames.size()) != m.num_frames() || base_shapes > deformed.num_shapes() ||
       static_cast<int>(shape_regions.size()) != deformed.num_shapes())
     throw InputError("held-out errors: frame, shape or region counts do not match the rig");
-  Rig base = deformed;
-  base.shape_names.resize(static_cast<size_t>(base_shapes));
-  base.deltas.resize(static_cast<size_t>(base_shapes));
-  const std::vector<std::vector<int>> base_regions(shape_regions.begin(),
-                                                   shape_regions.begin() + base_shapes);
-  const Eigen::MatrixXd before = held_out_marker_errors(m, base, base_regions, options);
-  const Eigen::MatrixXd after = base_shapes == deformed.num_shapes()
-                                    ? before
-                                    : held_out_marker_errors(m, deformed, shape_regions, options);
+  // The base rig's basis is the first base_shapes columns of the whole rig's.
+  const Eigen::MatrixXd B = marker_basis(deformed, m.marker_vertices, m.regions, shape_regions);
+  const Eigen::MatrixXd before = held_out_marker_errors(m, B.leftCols(base_shapes), options);
+  const Eigen::MatrixXd after =
+      base_shapes == deformed.num_shapes() ? before : held_out_marker_errors(m, B, options);
   const Eigen::Index R = m.regions.size();
   for (size_t f = 0; f < frames.size(); ++f) {
     const Eigen::Index row = static_cast<Eigen::Index>(f);

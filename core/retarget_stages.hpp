@@ -115,6 +115,13 @@ Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const ProportionMa
                                     const std::vector<std::vector<int>>& shape_regions,
                                     const WeightSolveOptions& options, double marker_slack);
 
+// Dense weights W (#F×#K) with each frame's marker error limited to (1 + marker_slack) × that of
+// the marker fit on the same rig (limit_marker_error); what solve_dense_weights' second form does.
+Eigen::MatrixXd limit_to_marker_fit(const ProportionMatch& match, const Rig& deformed,
+                                    const std::vector<std::vector<int>>& shape_regions,
+                                    const WeightSolveOptions& options, const Eigen::MatrixXd& W,
+                                    double marker_slack);
+
 // R #3M×#F: source marker deltas minus the deformed rig's prediction with W (#F×#K).
 Eigen::MatrixXd marker_residuals(const ProportionMatch& match, const Rig& deformed,
                                  const Eigen::MatrixXd& W);
@@ -125,9 +132,9 @@ Eigen::MatrixXd marker_residuals(const ProportionMatch& match, const Rig& deform
 // per frame this is the marker error of a solve that never saw the marker it is measured at —
 // the only evidence of accuracy away from the fitted markers a marker-only source gives.
 // Shapes sculpted from marker residuals saw every marker, so on a supplemental rig the figure is
-// somewhat optimistic. Returns #F×(#R + 1): per region RMS, then the RMS over all markers.
-Eigen::MatrixXd held_out_marker_errors(const ProportionMatch& match, const Rig& deformed,
-                                       const std::vector<std::vector<int>>& shape_regions,
+// somewhat optimistic. B #3M×#K: the region-masked marker basis (marker_basis with shape
+// regions). Returns #F×(#R + 1): per region RMS, then the RMS over all markers.
+Eigen::MatrixXd held_out_marker_errors(const ProportionMatch& match, const Eigen::MatrixXd& B,
                                        const WeightSolveOptions& options, int folds = 5);
 
 // Fills every frame's held_out_* fields (core/retarget.hpp) from held_out_marker_errors on the

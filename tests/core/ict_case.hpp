@@ -67,6 +67,20 @@ inline std::vector<std::string> ict_shapes_of_arkit(const std::string& column) {
   return {name};
 }
 
+// The 68 Multi-PIE landmarks (vertex indices, the same on source and target) as markers "lmI":
+// upper = brows, eyes, nose (17–47), lower = jaw line and mouth.
+inline MarkerSet ict_landmark_markers(const std::vector<int>& landmarks) {
+  MarkerSet out;
+  for (size_t i = 0; i < landmarks.size(); ++i) {
+    Marker m;
+    m.name = "lm" + std::to_string(i);
+    m.source_vertex = m.target_vertex = landmarks[i];
+    m.region = (i >= 17 && i <= 47) ? "upper" : "lower";
+    out.markers.push_back(m);
+  }
+  return out;
+}
+
 struct IctCase {
   RetargetCase c;           // target with the 33 kept shapes
   Rig oracle_target;        // the target with all 53 shapes
@@ -143,14 +157,10 @@ inline IctCase make_ict_case(int frames = 0, double scale = 1.15) {
   }
   c.truth = truth;
 
-  const std::vector<std::string> landmarks = ict_json_array(landmarks_text, "landmarks_multipie68");
-  for (size_t i = 0; i < landmarks.size(); ++i) {
-    Marker m;
-    m.name = "lm" + std::to_string(i);
-    m.source_vertex = m.target_vertex = std::stoi(landmarks[i]);
-    m.region = (i >= 17 && i <= 47) ? "upper" : "lower";
-    c.markers.markers.push_back(m);
-  }
+  std::vector<int> landmarks;
+  for (const std::string& v : ict_json_array(landmarks_text, "landmarks_multipie68"))
+    landmarks.push_back(std::stoi(v));
+  c.markers = ict_landmark_markers(landmarks);
   return out;
 }
 

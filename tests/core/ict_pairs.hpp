@@ -180,13 +180,7 @@ inline IctPair make_ict_pair(std::uint64_t seed, const IctPairOptions& o = {}) {
     truth.frames.push_back(s * (target_person + expression));
   }
   c.truth = truth;
-  for (size_t i = 0; i < d.landmarks.size(); ++i) {
-    Marker m;
-    m.name = "lm" + std::to_string(i);
-    m.source_vertex = m.target_vertex = d.landmarks[i];
-    m.region = (i >= 17 && i <= 47) ? "upper" : "lower";
-    c.markers.markers.push_back(m);
-  }
+  c.markers = ict_landmark_markers(d.landmarks);
 
   // The marker-only capture of the same performance.
   RetargetCase& mc = p.mocap;
