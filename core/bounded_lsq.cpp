@@ -339,6 +339,37 @@ void require_nonnegative(double value, const char* name) {
   }
 }
 
+// Makes a warm state consistent with other bounds than those of its last solve (a branch of an
+// exclusive group): each weight is clamped in, a weight on a bound is bound there, one strictly
+// inside is free. The factor is rebuilt when the free set changes.
+void conform_to_bounds(BoundedLsqState::Impl& s, const Eigen::VectorXd& lo,
+                       const Eigen::VectorXd& hi) {
+  bool changed = false;
+  for (Eigen::Index k = 0; k < s.w.size(); ++k) {
+    const auto i = static_cast<size_t>(k);
+    signed char status = kFree;
+    if (s.w[k] <= lo[k]) {
+      s.w[k] = lo[k];
+      status = kAtLower;
+    } else if (s.w[k] >= hi[k]) {
+      s.w[k] = hi[k];
+      status = kAtUpper;
+    }
+    if ((status == kFree) != (s.status[i] == kFree)) changed = true;
+    s.status[i] = status;
+  }
+  if (!changed) return;
+  std::vector<int> free;
+  for (int k : s.free)
+    if (s.status[static_cast<size_t>(k)] == kFree) free.push_back(k);
+  for (Eigen::Index k = 0; k < s.w.size(); ++k)
+    if (s.status[static_cast<size_t>(k)] == kFree &&
+        std::find(free.begin(), free.end(), static_cast<int>(k)) == free.end())
+      free.push_back(static_cast<int>(k));
+  s.free = std::move(free);
+  s.factor_valid = false;
+}
+
 }  // namespace
 
 BoundedLsqSolver::BoundedLsqSolver(const Eigen::MatrixXd& B, BoundedLsqOptions options)
@@ -388,8 +419,12 @@ BoundedLsqSolver::BoundedLsqSolver(const Eigen::MatrixXd& B, BoundedLsqOptions o
 
 BoundedLsqResult BoundedLsqSolver::run(const Eigen::VectorXd& bt_d, double d_squared_norm,
                                        BoundedLsqState& state, const Eigen::VectorXd* prior,
-                                       const Eigen::VectorXd* previous) const {
+                                       const Eigen::VectorXd* previous,
+                                       const Eigen::VectorXd* lower,
+                                       const Eigen::VectorXd* upper) const {
   const Eigen::Index K = num_variables();
+  const Eigen::VectorXd& lo_ = lower ? *lower : this->lo_;
+  const Eigen::VectorXd& hi_ = upper ? *upper : this->hi_;
   const bool temporal = options_.temporal > 0.0 && previous != nullptr;
   const Eigen::MatrixXd& H = temporal ? H_ : H_no_temporal_;
 
@@ -415,6 +450,7 @@ BoundedLsqResult BoundedLsqSolver::run(const Eigen::VectorXd& bt_d, double d_squ
     s.free.clear();
   }
   if (s.L.rows() != K) s.L.setZero(K, K);
+  if (lower || upper) conform_to_bounds(s, lo_, hi_);
   ActiveSet active(H, lo_, hi_, options_.dependency_tolerance, s);
   // Rank-one updates are stable, but a factor carried over thousands of frames is rebuilt now and
   // then so that rounding cannot accumulate.
@@ -466,7 +502,8 @@ BoundedLsqResult BoundedLsqSolver::solve(const Eigen::VectorXd& d, const Eigen::
     }
     s.factor_valid = false;  // run() factors the free set
   }
-  BoundedLsqResult result = run(B_.transpose() * d, d.squaredNorm(), state, prior, previous);
+  BoundedLsqResult result =
+      run(B_.transpose() * d, d.squaredNorm(), state, prior, previous, nullptr, nullptr);
   result.objective = objective(result.w, d, prior, previous);
   return result;
 }
@@ -481,6 +518,15 @@ BoundedLsqResult BoundedLsqSolver::solve(const Eigen::VectorXd& d, BoundedLsqSta
 BoundedLsqResult BoundedLsqSolver::solve_projected(const Eigen::VectorXd& bt_d,
                                                    double d_squared_norm, BoundedLsqState& state,
                                                    const Eigen::VectorXd* prior) const {
+  return solve_projected_within(bt_d, d_squared_norm, state, prior, nullptr, nullptr);
+}
+
+BoundedLsqResult BoundedLsqSolver::solve_projected_within(const Eigen::VectorXd& bt_d,
+                                                          double d_squared_norm,
+                                                          BoundedLsqState& state,
+                                                          const Eigen::VectorXd* prior,
+                                                          const Eigen::VectorXd* lower,
+                                                          const Eigen::VectorXd* upper) const {
   const Eigen::Index K = num_variables();
   require_size(&bt_d, K, "Bᵀd");
   require_size(prior, K, "prior");
@@ -491,7 +537,18 @@ BoundedLsqResult BoundedLsqSolver::solve_projected(const Eigen::VectorXd& bt_d,
   }
   const bool has_previous = !state.empty();
   const Eigen::VectorXd previous = has_previous ? state.impl_->w : Eigen::VectorXd();
-  return run(bt_d, d_squared_norm, state, prior, has_previous ? &previous : nullptr);
+  if (lower || upper) {
+    require_size(lower, K, "lower bounds");
+    require_size(upper, K, "upper bounds");
+    const Eigen::VectorXd& lo = lower ? *lower : lo_;
+    const Eigen::VectorXd& hi = upper ? *upper : hi_;
+    for (Eigen::Index k = 0; k < K; ++k)
+      if (lo[k] > hi[k] || (options_.l1 > 0.0 && lo[k] < 0.0))
+        throw InputError("BoundedLsqSolver: variable " + std::to_string(k) +
+                         " has per-solve bounds with lower > upper (or a negative lower bound "
+                         "with the l1 term)");
+  }
+  return run(bt_d, d_squared_norm, state, prior, has_previous ? &previous : nullptr, lower, upper);
 }
 
 double BoundedLsqSolver::objective(const Eigen::VectorXd& w, const Eigen::VectorXd& d,

@@ -79,6 +79,8 @@ class BoundedLsqSolver {
   const BoundedLsqOptions& options() const { return options_; }
   const Eigen::MatrixXd& matrix() const { return B_; }  // B  #rows×#K
   const Eigen::MatrixXd& gram() const { return H_; }    // H = BᵀB + (λ+μ)I  #K×#K
+  const Eigen::VectorXd& lower() const { return lo_; }  // #K bounds in use
+  const Eigen::VectorXd& upper() const { return hi_; }
 
   // One frame, stateless. d #rows; warm #K start (clamped into the box; null: cold start);
   // prior #K (null: zero); previous #K the w_{t−1} of the temporal term (null: the term is off
@@ -98,6 +100,14 @@ class BoundedLsqSolver {
                                    BoundedLsqState& state,
                                    const Eigen::VectorXd* prior = nullptr) const;
 
+  // Same with per-solve bounds (#K each; null: the solver's) in place of the solver's, e.g. a
+  // branch of an exclusive group holding some weights at 0. The warm state is conformed to them
+  // (its factor rebuilt when its free set changes). Throws InputError on wrong sizes or lo > hi.
+  BoundedLsqResult solve_projected_within(const Eigen::VectorXd& bt_d, double d_squared_norm,
+                                          BoundedLsqState& state, const Eigen::VectorXd* prior,
+                                          const Eigen::VectorXd* lower,
+                                          const Eigen::VectorXd* upper) const;
+
   // The objective above at w for data d (prior/previous null: those terms are zero).
   double objective(const Eigen::VectorXd& w, const Eigen::VectorXd& d,
                    const Eigen::VectorXd* prior = nullptr,
@@ -105,7 +115,8 @@ class BoundedLsqSolver {
 
  private:
   BoundedLsqResult run(const Eigen::VectorXd& bt_d, double d_squared_norm, BoundedLsqState& state,
-                       const Eigen::VectorXd* prior, const Eigen::VectorXd* previous) const;
+                       const Eigen::VectorXd* prior, const Eigen::VectorXd* previous,
+                       const Eigen::VectorXd* lower, const Eigen::VectorXd* upper) const;
 
   Eigen::MatrixXd B_;              // #rows×#K
   Eigen::MatrixXd H_;              // #K×#K  BᵀB + (λ+μ)I

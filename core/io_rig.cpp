@@ -67,7 +67,9 @@ Rig read_rig_obj_folder(const fs::path& neutral_obj, const fs::path& shapes_fold
   return read_rig_from_files(neutral_obj, files);
 }
 
-Rig read_rig(const fs::path& path) {
+namespace {
+
+Rig read_rig_geometry(const fs::path& path) {
   if (fs::is_directory(path)) {
     const fs::path neutral = path / "neutral.obj";
     if (!fs::exists(neutral)) throw InputError(path.string() + ": a rig folder needs neutral.obj");
@@ -80,6 +82,19 @@ Rig read_rig(const fs::path& path) {
   return read_assimp_rig(path);
 }
 
+}  // namespace
+
+void read_rig_description_beside(const fs::path& rig_path, Rig& rig) {
+  const fs::path description = rig_description_path(rig_path);
+  if (fs::exists(description)) rig.description = read_rig_description(description, rig.shape_names);
+}
+
+Rig read_rig(const fs::path& path) {
+  Rig rig = read_rig_geometry(path);
+  read_rig_description_beside(path, rig);
+  return rig;
+}
+
 void write_rig_obj_folder(const fs::path& folder, const Rig& rig) {
   rig.validate(folder.string());
   for (const std::string& name : rig.shape_names) {
@@ -89,6 +104,12 @@ void write_rig_obj_folder(const fs::path& folder, const Rig& rig) {
     }
   }
   write_obj(folder / "neutral.obj", rig.neutral);
+  // The description goes with the rig; an older one must not outlive a rig without one.
+  const fs::path description = folder / "rig.json";  // rig_description_path of the folder
+  if (!rig.description.empty())
+    write_rig_description(description, rig.description);
+  else if (fs::exists(description))
+    fs::remove(description);
   tbb::parallel_for(size_t{0}, rig.shape_names.size(), [&](size_t k) {
     write_obj(folder / "shapes" / (rig.shape_names[k] + ".obj"),
               with_positions(rig.neutral, rig.shape_positions(static_cast<int>(k))));

@@ -19,9 +19,16 @@ Rig read_rig_obj_folder(const std::filesystem::path& neutral_obj,
 //                 *.obj beside neutral.obj)
 //   .gltf / .glb  read_gltf_rig (core/io_gltf.hpp)
 //   anything else read_assimp_rig (core/io_assimp.hpp: .fbx, .dae, ...)
+// plus the rig description beside it when present (rig_description_path: FOLDER/rig.json, or
+// NAME.rig.json beside NAME.glb / NAME.fbx; core/rig_description.hpp).
 Rig read_rig(const std::filesystem::path& path);
 
-// Writes FOLDER/neutral.obj and FOLDER/shapes/NAME.obj (full positions) atomically. Throws
+// Sets rig.description from the file rig_description_path(rig_path) when it exists (its shape
+// names checked against the rig's).
+void read_rig_description_beside(const std::filesystem::path& rig_path, Rig& rig);
+
+// Writes FOLDER/neutral.obj and FOLDER/shapes/NAME.obj (full positions) atomically, and
+// FOLDER/rig.json when the rig's description is not empty (else removes an older one). Throws
 // InputError naming the shape whose name cannot be a file name.
 void write_rig_obj_folder(const std::filesystem::path& folder, const Rig& rig);
 

@@ -119,6 +119,7 @@ RetargetCase read_case(const fs::path& dir) {
   }
 
   c.target = read_rig_obj_folder(dir / "target" / "neutral.obj", dir / "target" / "shapes");
+  read_rig_description_beside(dir / "target", c.target);
   const fs::path regions = dir / "regions.json";
   if (fs::exists(regions)) {
     c.target.regions = read_regions_json(regions);

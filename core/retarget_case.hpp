@@ -4,6 +4,8 @@
 //                                     (or source/animation.glb, or source/markers.csv / .trc)
 //   case/target/neutral.obj           target rest pose
 //   case/target/shapes/NAME.obj       one full mesh per blendshape (delta = shape − neutral)
+//   case/target/rig.json              the rig description: per-shape limits, gains, exclusive
+//                                     and symmetry relations (optional; core/rig_description.hpp)
 //   case/regions.json                 per-vertex regions of the target (optional)
 //   case/markers.json                 source ↔ target correspondences with regions
 //   case/truth/frame_0001.obj         ground-truth target frames, when known

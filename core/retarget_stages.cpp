@@ -12,6 +12,7 @@
 #include "core/mesh_topology.hpp"
 #include "core/retarget_options.hpp"
 #include "core/rigid_fit.hpp"
+#include "core/shape_weights.hpp"
 
 namespace fg {
 namespace {
@@ -28,26 +29,11 @@ void require_neutral_frame(int neutral_frame, int frames) {
                      " is out of range (the source has " + std::to_string(frames) + " frames)");
 }
 
-// Bounded solve of every frame of D (#rows×#F) with basis B (#rows×#K); zero columns stay out.
+// Bounded solve of every frame of D (#rows×#F) with basis B (#rows×#K, the shapes of `rig`),
+// within the limits of the rig's description.
 Eigen::MatrixXd solve_all_frames(const Eigen::MatrixXd& B, const Eigen::MatrixXd& D,
-                                 const WeightSolveOptions& o) {
-  std::vector<int> live;
-  for (Eigen::Index k = 0; k < B.cols(); ++k)
-    if (B.col(k).squaredNorm() > 0) live.push_back(static_cast<int>(k));
-  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(D.cols(), B.cols());
-  if (live.empty()) return W;
-  Eigen::MatrixXd B_live(B.rows(), static_cast<Eigen::Index>(live.size()));
-  for (size_t j = 0; j < live.size(); ++j)
-    B_live.col(static_cast<Eigen::Index>(j)) = B.col(live[j]);
-  const double mean_diagonal = B_live.colwise().squaredNorm().mean();
-  BoundedLsqOptions bo;
-  bo.l2 = o.l2 * mean_diagonal;
-  bo.temporal = o.temporal * mean_diagonal;
-  const BoundedLsqSolver solver(B_live, bo);
-  const BoundedLsqBatchResult batch = solve_bounded_lsq_batch(solver, D);
-  for (size_t j = 0; j < live.size(); ++j)
-    W.col(live[j]) = batch.W.col(static_cast<Eigen::Index>(j));
-  return W;
+                                 const WeightSolveOptions& o, const Rig& rig) {
+  return solve_shape_weights(B, D, o, resolve_shape_relations(rig.description, rig.shape_names));
 }
 
 std::string frame_tag(int frame_number) {
@@ -393,7 +379,7 @@ Eigen::MatrixXd solve_marker_weights(const ProportionMatch& m, const Rig& deform
                                      const std::vector<std::vector<int>>& shape_regions,
                                      const WeightSolveOptions& options) {
   return solve_all_frames(marker_basis(deformed, m.marker_vertices, m.regions, shape_regions), m.D,
-                          options);
+                          options, deformed);
 }
 
 DenseSource dense_source(const ProportionMatch& m, const Rig& target, const Rig& deformed) {
@@ -439,7 +425,7 @@ Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const Rig& deforme
   for (int k = 0; k < deformed.num_shapes(); ++k)
     B.col(k) =
         Eigen::Map<const Eigen::VectorXd>(deformed.deltas[static_cast<size_t>(k)].data(), rows);
-  return solve_all_frames(B, dense.D, options);
+  return solve_all_frames(B, dense.D, options, deformed);
 }
 
 Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const ProportionMatch& m,

@@ -17,6 +17,7 @@
 
 #include "core/animation.hpp"
 #include "core/retarget.hpp"
+#include "core/shape_weights.hpp"
 
 namespace fg {
 
@@ -84,12 +85,9 @@ Rig deform_rig(const ProportionMatch& match, const Rig& target_with_regions);
 std::vector<RegionExpressionSpace> compare_region_spaces(const ProportionMatch& match,
                                                          const Rig& deformed, double variance_kept);
 
-// Stage 3 (and 5): bounded solves of every frame, W #F×#K. λ, μ are relative to the mean
-// diagonal of BᵀB. Shapes whose column is zero keep weight 0.
-struct WeightSolveOptions {
-  double l2 = 1e-6;
-  double temporal = 0.0;
-};
+// Stage 3 (and 5): bounded solves of every frame, W #F×#K (solve_shape_weights,
+// core/shape_weights.hpp: within the limits of the deformed rig's description; shapes whose
+// column is zero keep their rest weight, 0).
 WeightSolveOptions weight_solve_options(const RetargetOptions& options);
 
 // At the markers, each shape acting on the markers of its regions (shape_regions, #K lists).

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/mesh.hpp"
+#include "core/rig_description.hpp"
 
 namespace fg {
 
@@ -22,10 +23,14 @@ struct Regions {
 };
 
 struct Rig {
-  Mesh neutral;                         // rest pose
-  std::vector<std::string> shape_names; // #K unique names
-  std::vector<Positions> deltas;        // #K, each #V×3: shape − neutral
-  Regions regions;                      // optional (names empty when absent)
+  Mesh neutral;                          // rest pose
+  std::vector<std::string> shape_names;  // #K unique names
+  std::vector<Positions> deltas;         // #K, each #V×3: shape − neutral
+  Regions regions;                       // optional (names empty when absent)
+  // Limits, gains and relations of the shapes, by name (core/rig_description.hpp; read from
+  // the rig.json beside the rig). Shapes it does not name (e.g. supplemental ones) take the
+  // defaults: weights in [0, 1].
+  RigDescription description;
 
   int num_shapes() const { return static_cast<int>(deltas.size()); }
   int num_vertices() const { return neutral.num_vertices(); }

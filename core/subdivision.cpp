@@ -111,6 +111,7 @@ Rig subdivide_rig(const Rig& rig, const SubdivisionOptions& options) {
   Rig out;
   out.neutral = op.refine(rig.neutral.V);
   out.shape_names = rig.shape_names;
+  out.description = rig.description;
   out.deltas.reserve(rig.deltas.size());
   for (const Positions& delta : rig.deltas) out.deltas.push_back(op.S * delta);
   if (!rig.regions.empty()) {

@@ -192,6 +192,7 @@ Rig warp_rig(const TpsWarp& warp, const Rig& rig) {
   out.neutral = with_positions(rig.neutral, apply_tps(warp, rig.neutral.V));
   out.shape_names = rig.shape_names;
   out.regions = rig.regions;
+  out.description = rig.description;
   // Allocated here, first written inside the parallel loop (no serial zero fill).
   out.deltas.assign(static_cast<size_t>(K), Positions());
   for (int k = 0; k < K; ++k) out.deltas[static_cast<size_t>(k)].resize(V, 3);

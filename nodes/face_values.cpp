@@ -34,6 +34,17 @@ void hash_regions(Hasher& h, const fg::Regions& r) {
   h.array(r.vertex_region);
 }
 
+void hash_description(Hasher& h, const fg::RigDescription& d) {
+  h.boolean(d.default_relations).u64(d.shapes.size());
+  for (const auto& [name, l] : d.shapes)
+    h.string(name).f64(l.min).f64(l.max).f64(l.multiplier).f64(l.offset);
+  h.u64(d.exclusive.size());
+  for (const auto& group : d.exclusive) hash_strings(h, group);
+  h.u64(d.symmetry.size());
+  for (const fg::SymmetryPair& s : d.symmetry) h.string(s.left).string(s.right).f64(s.weight);
+  hash_strings(h, d.inactive);
+}
+
 void hash_markers(Hasher& h, const fg::MarkerSet& set) {
   h.u64(set.markers.size());
   for (const fg::Marker& m : set.markers)
@@ -74,6 +85,7 @@ void ValueTraits<fg::Rig>::hash(Hasher& h, const fg::Rig& r) {
   hash_strings(h, r.shape_names);
   for (const fg::Positions& d : r.deltas) hash_matrix(h, d);
   hash_regions(h, r.regions);
+  hash_description(h, r.description);
 }
 std::size_t ValueTraits<fg::Rig>::byte_size(const fg::Rig& r) {
   return ValueTraits<fg::Mesh>::byte_size(r.neutral) + strings_bytes(r.shape_names) +

@@ -48,9 +48,18 @@ class LoadRig final : public graph::Node {
                             "targets, or an .fbx/.dae with blendshapes")
                   .hint("file:*.gltf *.glb *.fbx *.dae|folder")
                   .track_file());
+    add_param(ParamSpec::path("description", "")
+                  .describe("the rig description: per-shape limits and gains, exclusive and "
+                            "symmetry relations (JSON); empty: FOLDER/rig.json or NAME.rig.json "
+                            "beside the rig, when present")
+                  .hint("file:*.json")
+                  .track_file());
   }
   void compute(ComputeContext& ctx) const override {
-    ctx.output("rig", read_rig(required_path(ctx, "path")));
+    Rig rig = read_rig(required_path(ctx, "path"));
+    const std::string& description = ctx.param_as<std::string>("description");
+    if (!description.empty()) rig.description = read_rig_description(description, rig.shape_names);
+    ctx.output("rig", std::move(rig));
   }
 };
 
@@ -180,7 +189,8 @@ void register_load_nodes(graph::Registry& registry) {
   registry.register_node<LoadRig>(
       {kLoadRig, "Load", 1,
        "Reads a blendshape rig: a folder of OBJs, glTF 2.0 morph targets, or FBX/DAE "
-       "blendshapes."});
+       "blendshapes, with its description (rig.json: per-shape limits, relations) when "
+       "present."});
   registry.register_node<LoadAnimation>(
       {kLoadAnimation, "Load", 1,
        "Reads a source (or ground-truth) animation: OBJ sequence, glTF weights animation or "

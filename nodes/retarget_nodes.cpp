@@ -117,7 +117,9 @@ class NnlsSolve final : public graph::Node {
     add_input<Rig>("target", "the target rig (needed by a dense fit)").optional = true;
     add_input<SupplementInfo>("supplement", "Shell Sculpt's result: fit = auto follows its options")
         .optional = true;
-    add_output<Weights>("weights", "one row per frame, in [0, 1], named after the rig's shapes");
+    add_output<Weights>("weights",
+                        "one row per frame, named after the rig's shapes, within their limits "
+                        "([0, 1] unless the rig's description says otherwise)");
     for (ParamSpec& spec : option_params({RetargetStage::Solve})) add_param(std::move(spec));
     add_param(ParamSpec::choice("fit", {"auto", "markers", "dense"}, "auto")
                   .describe("markers: fit the marker motion (the paper); dense: fit every target "

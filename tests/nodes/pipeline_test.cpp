@@ -4,12 +4,14 @@
 
 #include <cstdlib>
 
+#include "core/atomic_file.hpp"
 #include "core/io_animation.hpp"
 #include "core/io_gltf.hpp"
 #include "core/io_rig.hpp"
 #include "core/io_weights.hpp"
 #include "core/retarget.hpp"
 #include "core/retarget_case.hpp"
+#include "core/rig_description.hpp"
 #include "nodes/face_values.hpp"
 #include "sample_graph.hpp"
 #include "tests/core/gltf_validator.hpp"
@@ -201,6 +203,36 @@ TEST(NodesPipeline, LoadAnimationFramesAndOptional) {
   EXPECT_FALSE(run.evaluator.evaluate(g.plug("SourceAnimation.animation")).ok());
   g.set_param(g.id("Truth"), "path", std::string("no/such/truth"));
   EXPECT_EQ(run.get<Animation>("Truth.animation").num_frames(), 0);
+}
+
+TEST(NodesPipeline, LoadRigDescriptionLimitsTheSolve) {
+  SampleRun run;
+  graph::Graph& g = *run.graph;
+  const Weights base = run.get<Weights>("BaseSolve.weights");
+  // The shape the sample drives hardest, capped well under its peak.
+  Eigen::Index busiest = 0;
+  base.W.colwise().maxCoeff().maxCoeff(&busiest);
+  const std::string shape = base.shape_names[static_cast<size_t>(busiest)];
+  const double peak = base.W.col(busiest).maxCoeff();
+  ASSERT_GT(peak, 0.2);
+  const fs::path file = sample_root() / "out" / "limits.rig.json";
+  RigDescription d;
+  d.shapes[shape] = {0.0, 0.5 * peak, 1.0, 0.0};
+  write_rig_description(file, d);
+  g.set_param(g.id("TargetRig"), "description", file.string());
+  EXPECT_EQ(run.get<Rig>("TargetRig.rig").description, d);
+  EXPECT_EQ(run.get<Rig>("Match.deformed").description, d);
+  const Weights limited = run.get<Weights>("BaseSolve.weights");
+  EXPECT_EQ(limited.W.col(busiest).maxCoeff(), 0.5 * peak);
+  EXPECT_LE(limited.W.maxCoeff(), 1.0);
+
+  write_file_atomically(file, std::string("{\"shapes\": {\"noSuchShape\": {\"max\": 2}}}"));
+  g.refresh_files();
+  const graph::EvalResult r = run.evaluator.evaluate(g.plug("BaseSolve.weights"));
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.failed_node, "TargetRig");
+  EXPECT_NE(r.cause.find("limits.rig.json"), std::string::npos) << r.cause;
+  EXPECT_NE(r.cause.find("noSuchShape"), std::string::npos) << r.cause;
 }
 
 TEST(NodesPipeline, FailureNamesTheNode) {

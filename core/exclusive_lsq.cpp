@@ -1,0 +1,165 @@
+#include "core/exclusive_lsq.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "core/error.hpp"
+
+namespace fg {
+
+std::vector<int> violated_groups(const Eigen::VectorXd& w,
+                                 const std::vector<std::vector<int>>& groups) {
+  std::vector<int> out;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    int above = 0;
+    for (int k : groups[g]) above += w[k] > 0.0;
+    if (above >= 2) out.push_back(static_cast<int>(g));
+  }
+  return out;
+}
+
+namespace {
+
+struct Search {
+  Search(const BoundedLsqSolver& solver_, const Eigen::VectorXd& bt_d_, double d_squared_norm_,
+         const std::vector<std::vector<int>>& groups_, const Eigen::VectorXd* prior_,
+         const ExclusiveOptions& options_, Eigen::VectorXd lower_, const BoundedLsqState& start_)
+      : solver(solver_),
+        bt_d(bt_d_),
+        d_squared_norm(d_squared_norm_),
+        groups(groups_),
+        prior(prior_),
+        options(options_),
+        lower(std::move(lower_)),
+        start(start_) {}
+
+  const BoundedLsqSolver& solver;
+  const Eigen::VectorXd& bt_d;
+  double d_squared_norm;
+  const std::vector<std::vector<int>>& groups;
+  const Eigen::VectorXd* prior;
+  const ExclusiveOptions& options;
+  Eigen::VectorXd lower;
+  // Every relaxation starts from the incoming state: its weights are the previous frame's, which
+  // the temporal term pulls towards.
+  const BoundedLsqState& start;
+
+  ExclusiveResult out;
+  BoundedLsqState best_state;
+  bool found = false;
+
+  BoundedLsqResult relax(BoundedLsqState& state, const Eigen::VectorXd& upper) {
+    ++out.relaxations;
+    state = start;
+    return solver.solve_projected_within(bt_d, d_squared_norm, state, prior, &lower, &upper);
+  }
+
+  void offer(const BoundedLsqResult& r, const BoundedLsqState& state, bool proven) {
+    if (!proven) out.proven_optimal = false;
+    if (!found || r.objective < out.result.objective) {
+      out.result = r;
+      best_state = state;
+      found = true;
+    }
+  }
+
+  // Children of a node that violates group g: member m kept, the others held at ≤ 0.
+  std::vector<Eigen::VectorXd> branches(const Eigen::VectorXd& upper, const Eigen::VectorXd& w,
+                                        int g) const {
+    std::vector<int> members = groups[static_cast<size_t>(g)];
+    // Largest weight first: a good incumbent early prunes the rest.
+    std::stable_sort(members.begin(), members.end(), [&](int a, int b) { return w[a] > w[b]; });
+    std::vector<Eigen::VectorXd> out_branches;
+    for (int keep : members) {
+      Eigen::VectorXd child = upper;
+      bool possible = true;
+      for (int k : groups[static_cast<size_t>(g)]) {
+        if (k == keep) continue;
+        if (lower[k] > 0.0) possible = false;
+        child[k] = std::min(child[k], 0.0);
+      }
+      if (possible) out_branches.push_back(std::move(child));
+    }
+    return out_branches;
+  }
+
+  void visit(const Eigen::VectorXd& upper, int depth) {
+    BoundedLsqState state;
+    const BoundedLsqResult r = relax(state, upper);
+    if (depth == 0) out.relaxed_objective = r.objective;
+    if (found && r.objective >= out.result.objective) return;  // pruned: cannot do better
+    const std::vector<int> violated = violated_groups(r.w, groups);
+    if (violated.empty()) {
+      offer(r, state, true);
+      return;
+    }
+    if (depth >= options.max_branch_depth) {
+      greedy(std::move(state), upper, r);
+      return;
+    }
+    // Branch on the violated group whose runner-up weight is largest (the most contested).
+    int pick = violated.front();
+    double contested = -1;
+    for (int g : violated) {
+      std::vector<double> ws;
+      for (int k : groups[static_cast<size_t>(g)]) ws.push_back(r.w[k]);
+      std::sort(ws.rbegin(), ws.rend());
+      if (ws[1] > contested) contested = ws[1], pick = g;
+    }
+    const std::vector<Eigen::VectorXd> children = branches(upper, r.w, pick);
+    if (children.empty())
+      throw InputError("exclusive group " + std::to_string(pick) +
+                       ": more than one member has a lower bound above 0");
+    for (const Eigen::VectorXd& child : children) visit(child, depth + 1);
+  }
+
+  // Beyond depth k: keep each violated group's largest weight until none is violated.
+  void greedy(BoundedLsqState state, Eigen::VectorXd upper, BoundedLsqResult r) {
+    for (size_t round = 0; round <= groups.size(); ++round) {
+      const std::vector<int> violated = violated_groups(r.w, groups);
+      if (violated.empty()) {
+        offer(r, state, false);
+        return;
+      }
+      for (int g : violated) {
+        const std::vector<Eigen::VectorXd> children = branches(upper, r.w, g);
+        if (children.empty())
+          throw InputError("exclusive group " + std::to_string(g) +
+                           ": more than one member has a lower bound above 0");
+        upper = children.front();
+      }
+      r = relax(state, upper);
+    }
+  }
+};
+
+}  // namespace
+
+ExclusiveResult solve_exclusive_frame(const BoundedLsqSolver& solver, const Eigen::VectorXd& bt_d,
+                                      double d_squared_norm,
+                                      const std::vector<std::vector<int>>& groups,
+                                      BoundedLsqState& state, const Eigen::VectorXd* prior,
+                                      const ExclusiveOptions& options, const Eigen::VectorXd* lower,
+                                      const Eigen::VectorXd* upper) {
+  const int K = solver.num_variables();
+  for (const auto& group : groups)
+    for (int k : group)
+      if (k < 0 || k >= K)
+        throw InputError("exclusive group: variable " + std::to_string(k) + " is out of range (" +
+                         std::to_string(K) + " variables)");
+  const BoundedLsqState start = state;
+  Search search(solver, bt_d, d_squared_norm, groups, prior, options,
+                lower ? *lower : solver.lower(), start);
+  search.visit(upper ? *upper : solver.upper(), 0);
+  ExclusiveResult out = std::move(search.out);
+  if (!out.proven_optimal) {
+    const double f = out.result.objective;
+    out.gap_bound = (f - out.relaxed_objective) / std::max(std::abs(f), 1e-300);
+  }
+  state = std::move(search.best_state);
+  return out;
+}
+
+}  // namespace fg

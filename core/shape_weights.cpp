@@ -1,0 +1,242 @@
+#include "core/shape_weights.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "core/bounded_lsq.hpp"
+#include "core/error.hpp"
+#include "core/exclusive_lsq.hpp"
+#include "core/spacetime_lsq.hpp"
+
+namespace fg {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+void require_option(bool ok, const char* what) {
+  if (!ok) throw InputError(std::string("weight solve: ") + what);
+}
+
+// The solve over the live shapes (#n): output weights u with bounds, gains folded in, symmetry
+// as extra rows, per frame and then optionally in spacetime.
+struct LiveProblem {
+  MatrixXd B;                            // #rows'×#n (symmetry rows appended)
+  MatrixXd D;                            // #rows'×#F
+  VectorXd lower, upper, offset;         // #n
+  std::vector<std::vector<int>> groups;  // exclusive groups over live indices
+  Eigen::Index data_rows = 0;            // the rows of B before the symmetry rows
+  BoundedLsqOptions bo;
+};
+
+// Frame-by-frame solve (exclusive search when groups are given). Chunks of 128 frames run in
+// parallel, each warm-started in order (a temporal term chains the whole shot); the split depends
+// on the frame count only.
+MatrixXd solve_frames(const LiveProblem& p, const WeightSolveOptions& o, WeightSolveReport& rep) {
+  const BoundedLsqSolver solver(p.B, p.bo);
+  const Eigen::Index F = p.D.cols(), n = p.B.cols();
+  MatrixXd W(n, F);
+  const Eigen::Index chunk = p.bo.temporal > 0 ? std::max<Eigen::Index>(F, 1) : 128;
+  const Eigen::Index chunks = (F + chunk - 1) / chunk;
+  std::vector<WeightSolveReport> reports(static_cast<size_t>(chunks));
+  const bool prior = p.bo.l2 > 0 && p.offset.any();
+  ExclusiveOptions eo;
+  eo.max_branch_depth = o.max_branch_depth;
+  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, chunks, 1), [&](const auto& range) {
+    for (Eigen::Index c = range.begin(); c != range.end(); ++c) {
+      const Eigen::Index first = c * chunk, count = std::min(chunk, F - first);
+      const MatrixXd BtD = p.B.transpose() * p.D.middleCols(first, count);
+      BoundedLsqState state;
+      WeightSolveReport& r = reports[static_cast<size_t>(c)];
+      for (Eigen::Index f = first; f < first + count; ++f) {
+        const double norm = p.D.col(f).squaredNorm();
+        const VectorXd bt_d = BtD.col(f - first);
+        if (p.groups.empty()) {
+          W.col(f) = solver.solve_projected(bt_d, norm, state, prior ? &p.offset : nullptr).w;
+          continue;
+        }
+        const ExclusiveResult e = solve_exclusive_frame(solver, bt_d, norm, p.groups, state,
+                                                        prior ? &p.offset : nullptr, eo);
+        W.col(f) = e.result.w;
+        r.relaxations += e.relaxations;
+        if (!e.proven_optimal) {
+          ++r.frames_not_proven;
+          r.worst_gap_bound = std::max(r.worst_gap_bound, e.gap_bound);
+        }
+      }
+    }
+  });
+  for (const WeightSolveReport& r : reports) {
+    rep.relaxations += r.relaxations;
+    rep.frames_not_proven += r.frames_not_proven;
+    rep.worst_gap_bound = std::max(rep.worst_gap_bound, r.worst_gap_bound);
+  }
+  return W;
+}
+
+int count_violations(const MatrixXd& W, const std::vector<std::vector<int>>& groups) {
+  int count = 0;
+  for (Eigen::Index f = 0; f < W.cols(); ++f)
+    count += static_cast<int>(violated_groups(W.col(f), groups).size());
+  return count;
+}
+
+// The whole shot as one problem, warm-started from the per-frame solution W0 (#n×#F), with each
+// exclusive group's losing members of W0 held at 0.
+MatrixXd solve_smooth(const LiveProblem& p, const WeightSolveOptions& o, double scale,
+                      const MatrixXd& W0, WeightSolveReport& rep) {
+  const Eigen::Index F = p.D.cols(), n = p.B.cols();
+  SpacetimeProblem sp;
+  sp.H = p.B.transpose() * p.B;
+  sp.H.diagonal().array() += p.bo.l2;
+  sp.G = p.B.transpose() * p.D;
+  if (p.bo.l2 > 0 && p.offset.any()) sp.G.colwise() += p.bo.l2 * p.offset;
+  sp.constant = 0.5 * p.D.squaredNorm();
+  // Each shape smoothed relative to its own curvature: one cutoff frequency for all of them
+  // (a shape that barely moves the rows is not smoothed more than one that moves them a lot).
+  sp.smoothing_scale = p.B.topRows(p.data_rows).colwise().squaredNorm().transpose() / scale;
+  sp.lower = p.lower.replicate(1, F);
+  sp.upper = p.upper.replicate(1, F);
+  auto hold_losers = [&](const MatrixXd& W) {
+    for (Eigen::Index f = 0; f < F; ++f)
+      for (const std::vector<int>& group : p.groups) {
+        int winner = -1;
+        for (int k : group)
+          if (W(k, f) > 0 && (winner < 0 || W(k, f) > W(winner, f))) winner = k;
+        if (winner < 0) continue;
+        for (int k : group)
+          if (k != winner) sp.upper(k, f) = std::min(sp.upper(k, f), 0.0);
+      }
+  };
+  hold_losers(W0);
+  SpacetimeOptions so;
+  so.second_difference = o.smoothing * scale;
+  so.first_difference = o.smoothing_first * scale;
+  so.tolerance = o.tolerance;
+  SpacetimeResult r;
+  MatrixXd warm = W0;
+  for (int round = 0;; ++round) {
+    warm = warm.cwiseMax(sp.lower).cwiseMin(sp.upper);
+    r = o.lookahead < 0 ? solve_spacetime_lsq(sp, so, &warm)
+                        : solve_spacetime_causal(sp, so, o.lookahead);
+    rep.newton_iterations += r.iterations;
+    ++rep.smooth_rounds;
+    // Groups the smooth solve activated twice keep their larger weight, and it runs again (each
+    // round holds at least one more weight at 0; a few rounds in practice).
+    if (p.groups.empty() || count_violations(r.W, p.groups) == 0 || round > n) break;
+    hold_losers(r.W);
+    warm = r.W;
+  }
+  rep.kkt_residual = r.kkt_residual;
+  (void)n;
+  return r.W;
+}
+
+}  // namespace
+
+Eigen::MatrixXd solve_shape_weights(const Eigen::MatrixXd& B, const Eigen::MatrixXd& D,
+                                    const WeightSolveOptions& o, const ShapeRelations& relations,
+                                    WeightSolveReport* report) {
+  const Eigen::Index K = B.cols();
+  if (relations.size() != K)
+    throw InputError("weight solve: limits for " + std::to_string(relations.size()) +
+                     " shapes, the basis has " + std::to_string(K));
+  require_option(o.symmetry >= 0 && std::isfinite(o.symmetry), "symmetry must be >= 0");
+  require_option(o.smoothing >= 0 && std::isfinite(o.smoothing), "smoothing must be >= 0");
+  require_option(o.smoothing_first >= 0 && std::isfinite(o.smoothing_first),
+                 "smoothing_first must be >= 0");
+  require_option(o.max_branch_depth >= 0, "max_branch_depth must be >= 0");
+  WeightSolveReport local;
+  WeightSolveReport& rep = report ? *report : local;
+  rep = {};
+  // A shape that cannot move the rows, or is inactive, rests at its gain offset (the output of
+  // a zero fitted weight), inside its limits.
+  const VectorXd rest = relations.offset.cwiseMax(relations.lower).cwiseMin(relations.upper);
+  std::vector<int> live;
+  std::vector<int> live_index(static_cast<size_t>(K), -1);
+  for (Eigen::Index k = 0; k < K; ++k)
+    if (B.col(k).squaredNorm() > 0 && relations.active[static_cast<size_t>(k)] &&
+        relations.lower[k] < relations.upper[k]) {
+      live_index[static_cast<size_t>(k)] = static_cast<int>(live.size());
+      live.push_back(static_cast<int>(k));
+    }
+  MatrixXd W = rest.transpose().replicate(D.cols(), 1);
+  if (live.empty()) return W;
+  const Eigen::Index n = static_cast<Eigen::Index>(live.size());
+  LiveProblem p;
+  p.B.resize(B.rows(), n);
+  for (Eigen::Index j = 0; j < n; ++j) p.B.col(j) = B.col(live[static_cast<size_t>(j)]);
+  const double mean_diagonal = p.B.colwise().squaredNorm().mean();
+  p.bo.l2 = o.l2 * mean_diagonal;
+  p.bo.temporal = o.temporal * mean_diagonal;
+
+  if (o.exclusive)
+    for (const std::vector<int>& group : relations.exclusive) {
+      std::vector<int> members;
+      for (int k : group)
+        if (live_index[static_cast<size_t>(k)] >= 0)
+          members.push_back(live_index[static_cast<size_t>(k)]);
+      if (members.size() >= 2) p.groups.push_back(std::move(members));
+    }
+  std::vector<ShapeRelations::Symmetry> pairs;
+  if (o.symmetry > 0)
+    for (const ShapeRelations::Symmetry& s : relations.symmetry) {
+      const int a = live_index[static_cast<size_t>(s.left)],
+                b = live_index[static_cast<size_t>(s.right)];
+      if (a >= 0 && b >= 0 && s.weight > 0) pairs.push_back({a, b, s.weight});
+    }
+  const bool smooth = o.smoothing > 0 || o.smoothing_first > 0;
+
+  if (relations.default_limits() && p.groups.empty() && pairs.empty() && !smooth) {
+    // The plain solve, bit for bit.
+    const BoundedLsqSolver solver(p.B, p.bo);
+    const BoundedLsqBatchResult batch = solve_bounded_lsq_batch(solver, D);
+    for (Eigen::Index j = 0; j < n; ++j) W.col(live[static_cast<size_t>(j)]) = batch.W.col(j);
+    return W;
+  }
+
+  // Gains folded in: B w = B diag(1/m) (u − offset). Held shapes move their part into the data,
+  // at their fitted weight (rest − offset) / m.
+  VectorXd held_fitted = (rest - relations.offset).cwiseQuotient(relations.multiplier);
+  p.offset.resize(n);
+  p.lower.resize(n);
+  p.upper.resize(n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const int k = live[static_cast<size_t>(j)];
+    p.B.col(j) /= relations.multiplier[k];
+    p.offset[j] = relations.offset[k];
+    p.lower[j] = relations.lower[k];
+    p.upper[j] = relations.upper[k];
+    held_fitted[k] = 0;  // solved, not held
+  }
+  p.bo.lower_bounds = p.lower;
+  p.bo.upper_bounds = p.upper;
+  const Eigen::Index rows = B.rows(), extra = static_cast<Eigen::Index>(pairs.size());
+  p.data_rows = rows;
+  p.D.resize(rows + extra, D.cols());
+  p.D.topRows(rows) = D;
+  p.D.topRows(rows).colwise() += p.B * p.offset - B * held_fitted;
+  p.D.bottomRows(extra).setZero();
+  if (extra > 0) {  // symmetry: rows √(s·weight)·(e_a − e_b), data 0
+    p.B.conservativeResize(rows + extra, n);
+    p.B.bottomRows(extra).setZero();
+    for (Eigen::Index i = 0; i < extra; ++i) {
+      const auto& s = pairs[static_cast<size_t>(i)];
+      const double root = std::sqrt(o.symmetry * mean_diagonal * s.weight);
+      p.B(rows + i, s.left) = root;
+      p.B(rows + i, s.right) = -root;
+    }
+  }
+  MatrixXd W_live = solve_frames(p, o, rep);
+  if (smooth) W_live = solve_smooth(p, o, mean_diagonal, W_live, rep);
+  if (!p.groups.empty()) rep.exclusive_violations = count_violations(W_live, p.groups);
+  for (Eigen::Index j = 0; j < n; ++j)
+    W.col(live[static_cast<size_t>(j)]) = W_live.row(j).transpose();
+  return W;
+}
+
+}  // namespace fg

@@ -1,0 +1,337 @@
+#include "core/spacetime_lsq.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace fg {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+// The temporal matrix T (#F×#F, pentadiagonal) of s₂ D₂ᵀD₂ + s₁ D₁ᵀD₁ by its diagonals:
+// t0[f] = T(f, f), t1[f] = T(f, f−1), t2[f] = T(f, f−2).
+struct Temporal {
+  VectorXd t0, t1, t2;
+  VectorXd c;  // #K per-shape factors
+
+  Temporal(Eigen::Index F, double s2, double s1, const VectorXd& scale, Eigen::Index K)
+      : t0(VectorXd::Zero(F)),
+        t1(VectorXd::Zero(F)),
+        t2(VectorXd::Zero(F)),
+        c(scale.size() ? scale : VectorXd::Ones(K)) {
+    for (Eigen::Index r = 1; r + 1 < F; ++r) {  // rows (1, −2, 1) at r−1, r, r+1
+      t0[r - 1] += s2;
+      t0[r] += 4 * s2;
+      t0[r + 1] += s2;
+      t1[r] -= 2 * s2;
+      t1[r + 1] -= 2 * s2;
+      t2[r + 1] += s2;
+    }
+    for (Eigen::Index f = 1; f < F; ++f) {  // rows (−1, 1) at f−1, f
+      t0[f - 1] += s1;
+      t0[f] += s1;
+      t1[f] -= s1;
+    }
+  }
+
+  // Out += T applied along time to every row of W (#K×#F).
+  void apply_add(const MatrixXd& W, MatrixXd& out) const {
+    const Eigen::Index F = W.cols();
+    for (Eigen::Index f = 0; f < F; ++f) {
+      VectorXd sum = t0[f] * W.col(f);
+      if (f >= 1) sum += t1[f] * W.col(f - 1);
+      if (f + 1 < F) sum += t1[f + 1] * W.col(f + 1);
+      if (f >= 2) sum += t2[f] * W.col(f - 2);
+      if (f + 2 < F) sum += t2[f + 2] * W.col(f + 2);
+      out.col(f) += c.cwiseProduct(sum);
+    }
+  }
+};
+
+// ∇f(W) = H W + W T − G.
+MatrixXd gradient(const SpacetimeProblem& p, const Temporal& t, const MatrixXd& W) {
+  MatrixXd g = p.H * W;
+  t.apply_add(W, g);
+  g -= p.G;
+  return g;
+}
+
+// f(W) from its gradient: ½⟨W, ∇f + G⟩ − ⟨G, W⟩ + c = ½⟨W, ∇f − G⟩ + c.
+double objective_from_gradient(const SpacetimeProblem& p, const MatrixXd& W, const MatrixXd& g) {
+  return 0.5 * (W.cwiseProduct(g - p.G)).sum() + p.constant;
+}
+
+double projected_gradient_norm(const SpacetimeProblem& p, const MatrixXd& W, const MatrixXd& g) {
+  double worst = 0.0;
+  for (Eigen::Index i = 0; i < W.size(); ++i) {
+    double c = g.data()[i];
+    if (W.data()[i] <= p.lower.data()[i]) c = std::min(c, 0.0);
+    if (W.data()[i] >= p.upper.data()[i]) c = std::max(c, 0.0);
+    worst = std::max(worst, std::abs(c));
+  }
+  return worst;
+}
+
+// The reduced Newton system A_II d = b on the free variables of every frame, A = I⊗H + T⊗I,
+// factored block by block: L_ff (n_f×n_f) and L_f,f−1 (n_f×n_{f−1}) are stored; L_f,f−2 =
+// t2 E L_{f−2,f−2}^{−T} (E selects the shapes free in both frames) is formed when needed.
+class BandedNewton {
+ public:
+  BandedNewton(const MatrixXd& H, const Temporal& t) : H_(H), t_(t) {}
+
+  // free[f]: the free shapes of frame f, ascending. Returns false if a block is not positive
+  // definite (cannot happen for H ≻ 0; reported rather than trusted).
+  bool factor(const std::vector<std::vector<int>>& free) {
+    free_ = &free;
+    const size_t F = free.size();
+    diag_.resize(F);
+    sub_.resize(F);
+    const Eigen::Index K = H_.rows();
+    position_.assign(F * static_cast<size_t>(K), -1);
+    for (size_t f = 0; f < F; ++f)
+      for (size_t i = 0; i < free[f].size(); ++i)
+        position_[f * static_cast<size_t>(K) + static_cast<size_t>(free[f][i])] =
+            static_cast<int>(i);
+    MatrixXd X_t, Y_t, S;
+    for (size_t f = 0; f < F; ++f) {
+      const std::vector<int>& ff = free[f];
+      const auto n = static_cast<Eigen::Index>(ff.size());
+      S.resize(n, n);
+      for (Eigen::Index i = 0; i < n; ++i)
+        for (Eigen::Index j = 0; j < n; ++j) S(i, j) = H_(ff[size_t(i)], ff[size_t(j)]);
+      for (Eigen::Index i = 0; i < n; ++i) S(i, i) += t_.t0[Eigen::Index(f)] * t_.c[ff[size_t(i)]];
+      // X = L_f,f−2 (as its transpose, q×n).
+      const bool has_x = f >= 2 && t_.t2[Eigen::Index(f)] != 0.0 && !free[f - 2].empty() && n > 0;
+      if (has_x) {
+        selection_transpose(f - 2, f, t_.t2[Eigen::Index(f)], X_t);
+        diag_[f - 2].triangularView<Eigen::Lower>().solveInPlace(X_t);
+        S.noalias() -= X_t.transpose() * X_t;
+      }
+      if (f >= 1 && !free[f - 1].empty() && n > 0) {
+        selection_transpose(f - 1, f, t_.t1[Eigen::Index(f)], Y_t);
+        if (has_x && !free[f - 2].empty()) Y_t.noalias() -= sub_[f - 1] * X_t;
+        diag_[f - 1].triangularView<Eigen::Lower>().solveInPlace(Y_t);
+        S.noalias() -= Y_t.transpose() * Y_t;
+        sub_[f] = Y_t.transpose();
+      } else {
+        sub_[f].resize(n, f >= 1 ? static_cast<Eigen::Index>(free[f - 1].size()) : 0);
+        sub_[f].setZero();
+      }
+      Eigen::LLT<MatrixXd> llt(S);
+      if (llt.info() != Eigen::Success) return false;
+      diag_[f] = llt.matrixL();
+    }
+    return true;
+  }
+
+  // Solves A_II x = b for b given per frame (#n_f each), in place.
+  void solve(std::vector<VectorXd>& b) const {
+    const std::vector<std::vector<int>>& free = *free_;
+    const size_t F = free.size();
+    VectorXd scattered;
+    for (size_t f = 0; f < F; ++f) {  // forward: L y = b
+      if (b[f].size() == 0) continue;
+      if (f >= 2 && t_.t2[Eigen::Index(f)] != 0.0 && b[f - 2].size() > 0) {
+        // X y_{f−2} = t2 E L_{f−2}^{−T} y_{f−2}
+        scattered = diag_[f - 2].transpose().triangularView<Eigen::Upper>().solve(b[f - 2]);
+        gather_add(f - 2, f, -t_.t2[Eigen::Index(f)], scattered, b[f]);
+      }
+      if (f >= 1 && b[f - 1].size() > 0) b[f].noalias() -= sub_[f] * b[f - 1];
+      diag_[f].triangularView<Eigen::Lower>().solveInPlace(b[f]);
+    }
+    for (size_t f = F; f-- > 0;) {  // backward: Lᵀ x = y
+      if (b[f].size() == 0) continue;
+      if (f + 1 < F && b[f + 1].size() > 0) b[f].noalias() -= sub_[f + 1].transpose() * b[f + 1];
+      if (f + 2 < F && t_.t2[Eigen::Index(f + 2)] != 0.0 && b[f + 2].size() > 0) {
+        // X_{f+2}ᵀ x_{f+2} = L_f^{−1} t2 Eᵀ x_{f+2}
+        scattered.setZero(b[f].size());
+        gather_add(f + 2, f, t_.t2[Eigen::Index(f + 2)], b[f + 2], scattered);
+        diag_[f].triangularView<Eigen::Lower>().solveInPlace(scattered);
+        b[f] -= scattered;
+      }
+      diag_[f].transpose().triangularView<Eigen::Upper>().solveInPlace(b[f]);
+    }
+  }
+
+ private:
+  // out (n_from×n_to) = scale · Eᵀ where E(i, j) = 1 when free[to][i] == free[from][j].
+  void selection_transpose(size_t from, size_t to, double scale, MatrixXd& out) const {
+    const std::vector<int>& a = (*free_)[from];
+    const std::vector<int>& b = (*free_)[to];
+    out.setZero(static_cast<Eigen::Index>(a.size()), static_cast<Eigen::Index>(b.size()));
+    const size_t K = static_cast<size_t>(H_.rows());
+    for (size_t j = 0; j < b.size(); ++j) {
+      const int i = position_[from * K + static_cast<size_t>(b[j])];
+      if (i >= 0) out(i, static_cast<Eigen::Index>(j)) = scale * t_.c[b[j]];
+    }
+  }
+
+  // out (over free[to]) += scale · (values over free[from]) at the shapes free in both.
+  void gather_add(size_t from, size_t to, double scale, const VectorXd& values,
+                  VectorXd& out) const {
+    const std::vector<int>& b = (*free_)[to];
+    const size_t K = static_cast<size_t>(H_.rows());
+    for (size_t j = 0; j < b.size(); ++j) {
+      const int i = position_[from * K + static_cast<size_t>(b[j])];
+      if (i >= 0) out[static_cast<Eigen::Index>(j)] += scale * t_.c[b[j]] * values[i];
+    }
+  }
+
+  const MatrixXd& H_;
+  const Temporal& t_;
+  const std::vector<std::vector<int>>* free_ = nullptr;
+  std::vector<int> position_;   // #F·#K position of shape k in free[f], or −1
+  std::vector<MatrixXd> diag_;  // L_ff
+  std::vector<MatrixXd> sub_;   // L_f,f−1
+};
+
+void check(const SpacetimeProblem& p, const SpacetimeOptions& o, const MatrixXd* warm) {
+  const Eigen::Index K = p.H.rows(), F = p.G.cols();
+  auto fail = [](const std::string& what) { throw InputError("spacetime solve: " + what); };
+  if (K == 0 || p.H.cols() != K) fail("H must be square and non-empty");
+  if (p.G.rows() != K)
+    fail("G has " + std::to_string(p.G.rows()) + " rows, H is " + std::to_string(K));
+  if (p.lower.rows() != K || p.lower.cols() != F || p.upper.rows() != K || p.upper.cols() != F)
+    fail("the bounds must be #K×#F like G");
+  if (!p.H.allFinite() || !p.G.allFinite() || !p.lower.allFinite() || !p.upper.allFinite())
+    fail("non-finite input");
+  if ((p.lower.array() > p.upper.array()).any()) fail("a lower bound is above its upper bound");
+  if (!(o.second_difference >= 0) || !(o.first_difference >= 0))
+    fail("the smoothing weights must be >= 0");
+  if (warm && (warm->rows() != K || warm->cols() != F)) fail("the warm start must be #K×#F");
+  if (p.smoothing_scale.size() != 0 &&
+      (p.smoothing_scale.size() != K || !(p.smoothing_scale.array() >= 0).all()))
+    fail("smoothing_scale must be empty or #K factors >= 0");
+}
+
+}  // namespace
+
+double spacetime_objective(const SpacetimeProblem& p, const SpacetimeOptions& o,
+                           const MatrixXd& W) {
+  const Temporal t(p.G.cols(), o.second_difference, o.first_difference, p.smoothing_scale,
+                   p.H.rows());
+  return objective_from_gradient(p, W, gradient(p, t, W));
+}
+
+SpacetimeResult solve_spacetime_lsq(const SpacetimeProblem& p, const SpacetimeOptions& o,
+                                    const MatrixXd* warm) {
+  check(p, o, warm);
+  const Eigen::Index K = p.H.rows(), F = p.G.cols();
+  const Temporal t(F, o.second_difference, o.first_difference, p.smoothing_scale, K);
+  SpacetimeResult r;
+  r.W = warm ? *warm : MatrixXd::Zero(K, F);
+  r.W = r.W.cwiseMax(p.lower).cwiseMin(p.upper);
+  const double scale = std::max(p.G.lpNorm<Eigen::Infinity>(), std::numeric_limits<double>::min());
+  BandedNewton newton(p.H, t);
+  std::vector<std::vector<int>> free(static_cast<size_t>(F));
+  std::vector<VectorXd> step(static_cast<size_t>(F));
+  MatrixXd g = gradient(p, t, r.W);
+  double f_value = objective_from_gradient(p, r.W, g);
+  MatrixXd D(K, F), trial(K, F), g_trial;
+  for (r.iterations = 0;; ++r.iterations) {
+    const double pg = projected_gradient_norm(p, r.W, g);
+    r.kkt_residual = pg / scale;
+    if (r.kkt_residual <= o.tolerance) {
+      r.converged = true;
+      break;
+    }
+    if (r.iterations >= o.max_iterations) break;
+    // ε-binding set: near a bound with the gradient pushing out of the box.
+    const double eps = std::min(
+        1e-3, (r.W - (r.W - g).cwiseMax(p.lower).cwiseMin(p.upper)).lpNorm<Eigen::Infinity>());
+    D.setZero();
+    for (Eigen::Index f = 0; f < F; ++f) {
+      std::vector<int>& ff = free[static_cast<size_t>(f)];
+      ff.clear();
+      for (Eigen::Index k = 0; k < K; ++k) {
+        const double w = r.W(k, f), lo = p.lower(k, f), hi = p.upper(k, f), gk = g(k, f);
+        if (lo == hi) continue;
+        if (w <= lo + eps && gk > 0) {
+          D(k, f) = lo - w;
+        } else if (w >= hi - eps && gk < 0) {
+          D(k, f) = hi - w;
+        } else {
+          ff.push_back(static_cast<int>(k));
+        }
+      }
+      VectorXd& b = step[static_cast<size_t>(f)];
+      b.resize(static_cast<Eigen::Index>(ff.size()));
+      for (size_t i = 0; i < ff.size(); ++i) b[Eigen::Index(i)] = -g(ff[i], f);
+    }
+    if (!newton.factor(free))
+      throw InputError("spacetime solve: the Hessian is not positive definite");
+    newton.solve(step);
+    for (Eigen::Index f = 0; f < F; ++f) {
+      const std::vector<int>& ff = free[static_cast<size_t>(f)];
+      for (size_t i = 0; i < ff.size(); ++i)
+        D(ff[i], f) = step[static_cast<size_t>(f)][Eigen::Index(i)];
+    }
+    // Armijo along the projection arc: sufficient decrease against the first-order prediction
+    // gᵀ(W(α) − W) of the projected step.
+    double alpha = 1.0;
+    bool accepted = false;
+    for (int halving = 0; halving < 40; ++halving, alpha *= 0.5) {
+      trial = (r.W + alpha * D).cwiseMax(p.lower).cwiseMin(p.upper);
+      const double predicted = g.cwiseProduct(trial - r.W).sum();
+      if (!(predicted < 0.0)) break;  // no descent left at this precision
+      g_trial = gradient(p, t, trial);
+      const double f_trial = objective_from_gradient(p, trial, g_trial);
+      // Near the optimum the decrease drowns in rounding: a full step that lowers the KKT
+      // residual is taken too.
+      if (f_trial <= f_value + 1e-4 * predicted ||
+          (halving == 0 && projected_gradient_norm(p, trial, g_trial) < 0.5 * pg)) {
+        accepted = true;
+        r.W.swap(trial);
+        g.swap(g_trial);
+        f_value = f_trial;
+        break;
+      }
+    }
+    if (!accepted) break;  // no decrease left at this precision
+  }
+  r.objective = f_value;
+  return r;
+}
+
+SpacetimeResult solve_spacetime_causal(const SpacetimeProblem& p, const SpacetimeOptions& o,
+                                       int lookahead) {
+  check(p, o, nullptr);
+  if (lookahead < 0) throw InputError("spacetime solve: the lookahead must be >= 0");
+  const Eigen::Index K = p.H.rows(), F = p.G.cols();
+  SpacetimeResult out;
+  out.W.resize(K, F);
+  out.converged = true;
+  MatrixXd warm;
+  for (Eigen::Index t = 0; t < F; ++t) {
+    const Eigen::Index first = std::max<Eigen::Index>(0, t - 2);
+    const Eigen::Index last = std::min<Eigen::Index>(F - 1, t + lookahead);
+    const Eigen::Index n = last - first + 1;
+    SpacetimeProblem window;
+    window.H = p.H;
+    window.smoothing_scale = p.smoothing_scale;
+    window.G = p.G.middleCols(first, n);
+    window.lower = p.lower.middleCols(first, n);
+    window.upper = p.upper.middleCols(first, n);
+    for (Eigen::Index f = first; f < t; ++f)  // the past is what was output
+      window.lower.col(f - first) = window.upper.col(f - first) = out.W.col(f);
+    warm = MatrixXd::Zero(K, n);
+    for (Eigen::Index f = first; f <= last; ++f)
+      warm.col(f - first) = f < t ? out.W.col(f) : (t > 0 ? out.W.col(t - 1) : warm.col(0));
+    const SpacetimeResult r = solve_spacetime_lsq(window, o, &warm);
+    out.W.col(t) = r.W.col(t - first);
+    out.kkt_residual = std::max(out.kkt_residual, r.kkt_residual);
+    out.iterations += r.iterations;
+    out.converged = out.converged && r.converged;
+  }
+  out.objective = spacetime_objective(p, o, out.W);
+  return out;
+}
+
+}  // namespace fg

@@ -1,0 +1,66 @@
+// The whole shot as one bounded least-squares problem (spacetime smoothing without lag):
+//
+//   min_W  Σ_f ½ w_fᵀ H w_f − g_fᵀ w_f
+//          + ½ s₂ Σ_f ‖w_{f−1} − 2 w_f + w_{f+1}‖²_C  + ½ s₁ Σ_f ‖w_f − w_{f−1}‖²_C
+//   s.t.   lo_f ≤ w_f ≤ hi_f  for every frame f
+//
+// with W = [w_0 … w_{F−1}] (#K×#F). H (#K×#K, e.g. BᵀB + λI + symmetry terms) is the same for
+// every frame, so the Hessian is block pentadiagonal: H on the diagonal blocks and multiples of
+// the diagonal C = diag(c) (per-shape smoothing factors, ‖x‖²_C = xᵀCx) off it. Solved by a
+// projected Newton method (Bertsekas 1982: ε-binding set, reduced Newton step, Armijo search along
+// the projection arc) whose Newton systems are solved exactly by a block-pentadiagonal Cholesky
+// factorisation of the free variables (O(F·n³) for n free variables per frame, memory 2·n² doubles
+// per frame). It stops at a relative KKT residual below `tolerance`, reached in a few Newton steps
+// once the bound set settles.
+//
+// Causal (live) mode: frame t is the solution of the window [t−2, t+L] with frames before t held
+// at what was output for them — a latency of L frames (L/fps seconds).
+#pragma once
+
+#include <Eigen/Core>
+
+namespace fg {
+
+struct SpacetimeOptions {
+  double second_difference = 0.0;  // s₂ ≥ 0
+  double first_difference = 0.0;   // s₁ ≥ 0
+  double tolerance = 1e-10;        // relative KKT residual to reach (see SpacetimeResult)
+  int max_iterations = 100;        // Newton steps
+};
+
+struct SpacetimeProblem {
+  Eigen::MatrixXd H;             // #K×#K symmetric positive definite
+  Eigen::MatrixXd G;             // #K×#F linear terms g_f (e.g. Bᵀd_f)
+  Eigen::MatrixXd lower, upper;  // #K×#F bounds per frame (lower = upper holds a weight)
+  // #K per-shape factors c_k on the smoothing terms, ½ s₂ c_k ‖Δ²w_k‖² (empty: all 1); e.g.
+  // H_kk / mean(H_kk), so that every shape is smoothed to the same cutoff frequency.
+  Eigen::VectorXd smoothing_scale;
+  double constant = 0.0;  // added to the reported objective (e.g. ½‖D‖²)
+};
+
+struct SpacetimeResult {
+  Eigen::MatrixXd W;  // #K×#F
+  double objective = 0.0;
+  // ‖projected gradient‖∞ / max(‖G‖∞, tiny): the KKT conditions' violation relative to the
+  // gradient at W = 0.
+  double kkt_residual = 0.0;
+  int iterations = 0;
+  bool converged = false;
+};
+
+// warm: #K×#F start (clamped into the bounds; null: the bounds' midpoint clamped to 0). Throws
+// InputError on wrong sizes, non-finite input, lower > upper or negative s₁, s₂.
+SpacetimeResult solve_spacetime_lsq(const SpacetimeProblem& problem,
+                                    const SpacetimeOptions& options,
+                                    const Eigen::MatrixXd* warm = nullptr);
+
+// The objective above at W (#K×#F), without the bounds.
+double spacetime_objective(const SpacetimeProblem& problem, const SpacetimeOptions& options,
+                           const Eigen::MatrixXd& W);
+
+// Causal mode with a lookahead of `lookahead` ≥ 0 frames (the latency). Each window is solved to
+// the same tolerance; the result's kkt_residual is the worst window's.
+SpacetimeResult solve_spacetime_causal(const SpacetimeProblem& problem,
+                                       const SpacetimeOptions& options, int lookahead);
+
+}  // namespace fg
