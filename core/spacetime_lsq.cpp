@@ -68,6 +68,10 @@ double objective_from_gradient(const SpacetimeProblem& p, const MatrixXd& W, con
   return 0.5 * (W.cwiseProduct(g - p.G)).sum() + p.constant;
 }
 
+double spacetime_value(const SpacetimeProblem& p, const Temporal& t, const MatrixXd& W) {
+  return objective_from_gradient(p, W, gradient(p, t, W));
+}
+
 double projected_gradient_norm(const SpacetimeProblem& p, const MatrixXd& W, const MatrixXd& g) {
   double worst = 0.0;
   for (Eigen::Index i = 0; i < W.size(); ++i) {
@@ -192,6 +196,67 @@ class BandedNewton {
   std::vector<MatrixXd> sub_;   // L_f,f−1
 };
 
+// Primal-dual active set steps (Hintermüller, Ito & Kunisch 2003): the bound set predicted by
+// one diagonally scaled gradient step, x − g / A_ii, then the exact minimiser on that face. From
+// the per-frame solution this usually settles in a few steps; it is not monotone, so the
+// projected Newton method takes over from the best feasible point it saw (and finishes at once
+// when the set was right). W (#K×#F, feasible) and g = ∇f(W) are updated in place; returns the
+// steps taken.
+int primal_dual_active_set(const SpacetimeProblem& p, const Temporal& t, BandedNewton& newton,
+                           int max_steps, MatrixXd& W, MatrixXd& g) {
+  const Eigen::Index K = p.H.rows(), F = p.G.cols();
+  std::vector<signed char> status(static_cast<size_t>(K * F), 2), previous;
+  std::vector<std::vector<int>> free(static_cast<size_t>(F));
+  std::vector<VectorXd> step(static_cast<size_t>(F));
+  MatrixXd best = W, X = W;
+  double best_value = objective_from_gradient(p, W, g);
+  int steps = 0;
+  for (; steps < max_steps; ++steps) {
+    previous = status;
+    for (Eigen::Index f = 0; f < F; ++f) {
+      std::vector<int>& ff = free[static_cast<size_t>(f)];
+      ff.clear();
+      for (Eigen::Index k = 0; k < K; ++k) {
+        const double lo = p.lower(k, f), hi = p.upper(k, f);
+        const double y = X(k, f) - g(k, f) / (p.H(k, k) + t.t0[f] * t.c[k]);
+        signed char& st = status[static_cast<size_t>(f * K + k)];
+        if (lo == hi || y <= lo) {
+          st = -1;
+          X(k, f) = lo;
+        } else if (y >= hi) {
+          st = 1;
+          X(k, f) = hi;
+        } else {
+          st = 0;
+          ff.push_back(static_cast<int>(k));
+        }
+      }
+    }
+    if (steps > 0 && status == previous) break;  // the face repeats: X is its minimiser
+    g = gradient(p, t, X);
+    for (Eigen::Index f = 0; f < F; ++f) {
+      const std::vector<int>& ff = free[static_cast<size_t>(f)];
+      VectorXd& b = step[static_cast<size_t>(f)];
+      b.resize(static_cast<Eigen::Index>(ff.size()));
+      for (size_t i = 0; i < ff.size(); ++i) b[Eigen::Index(i)] = -g(ff[i], f);
+    }
+    if (!newton.factor(free)) break;
+    newton.solve(step);
+    for (Eigen::Index f = 0; f < F; ++f) {
+      const std::vector<int>& ff = free[static_cast<size_t>(f)];
+      for (size_t i = 0; i < ff.size(); ++i)
+        X(ff[i], f) += step[static_cast<size_t>(f)][Eigen::Index(i)];
+    }
+    g = gradient(p, t, X);
+    const MatrixXd feasible = X.cwiseMax(p.lower).cwiseMin(p.upper);
+    const double value = spacetime_value(p, t, feasible);
+    if (value < best_value) best_value = value, best = feasible;
+  }
+  W = best;
+  g = gradient(p, t, W);
+  return steps;
+}
+
 void check(const SpacetimeProblem& p, const SpacetimeOptions& o, const MatrixXd* warm) {
   const Eigen::Index K = p.H.rows(), F = p.G.cols();
   auto fail = [](const std::string& what) { throw InputError("spacetime solve: " + what); };
@@ -233,9 +298,10 @@ SpacetimeResult solve_spacetime_lsq(const SpacetimeProblem& p, const SpacetimeOp
   std::vector<std::vector<int>> free(static_cast<size_t>(F));
   std::vector<VectorXd> step(static_cast<size_t>(F));
   MatrixXd g = gradient(p, t, r.W);
+  r.iterations = primal_dual_active_set(p, t, newton, o.max_pdas_iterations, r.W, g);
   double f_value = objective_from_gradient(p, r.W, g);
   MatrixXd D(K, F), trial(K, F), g_trial;
-  for (r.iterations = 0;; ++r.iterations) {
+  for (;; ++r.iterations) {
     const double pg = projected_gradient_norm(p, r.W, g);
     r.kkt_residual = pg / scale;
     if (r.kkt_residual <= o.tolerance) {

@@ -6,12 +6,14 @@
 //
 // with W = [w_0 … w_{F−1}] (#K×#F). H (#K×#K, e.g. BᵀB + λI + symmetry terms) is the same for
 // every frame, so the Hessian is block pentadiagonal: H on the diagonal blocks and multiples of
-// the diagonal C = diag(c) (per-shape smoothing factors, ‖x‖²_C = xᵀCx) off it. Solved by a
+// the diagonal C = diag(c) (per-shape smoothing factors, ‖x‖²_C = xᵀCx) off it. A few
+// primal-dual active set steps (Hintermüller, Ito & Kunisch 2003: the bound set predicted by a
+// diagonally scaled gradient step, then the exact minimiser on that face) find the bound set; a
 // projected Newton method (Bertsekas 1982: ε-binding set, reduced Newton step, Armijo search along
-// the projection arc) whose Newton systems are solved exactly by a block-pentadiagonal Cholesky
-// factorisation of the free variables (O(F·n³) for n free variables per frame, memory 2·n² doubles
-// per frame). It stops at a relative KKT residual below `tolerance`, reached in a few Newton steps
-// once the bound set settles.
+// the projection arc) safeguards and finishes. Every Newton system is solved exactly by a
+// block-pentadiagonal Cholesky factorisation of the free variables (O(F·n³) for n free variables
+// per frame, memory 2·n² doubles per frame). It stops at a relative KKT residual below
+// `tolerance`.
 //
 // Causal (live) mode: frame t is the solution of the window [t−2, t+L] with frames before t held
 // at what was output for them — a latency of L frames (L/fps seconds).
@@ -25,7 +27,8 @@ struct SpacetimeOptions {
   double second_difference = 0.0;  // s₂ ≥ 0
   double first_difference = 0.0;   // s₁ ≥ 0
   double tolerance = 1e-10;        // relative KKT residual to reach (see SpacetimeResult)
-  int max_iterations = 100;        // Newton steps
+  int max_iterations = 100;        // projected Newton steps
+  int max_pdas_iterations = 20;    // primal-dual active set steps before them
 };
 
 struct SpacetimeProblem {
