@@ -106,7 +106,7 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& options) {
   res.shape_regions = assign_shapes_to_regions(res.deformed, m.marker_vertices, m.regions,
                                                o.shared_region_fraction);
   const Eigen::MatrixXd W_base =
-      solve_marker_weights(m, res.deformed, res.shape_regions, weight_solve_options(o));
+      solve_marker_weights(m, res.deformed, res.shape_regions, weight_solve_options(o, m));
   const Eigen::MatrixXd R_base = marker_residuals(m, res.deformed, W_base);
   res.base_weights = make_weights(c.target, c.source.frame_numbers, W_base);
   timer.lap("base_solve");
@@ -128,8 +128,8 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& options) {
   if (!res.added.empty() || dense_fit) {
     W = dense_fit
             ? solve_dense_weights(*dense, m, res.deformed, res.shape_regions,
-                                  weight_solve_options(o), o.dense_marker_slack)
-            : solve_marker_weights(m, res.deformed, res.shape_regions, weight_solve_options(o));
+                                  weight_solve_options(o, m), o.dense_marker_slack)
+            : solve_marker_weights(m, res.deformed, res.shape_regions, weight_solve_options(o, m));
   }
   const Eigen::MatrixXd R_final =
       (res.added.empty() && !dense_fit) ? R_base : marker_residuals(m, res.deformed, W);
@@ -140,7 +140,7 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& options) {
   res.frames = frame_reports(m, res.spaces, res.target, W_base, R_base, W, R_final,
                              c.truth ? &*c.truth : nullptr);
   attach_held_out_errors(res.frames, m, res.deformed, res.base_weights.num_shapes(),
-                         res.shape_regions, weight_solve_options(o));
+                         res.shape_regions, weight_solve_options(o, m));
   timer.lap("report");
   return res;
 }

@@ -57,9 +57,9 @@ enum class SupplementalStrategy {
   // Per_frame where the residual is known on the whole surface (dense residuals: within 1.07× the
   // oracle on held-out ICT pairs like greedy, but no frame of the procedural sample made worse,
   // where greedy's largest residuals include expressions the target has in its own style), none
-  // where it is known at the markers only: on held-out ICT identity pairs no marker-residual method measured
-  // (the paper's shell, the target-delta field, per_frame or greedy) avoided making some faces
-  // worse than the base solve, so marker-only sources get no shapes unless asked for
+  // where it is known at the markers only: on held-out ICT identity pairs no marker-residual method
+  // measured (the paper's shell, the target-delta field, per_frame or greedy) avoided making some
+  // faces worse than the base solve, so marker-only sources get no shapes unless asked for
   // (resolve_strategy; README, Accuracy).
   Auto,
 };
@@ -81,6 +81,15 @@ struct RetargetOptions {
   // A small λ makes the rank-deficient region blocks well posed.
   double l2 = 1e-6;
   double temporal = 0.0;
+  // Relations of the rig description (core/rig_description.hpp, core/shape_weights.hpp):
+  // exclusive groups exact per frame, symmetry pairs pulled together by this strength.
+  bool exclusive = false;
+  double symmetry = 0.0;
+  // Spacetime smoothing: the cutoff frequency (Hz) of a second-difference penalty on the weights
+  // over the whole shot, solved as one bounded problem (0: frame by frame); lookahead ≥ 0 solves
+  // it live with that many frames of latency (-1: offline).
+  double smoothing_hz = 0.0;
+  int lookahead = -1;
   ResidualMode residuals = ResidualMode::Auto;
   MarkerField marker_field = MarkerField::TargetDeltas;
   SupplementalStrategy strategy = SupplementalStrategy::Auto;

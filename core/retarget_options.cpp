@@ -30,6 +30,17 @@ std::vector<RetargetOption> make_table() {
       "pull of the weights towards 0, relative to the mean diagonal of BᵀB"),
     option<&O::temporal>("temporal", Solve, {0, 1e6},
       "pull towards the previous frame's weights, relative to the mean diagonal of BᵀB"),
+    option<&O::exclusive>("exclusive", Solve, {},
+      "at most one weight of each exclusive group of the rig description above 0, exact per frame "
+      "(branch and bound)"),
+    option<&O::symmetry>("symmetry", Solve, {0, 1e6},
+      "pull of each symmetry pair of the rig description together, relative to the mean diagonal "
+      "of BᵀB"),
+    option<&O::smoothing_hz>("smoothing_hz", Solve, {0, 1000},
+      "spacetime smoothing: cutoff frequency (Hz) of a second-difference penalty over the whole "
+      "shot, solved as one bounded problem (0: frame by frame)"),
+    option<&O::lookahead>("lookahead", Solve, {-1, 1000000},
+      "spacetime smoothing live: frames of lookahead, the latency (-1: the whole shot, offline)"),
     option<&O::shared_region_fraction>("shared_region_fraction", Solve, {0, 1},
       "a shape acts in every region holding at least this share of its peak marker energy"),
 

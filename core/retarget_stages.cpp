@@ -70,7 +70,7 @@ struct DenseNormalEquations {
   // The bounded dense fit of every frame from G and C alone: a #K×#K square root S of G
   // (SᵀS = G) and data E with SᵀE = C pose the same problem as B and D (same Gram matrix, same
   // linear term), so solve_all_frames returns the same minimisers.
-  Eigen::MatrixXd solve(const WeightSolveOptions& options) const {
+  Eigen::MatrixXd solve(const WeightSolveOptions& options, const Rig& deformed) const {
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(G);
     const Eigen::VectorXd values = eigen.eigenvalues();
     const double floor = 1e-14 * std::max(values.maxCoeff(), 0.0);
@@ -83,7 +83,7 @@ struct DenseNormalEquations {
       S.row(i) = root * eigen.eigenvectors().col(i).transpose();
       E.row(i) = VtC.row(i) / root;
     }
-    return solve_all_frames(S, E, options);
+    return solve_all_frames(S, E, options, deformed);
   }
 };
 
@@ -133,10 +133,10 @@ struct Sculpting {
   // One new shape for frame f and region r from weights W (#F×#K of out.deformed) whose marker
   // residuals are R (#3M×#F).
   void add_shape(const Eigen::MatrixXd& W, const Eigen::MatrixXd& R, int f, int r) {
-    const Positions delta = o.residuals == ResidualMode::Markers &&
-                                    o.marker_field == MarkerField::TargetDeltas
-                                ? target_delta_shape(R, f, r)
-                                : sculpted_shape(W, R, f, r);
+    const Positions delta =
+        o.residuals == ResidualMode::Markers && o.marker_field == MarkerField::TargetDeltas
+            ? target_delta_shape(R, f, r)
+            : sculpted_shape(W, R, f, r);
     const Positions twin = warp_delta(m.warp, out.target.neutral.V, out.deformed.neutral.V, delta);
     append(delta, twin, R, f, r);
   }
@@ -208,11 +208,11 @@ struct Sculpting {
       if (normal.G.rows() == 0) normal.build(out.deformed, dense->D);
       for (Eigen::Index k = normal.G.rows(); k < out.deformed.num_shapes(); ++k)
         normal.append(out.deformed, k, dense->D);
-      const WeightSolveOptions so = weight_solve_options(o);
-      return limit_to_marker_fit(m, out.deformed, out.shape_regions, so, normal.solve(so),
-                                 o.dense_marker_slack);
+      const WeightSolveOptions so = weight_solve_options(o, m);
+      return limit_to_marker_fit(m, out.deformed, out.shape_regions, so,
+                                 normal.solve(so, out.deformed), o.dense_marker_slack);
     }
-    return solve_marker_weights(m, out.deformed, out.shape_regions, weight_solve_options(o));
+    return solve_marker_weights(m, out.deformed, out.shape_regions, weight_solve_options(o, m));
   }
 
   DenseNormalEquations normal;
@@ -241,8 +241,16 @@ Positions neutral_capture_markers(const Animation& capture, const MarkerSet& mar
   return out;
 }
 
-WeightSolveOptions weight_solve_options(const RetargetOptions& o) {
-  return {o.l2, o.temporal};
+WeightSolveOptions weight_solve_options(const RetargetOptions& o, const ProportionMatch& m) {
+  WeightSolveOptions w;
+  w.l2 = o.l2;
+  w.temporal = o.temporal;
+  w.exclusive = o.exclusive;
+  w.symmetry = o.symmetry;
+  w.smoothing_hz = o.smoothing_hz;
+  w.lookahead = o.lookahead;
+  w.fps = m.source->fps;
+  return w;
 }
 
 SourceMarkers source_markers(const Animation& anim, const Mesh* source_neutral,
@@ -442,7 +450,8 @@ Eigen::MatrixXd marker_residuals(const ProportionMatch& m, const Rig& deformed,
 }
 
 Eigen::MatrixXd held_out_marker_errors(const ProportionMatch& m, const Eigen::MatrixXd& B,
-                                       const WeightSolveOptions& options, int folds) {
+                                       const WeightSolveOptions& options,
+                                       const ShapeRelations& relations, int folds) {
   if (folds < 2) throw InputError("held-out validation needs at least 2 folds");
   const int M = m.markers.size(), R = m.regions.size(), F = m.num_frames();
   std::vector<int> fold_of(static_cast<size_t>(M), 0);
@@ -457,7 +466,8 @@ Eigen::MatrixXd held_out_marker_errors(const ProportionMatch& m, const Eigen::Ma
         B_kept.middleRows(3 * mk, 3).setZero();
         D_kept.middleRows(3 * mk, 3).setZero();
       }
-    const Eigen::MatrixXd E = m.D - B * solve_all_frames(B_kept, D_kept, options).transpose();
+    const Eigen::MatrixXd E =
+        m.D - B * solve_shape_weights(B_kept, D_kept, options, relations).transpose();
     for (int mk = 0; mk < M; ++mk)
       if (fold_of[static_cast<size_t>(mk)] == k)
         squared.row(mk) = E.middleRows(3 * mk, 3).colwise().squaredNorm();
@@ -482,9 +492,16 @@ void attach_held_out_errors(std::vector<FrameReport>& frames, const ProportionMa
     throw InputError("held-out errors: frame, shape or region counts do not match the rig");
   // The base rig's basis is the first base_shapes columns of the whole rig's.
   const Eigen::MatrixXd B = marker_basis(deformed, m.marker_vertices, m.regions, shape_regions);
-  const Eigen::MatrixXd before = held_out_marker_errors(m, B.leftCols(base_shapes), options);
+  const std::vector<std::string> base_names(deformed.shape_names.begin(),
+                                            deformed.shape_names.begin() + base_shapes);
+  const Eigen::MatrixXd before =
+      held_out_marker_errors(m, B.leftCols(base_shapes), options,
+                             resolve_shape_relations(deformed.description, base_names));
   const Eigen::MatrixXd after =
-      base_shapes == deformed.num_shapes() ? before : held_out_marker_errors(m, B, options);
+      base_shapes == deformed.num_shapes()
+          ? before
+          : held_out_marker_errors(
+                m, B, options, resolve_shape_relations(deformed.description, deformed.shape_names));
   const Eigen::Index R = m.regions.size();
   for (size_t f = 0; f < frames.size(); ++f) {
     const Eigen::Index row = static_cast<Eigen::Index>(f);

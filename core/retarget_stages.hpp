@@ -88,7 +88,9 @@ std::vector<RegionExpressionSpace> compare_region_spaces(const ProportionMatch& 
 // Stage 3 (and 5): bounded solves of every frame, W #F×#K (solve_shape_weights,
 // core/shape_weights.hpp: within the limits of the deformed rig's description; shapes whose
 // column is zero keep their rest weight, 0).
-WeightSolveOptions weight_solve_options(const RetargetOptions& options);
+// The weight solve's options for the source of `match` (its frame rate sets smoothing_hz's scale).
+WeightSolveOptions weight_solve_options(const RetargetOptions& options,
+                                        const ProportionMatch& match);
 
 // At the markers, each shape acting on the markers of its regions (shape_regions, #K lists).
 Eigen::MatrixXd solve_marker_weights(const ProportionMatch& match, const Rig& deformed,
@@ -131,9 +133,11 @@ Eigen::MatrixXd marker_residuals(const ProportionMatch& match, const Rig& deform
 // the only evidence of accuracy away from the fitted markers a marker-only source gives.
 // Shapes sculpted from marker residuals saw every marker, so on a supplemental rig the figure is
 // somewhat optimistic. B #3M×#K: the region-masked marker basis (marker_basis with shape
-// regions). Returns #F×(#R + 1): per region RMS, then the RMS over all markers.
+// regions); relations #K: its shapes' limits and relations (resolve_shape_relations). Returns
+// #F×(#R + 1): per region RMS, then the RMS over all markers.
 Eigen::MatrixXd held_out_marker_errors(const ProportionMatch& match, const Eigen::MatrixXd& B,
-                                       const WeightSolveOptions& options, int folds = 5);
+                                       const WeightSolveOptions& options,
+                                       const ShapeRelations& relations, int folds = 5);
 
 // Fills every frame's held_out_* fields (core/retarget.hpp) from held_out_marker_errors on the
 // base rig (the first `base_shapes` shapes of `deformed`) and on the whole of it. shape_regions

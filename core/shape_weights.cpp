@@ -138,6 +138,13 @@ MatrixXd solve_smooth(const LiveProblem& p, const WeightSolveOptions& o, double 
 
 }  // namespace
 
+double smoothing_for_cutoff(double hz, double fps) {
+  // The second difference scales a component of angular frequency ω (radians per frame) by
+  // (2·sin(ω/2))²; the penalty halves it where s₂·(2·sin(ω/2))⁴ = 1.
+  const double x = 2 * std::sin(3.14159265358979323846 * hz / fps);
+  return 1.0 / (x * x * x * x);
+}
+
 Eigen::MatrixXd solve_shape_weights(const Eigen::MatrixXd& B, const Eigen::MatrixXd& D,
                                     const WeightSolveOptions& o, const ShapeRelations& relations,
                                     WeightSolveReport* report) {
@@ -145,6 +152,16 @@ Eigen::MatrixXd solve_shape_weights(const Eigen::MatrixXd& B, const Eigen::Matri
   if (relations.size() != K)
     throw InputError("weight solve: limits for " + std::to_string(relations.size()) +
                      " shapes, the basis has " + std::to_string(K));
+  require_option(o.smoothing_hz >= 0 && std::isfinite(o.smoothing_hz), "smoothing_hz must be >= 0");
+  if (o.smoothing_hz > 0) {
+    if (!(o.fps > 0) || !(o.smoothing_hz < o.fps / 2))
+      throw InputError("weight solve: smoothing_hz " + std::to_string(o.smoothing_hz) +
+                       " must be below half the frame rate (" + std::to_string(o.fps) + " fps)");
+    WeightSolveOptions by_strength = o;
+    by_strength.smoothing += smoothing_for_cutoff(o.smoothing_hz, o.fps);
+    by_strength.smoothing_hz = 0;
+    return solve_shape_weights(B, D, by_strength, relations, report);
+  }
   require_option(o.symmetry >= 0 && std::isfinite(o.symmetry), "symmetry must be >= 0");
   require_option(o.smoothing >= 0 && std::isfinite(o.smoothing), "smoothing must be >= 0");
   require_option(o.smoothing_first >= 0 && std::isfinite(o.smoothing_first),

@@ -22,6 +22,10 @@ struct WeightSolveOptions {
   // whole shot, solved as one bounded problem; 0 and 0: frame by frame.
   double smoothing = 0.0;
   double smoothing_first = 0.0;
+  // ... or, added to `smoothing`, the s₂ that halves a component of this frequency (Hz) at the
+  // frame rate fps: s₂ = (2π·hz/fps)⁻⁴ (the same cutoff at any frame rate).
+  double smoothing_hz = 0.0;
+  double fps = 0.0;
   int lookahead = -1;  // < 0: offline (whole shot); ≥ 0: causal, latency of that many frames
   double tolerance = 1e-10;  // spacetime: relative KKT residual
 };
@@ -35,6 +39,10 @@ struct WeightSolveReport {
   double worst_gap_bound = 0.0;  // their largest optimality-gap bound
   int relaxations = 0;           // bounded solves of the exclusive search
 };
+
+// The relative second-difference strength s₂ whose filter halves a component of frequency hz
+// (Hz) at frame rate fps (for a shape alone: s₂·(2π·hz/fps)⁴ = 1).
+double smoothing_for_cutoff(double hz, double fps);
 
 // Weights W (#F×#K) of every frame of D (#rows×#F, one frame per column) with basis B
 // (#rows×#K, one column per shape), each output weight within relations' [lower, upper]:

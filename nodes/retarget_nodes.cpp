@@ -142,9 +142,9 @@ class NnlsSolve final : public graph::Node {
               ? ctx.input_as<SupplementInfo>("supplement").options.dense_marker_slack
               : RetargetOptions{}.dense_marker_slack;
       W = solve_dense_weights(dense_source(match, ctx.input_as<Rig>("target"), deformed), match,
-                              deformed, shape_regions, weight_solve_options(o), slack);
+                              deformed, shape_regions, weight_solve_options(o, match), slack);
     } else {
-      W = solve_marker_weights(match, deformed, shape_regions, weight_solve_options(o));
+      W = solve_marker_weights(match, deformed, shape_regions, weight_solve_options(o, match));
     }
     ctx.output("weights", make_weights(deformed, match.frame_numbers(), W));
   }
@@ -267,7 +267,7 @@ class ErrorReport final : public graph::Node {
     attach_held_out_errors(report.result.frames, match, deformed, base.num_shapes(),
                            assign_shapes_to_regions(deformed, match.marker_vertices, match.regions,
                                                     report.options.shared_region_fraction),
-                           weight_solve_options(report.options));
+                           weight_solve_options(report.options, match));
     report.result.base_weights = base;
     report.result.weights = final_weights;
     report.result.has_truth = truth != nullptr;

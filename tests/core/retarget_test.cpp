@@ -114,6 +114,55 @@ TEST_F(RetargetSynthetic, StrategyNoneKeepsTheBaseSolve) {
   }
 }
 
+// Mean squared second time difference of the weights (#F×#K), the jitter smoothing removes.
+double weight_jitter(const Eigen::MatrixXd& W) {
+  const Eigen::Index F = W.rows();
+  const Eigen::MatrixXd second =
+      W.topRows(F - 2) - 2 * W.middleRows(1, F - 2) + W.bottomRows(F - 2);
+  return second.squaredNorm() / static_cast<double>(second.size());
+}
+
+TEST_F(RetargetSynthetic, SpacetimeSmoothingCutsJitterAndKeepsTheLimits) {
+  RetargetOptions o;
+  o.strategy = SupplementalStrategy::None;
+  o.residuals = ResidualMode::Markers;
+  const RetargetResult plain = retarget(sample_->c, o);
+  o.smoothing_hz = 3;
+  const RetargetResult smooth = retarget(sample_->c, o);
+  EXPECT_LT(weight_jitter(smooth.weights.W), 0.5 * weight_jitter(plain.weights.W));
+  EXPECT_GE(smooth.weights.W.minCoeff(), 0.0);
+  EXPECT_LE(smooth.weights.W.maxCoeff(), 1.0);
+  // Smoothing changes the fit, not the scale of the error.
+  const double plain_rms = summarize(plain, ErrorKind::MarkerFinal, {}).mean;
+  const double smooth_rms = summarize(smooth, ErrorKind::MarkerFinal, {}).mean;
+  EXPECT_LT(smooth_rms, 2 * plain_rms + 1e-9);
+
+  o.smoothing_hz = 0.6 * sample_->c.source.fps;  // beyond the Nyquist frequency
+  EXPECT_THROW(retarget(sample_->c, o), InputError);
+}
+
+TEST_F(RetargetSynthetic, ExclusiveGroupsAreNeverBothActive) {
+  RetargetOptions o;
+  o.strategy = SupplementalStrategy::None;
+  o.residuals = ResidualMode::Markers;
+  const Eigen::MatrixXd plain = retarget(sample_->c, o).weights.W;
+  // The pair of shapes the plain solve has active together in the most frames.
+  const auto both_active = [](const Eigen::MatrixXd& W, int a, int b) {
+    return ((W.col(a).array() > 0) && (W.col(b).array() > 0)).count();
+  };
+  int a = 0, b = 1;
+  for (int i = 0; i < plain.cols(); ++i)
+    for (int j = i + 1; j < plain.cols(); ++j)
+      if (both_active(plain, i, j) > both_active(plain, a, b)) a = i, b = j;
+  ASSERT_GT(both_active(plain, a, b), 0);
+
+  RetargetCase c = sample_->c;
+  c.target.description.exclusive = {
+      {c.target.shape_names[static_cast<size_t>(a)], c.target.shape_names[static_cast<size_t>(b)]}};
+  o.exclusive = true;
+  EXPECT_EQ(both_active(retarget(c, o).weights.W, a, b), 0);
+}
+
 TEST_F(RetargetSynthetic, GreedyStaysWithinBudgetAndLowersTheWorstFrame) {
   RetargetOptions o;
   o.strategy = SupplementalStrategy::Greedy;
