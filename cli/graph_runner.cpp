@@ -133,11 +133,17 @@ class ProgressPrinter final : public graph::GraphObserver {
     ++done_;
     const std::string name = graph_.name(id);
     if (json_) {
+      // The cook the evaluator recorded (graph::CookStats): "cached" when a dirty node's outputs
+      // were found in the cache and nothing computed.
+      const graph::CookStats cook = graph_.cook_stats(id);
       std::cerr << log_line({{"event", "node"},
                              {"node", name},
                              {"type", graph_.type(id)},
                              {"state", graph::to_string(state)},
-                             {"done", done_}})
+                             {"done", done_},
+                             {"cook_ms", cook.cook_ms},
+                             {"output_bytes", cook.output_bytes},
+                             {"cached", cook.cached}})
                 << "\n";
     } else if (tty_) {
       const size_t width = 30,

@@ -1,16 +1,17 @@
 #include "core/option_table.hpp"
 
-#include <cstdio>
+#include <charconv>
 
 #include "core/error.hpp"
 
 namespace fg {
 namespace {
 
+// The shortest text that reads back as x: a bound shows as it was written (0.1, 1e-06).
 std::string format_bound(double x) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x);
+  return ec == std::errc() ? std::string(buf, end) : std::string("?");
 }
 
 }  // namespace

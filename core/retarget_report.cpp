@@ -48,7 +48,8 @@ std::string format_row(const char* label, const ErrorSummary& markers, const Err
 
 }  // namespace
 
-std::string retarget_report_json(const RetargetResult& r, const RetargetOptions& o) {
+std::string retarget_report_json(const RetargetResult& r, const RetargetOptions& o,
+                                 const RetargetCosts* costs) {
   json j;
   j["format_version"] = 1;
   j["options"] = options_json(o);
@@ -115,8 +116,13 @@ std::string retarget_report_json(const RetargetResult& r, const RetargetOptions&
   j["frames"] = frames;
 
   json timings = json::object();
-  for (const auto& [stage, ms] : r.timings_ms) timings[stage] = ms;
+  for (const auto& [stage, ms] : costs ? costs->timings_ms : r.timings_ms) timings[stage] = ms;
   j["timings_ms"] = timings;
+  if (costs) {
+    json bytes = json::object();
+    for (const auto& [stage, size] : costs->output_bytes) bytes[stage] = size;
+    j["output_bytes"] = bytes;
+  }
   return j.dump(2) + "\n";
 }
 

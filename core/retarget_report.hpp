@@ -4,15 +4,26 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/retarget.hpp"
 
 namespace fg {
 
+// What each stage (or graph node) of the run cost, for the report: wall milliseconds and the bytes
+// of what it produced, by name.
+struct RetargetCosts {
+  std::vector<std::pair<std::string, double>> timings_ms;
+  std::vector<std::pair<std::string, std::size_t>> output_bytes;
+};
+
 // The error report as JSON text: options, summary (marker RMS and, with truth, surface RMS —
 // mean and worst frame — before and after), per region the PCA figures and problematic frames
-// with the axes that flagged them, the added shapes, per-frame errors and stage timings.
-std::string retarget_report_json(const RetargetResult& result, const RetargetOptions& options);
+// with the axes that flagged them, the added shapes, per-frame errors and timings_ms: `costs`'
+// when given (then output_bytes too), else the result's own stage timings.
+std::string retarget_report_json(const RetargetResult& result, const RetargetOptions& options,
+                                 const RetargetCosts* costs = nullptr);
 
 // Writes into `out` (created if missing), every file atomically:
 //   rig/neutral.obj, rig/shapes/NAME.obj   the augmented target rig, one OBJ per shape

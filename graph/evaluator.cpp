@@ -1,9 +1,11 @@
 #include "graph/evaluator.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "graph/graph_impl.hpp"
 
@@ -32,6 +34,8 @@ struct Task {
   std::vector<Hash128> keys;  // per output; a node without outputs has one "done" key
   std::string error, failed_node, cause;
   bool cancelled = false;
+  std::optional<CookStats> cooked;  // set when compute() ran (cooks counted on commit)
+  bool cache_hit = false;           // outputs found under the fresh keys
 };
 
 // What a node without outputs caches under its key to say "ran for these inputs".
@@ -213,9 +217,13 @@ class Evaluation {
     }
     if (!t->resolved) {
       t->params = r.params;
-      for (std::size_t p = 0; p < t->params.size(); ++p)
-        if (r.node->params()[p].kind == ParamKind::Path)
+      for (std::size_t p = 0; p < t->params.size(); ++p) {
+        const ParamSpec& spec = r.node->params()[p];
+        if (spec.output_file)
+          t->params[p] = resolve_path(t->params[p], locked.impl().output_dir);
+        else if (spec.kind == ParamKind::Path)
           t->params[p] = resolve_path(t->params[p], locked.impl().base_dir);
+      }
       t->enabled = r.enabled;
       t->external = r.external;
       t->links.resize(r.inputs.size());
@@ -348,6 +356,7 @@ class Evaluation {
     if (t.outputs.empty()) all_cached = cache_.find(t.keys[0]) != nullptr;
     if (all_cached) {
       counters_.hits.fetch_add(1, std::memory_order_relaxed);
+      t.cache_hit = true;
       return true;
     }
     std::fill(t.outputs.begin(), t.outputs.end(), nullptr);
@@ -372,7 +381,9 @@ class Evaluation {
     };
     b.cache = &cache_;
     b.executor = &executor_;
+    b.upstream_cooks = [this, id = t.id] { return upstream_cooks(id); };
     ComputeContext ctx(std::move(b));
+    const auto start = std::chrono::steady_clock::now();
     try {
       node.compute(ctx);
     } catch (const Cancelled&) {
@@ -384,6 +395,34 @@ class Evaluation {
     } catch (...) {
       t.error = node_blame(t) + ": unknown exception";
     }
+    CookStats cooked;
+    cooked.cook_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (t.error.empty())
+      for (const ValuePtr& out : t.outputs) cooked.output_bytes += out ? out->byte_size() : 0;
+    t.cooked = cooked;
+  }
+
+  // The recorded cooks of every node upstream of `id`, in graph order. Upstream tasks have
+  // committed before `id` runs, so their records hold this evaluation's figures.
+  std::vector<NodeCook> upstream_cooks(NodeId id) const {
+    const LockedGraph locked(impl_);
+    const Graph::Impl& g = locked.impl();
+    std::unordered_set<NodeId> seen;
+    std::vector<NodeId> stack{id};
+    while (!stack.empty()) {
+      const NodeRecord& r = g.record(stack.back());
+      stack.pop_back();
+      for (const std::optional<SourceRef>& in : r.inputs)
+        if (in && seen.insert(in->node).second) stack.push_back(in->node);
+    }
+    std::vector<NodeCook> cooks;
+    for (NodeId n : g.order) {
+      if (!seen.count(n)) continue;
+      const NodeRecord& r = g.record(n);
+      cooks.push_back({r.name, r.node->type_info().name, r.cook});
+    }
+    return cooks;
   }
 
   // Recorded, not only announced: Graph::state() says Computing while it runs, and a run
@@ -441,6 +480,15 @@ class Evaluation {
         r.failed_node = t.failed_node;
         r.cause = t.cause;
         r.state = state = t.error.empty() ? NodeState::Clean : NodeState::Failed;
+        if (t.cooked) {
+          const std::uint64_t cooks = r.cook.cooks + 1;
+          r.cook = *t.cooked;
+          r.cook.cooks = cooks;
+        } else if (!t.enabled) {  // bypassed: it cost nothing
+          r.cook = CookStats{0, 0, r.cook.cooks, false};
+        } else {
+          r.cook.cached = t.cache_hit;
+        }
       }
     }
     notify_state(t.id, state);

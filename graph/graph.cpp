@@ -380,6 +380,46 @@ void Graph::set_base_dir(std::string dir) {
   });
 }
 
+void Graph::set_output_dir(std::string dir) {
+  edit(*impl_, [&](Notes& notes) {
+    if (impl_->output_dir == dir) return false;
+    impl_->output_dir = std::move(dir);
+    for (NodeId id : impl_->order) {
+      const NodeRecord& r = impl_->record(id);
+      for (const ParamSpec& p : r.node->params())
+        if (p.output_file) {
+          mark_dirty(*impl_, id, notes);
+          break;
+        }
+    }
+    return true;
+  });
+}
+
+void Graph::set_ui_setting(const std::string& key, std::string value) {
+  std::lock_guard lock(impl_->mutex);
+  if (value.empty())
+    impl_->ui_settings.erase(key);
+  else
+    impl_->ui_settings[key] = std::move(value);
+}
+
+std::string Graph::output_dir() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->output_dir;
+}
+
+std::string Graph::ui_setting(std::string_view key) const {
+  std::lock_guard lock(impl_->mutex);
+  auto it = impl_->ui_settings.find(std::string(key));
+  return it == impl_->ui_settings.end() ? std::string() : it->second;
+}
+
+std::map<std::string, std::string> Graph::ui_settings() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->ui_settings;
+}
+
 std::vector<NodeId> Graph::nodes() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->order;
@@ -478,6 +518,11 @@ NodeState Graph::state(NodeId id) const {
 std::string Graph::error(NodeId id) const {
   std::lock_guard lock(impl_->mutex);
   return impl_->record(id).error;
+}
+
+CookStats Graph::cook_stats(NodeId id) const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->record(id).cook;
 }
 
 Hash128 Graph::structure_hash() const {

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -101,6 +102,12 @@ class Graph {
   void set_position(NodeId id, double x, double y);
   // Path parameters are resolved against this folder (a preset's folder) when evaluated.
   void set_base_dir(std::string dir);
+  // Relative values of output parameters (ParamSpec::writes_file) are resolved against this
+  // folder when evaluated; "" leaves them as given. Nodes with one become dirty when it changes.
+  void set_output_dir(std::string dir);
+  // Editor settings saved in the preset's "ui" section beside the positions (e.g. the
+  // document's output folder), by key; they take no part in evaluation. "" removes one.
+  void set_ui_setting(const std::string& key, std::string value);
 
   // --- queries ---
   std::vector<NodeId> nodes() const;         // creation order
@@ -114,6 +121,9 @@ class Graph {
   ValuePtr external_value(NodeId id) const;
   std::optional<std::array<double, 2>> position(NodeId id) const;
   std::string base_dir() const;
+  std::string output_dir() const;
+  std::string ui_setting(std::string_view key) const;  // "" if unset
+  std::map<std::string, std::string> ui_settings() const;
   std::vector<Wire> wires() const;  // by target node creation order, then input order
   std::optional<Plug> source(const Plug& input) const;
   std::vector<ExposedParam> exposed() const;
@@ -121,6 +131,8 @@ class Graph {
   ParamSpec exposed_spec(std::string_view public_name) const;
   NodeState state(NodeId id) const;
   std::string error(NodeId id) const;  // last evaluation error, empty if none
+  // What the node's last compute() cost (zeros before its first); recorded by the evaluator.
+  CookStats cook_stats(NodeId id) const;
   // Hash of everything that affects evaluation: types, versions, names, parameters, enabled
   // flags, wires (not positions). Groups use it as their instance hash.
   Hash128 structure_hash() const;

@@ -39,6 +39,7 @@ struct NodeRecord {
   std::string failed_node;           // the node where that failure started
   std::string cause;                 // that node's own message
   NodeState state = NodeState::Dirty;
+  CookStats cook;  // the last compute()'s cost (evaluator.cpp records it)
 };
 
 struct Graph::Impl {
@@ -48,6 +49,8 @@ struct Graph::Impl {
   std::unordered_map<std::string, NodeId> by_name;
   std::vector<ExposedParam> exposed;
   std::string base_dir;
+  std::string output_dir;
+  std::map<std::string, std::string> ui_settings;
   NodeId next_id = 1;
   // Bumped by every edit that can change a value; an evaluation that started under another
   // generation computes and caches, but marks nothing clean.

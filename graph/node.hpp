@@ -3,6 +3,7 @@
 // a node.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -37,6 +38,24 @@ struct NodeTypeInfo {
 };
 
 class ComputeContext;
+
+// What a node's last computation cost, recorded by the evaluator around compute() (never by a
+// node): Graph::cook_stats() and ComputeContext::upstream_cooks() read it.
+struct CookStats {
+  double cook_ms = 0;            // wall time of the last compute() (a group's: its inner graph's)
+  std::size_t output_bytes = 0;  // Value::byte_size() of what that compute() produced
+  std::uint64_t cooks = 0;       // compute() calls since the node was added
+  // The node was last dirty and its outputs were found in the cache under the new keys (an undo,
+  // a value set back): nothing computed, and cook_ms and output_bytes stay the last compute's.
+  bool cached = false;
+};
+
+// One node's cook, by name, as a report lists it.
+struct NodeCook {
+  std::string name;
+  std::string type;
+  CookStats stats;
+};
 
 class Node {
  public:
@@ -99,6 +118,7 @@ class ComputeContext {
     std::function<void(double)> progress;
     Cache* cache = nullptr;
     Executor* executor = nullptr;
+    std::function<std::vector<NodeCook>()> upstream_cooks;
   };
   explicit ComputeContext(Bindings b) : b_(std::move(b)) {}
 
@@ -147,6 +167,12 @@ class ComputeContext {
   Cache& cache() const { return *b_.cache; }
   Executor& executor() const { return *b_.executor; }
   const CancelToken& cancel_token() const { return b_.cancel; }
+
+  // The recorded cook of every node upstream of this one (its inputs' sources, theirs, ...), in
+  // the graph's node order: what a report writer lists as the timings of what fed it.
+  std::vector<NodeCook> upstream_cooks() const {
+    return b_.upstream_cooks ? b_.upstream_cooks() : std::vector<NodeCook>{};
+  }
 
  private:
   Bindings b_;

@@ -1,6 +1,9 @@
 #include "graph/param.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include "graph/error.hpp"
@@ -37,14 +40,23 @@ ParamSpec make(std::string name, ParamKind kind, ParamValue value) {
   return spec;
 }
 
-std::string format_number(double v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << v;
-  return out.str();
-}
-
 }  // namespace
+
+// The shortest digits that read back as v (std::to_chars), written out in full for magnitudes
+// from 1e-4 up to 1e16 (100000, not 1e+05) and in scientific notation beyond, as Python's repr.
+std::string format_real(double v) {
+  char buf[400];  // a fixed double takes at most ~330 characters
+  std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::scientific);
+  if (r.ec != std::errc()) return "?";
+  *r.ptr = '\0';  // the exponent is read as a C string
+  const char* e = std::find(buf, r.ptr, 'e');
+  const int exponent = e == r.ptr ? 0 : std::atoi(e + 1);
+  if (exponent >= -4 && exponent < 16) {
+    r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
+    if (r.ec != std::errc()) return "?";
+  }
+  return std::string(buf, r.ptr);
+}
 
 ParamSpec ParamSpec::boolean(std::string name, bool value) {
   return make(std::move(name), ParamKind::Bool, value);
@@ -83,6 +95,11 @@ ParamSpec& ParamSpec::hint(std::string text) {
   return *this;
 }
 
+ParamSpec& ParamSpec::writes_file() {
+  output_file = true;
+  return *this;
+}
+
 ParamSpec& ParamSpec::track_file() {
   stamp_file = true;
   return *this;
@@ -92,8 +109,8 @@ ParamValue ParamSpec::coerce(const ParamValue& value, const std::string& context
   auto fail = [&](const std::string& why) -> EditError { return EditError(context + ": " + why); };
   auto check_range = [&](double v) {
     if ((min && v < *min) || (max && v > *max))
-      throw fail(format_number(v) + " is outside [" + format_number(min.value_or(-INFINITY)) +
-                 ", " + format_number(max.value_or(INFINITY)) + "]");
+      throw fail(format_real(v) + " is outside [" + format_real(min.value_or(-INFINITY)) + ", " +
+                 format_real(max.value_or(INFINITY)) + "]");
   };
   const std::string expected =
       std::string("expected ") + to_string(kind) + ", got " + format_param(value);
@@ -222,12 +239,12 @@ std::string format_param(const ParamValue& value) {
         else if constexpr (std::is_same_v<T, std::int64_t>)
           return std::to_string(v);
         else if constexpr (std::is_same_v<T, double>)
-          return format_number(v);
+          return format_real(v);
         else if constexpr (std::is_same_v<T, std::string>)
           return "\"" + v + "\"";
         else {
           std::string out = "[";
-          for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + format_number(v[i]);
+          for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + format_real(v[i]);
           return out + "]";
         }
       },

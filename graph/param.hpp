@@ -27,8 +27,9 @@ struct ParamSpec {
   std::optional<double> max;
   std::vector<std::string> choices;  // Enum only
   std::string doc;
-  std::string ui_hint;      // free-form for the editor: "slider", "file:*.obj", ...
-  bool stamp_file = false;  // Path: the file's size and mtime join the cache key
+  std::string ui_hint;       // free-form for the editor: "slider", "file:*.obj", ...
+  bool stamp_file = false;   // Path: the file's size and mtime join the cache key
+  bool output_file = false;  // String: a file or folder the node writes (see writes_file())
 
   // Fluent construction: ParamSpec::real("gain", 1.0).range(0, 10).describe("...").
   static ParamSpec boolean(std::string name, bool value);
@@ -44,6 +45,9 @@ struct ParamSpec {
   // For input files (Path): editing the file on disk changes the key, so after
   // Graph::refresh_files() only nodes whose files changed recompute. Leave it off for outputs.
   ParamSpec& track_file();
+  // For outputs (a String naming what the node writes): a relative value resolves against the
+  // graph's output folder (Graph::set_output_dir) when one is set, else stays as given.
+  ParamSpec& writes_file();
 
   // Converts `value` to this parameter's representation (an Int given to a Double parameter is
   // widened, a whole Double given to an Int narrowed) and checks range and choices; throws
@@ -57,7 +61,9 @@ struct ParamSpec {
 ParamValue parse_param(const ParamSpec& spec, const std::string& text, const std::string& context);
 
 void hash_param(Hasher& h, const ParamValue& value);
-// Human-readable value for messages and the CLI: true, 3, 0.5, "text", [1, 2].
+// Human-readable value for messages and the CLI: true, 3, 0.5, "text", [1, 2]. Numbers are the
+// shortest text that reads back as the same double (format_real), so 0.1 shows as typed.
 std::string format_param(const ParamValue& value);
+std::string format_real(double value);  // "0.1", "1e-06", "300", "100000", "1e+16"
 
 }  // namespace fg::graph

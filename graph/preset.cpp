@@ -70,7 +70,10 @@ Json graph_to_json(const Graph& graph, const std::map<std::string, ParamValue>& 
   for (const ExposedParam& e : graph.exposed())
     exposed[e.name] = graph.name(e.node) + "." + e.param;
   j["exposed"] = std::move(exposed);
-  j["ui"] = Json{{"positions", std::move(positions)}};
+  Json ui = Json{{"positions", std::move(positions)}};
+  for (const auto& [key, value] : graph.ui_settings())
+    if (key != "positions") ui[key] = value;
+  j["ui"] = std::move(ui);
   return j;
 }
 
@@ -358,10 +361,13 @@ void add_exposed(const LoadScope& scope, Graph& graph, const Json& j) {
   }
 }
 
-// The editor's node positions ("ui" block); anything malformed there is ignored.
+// The editor's node positions and settings ("ui" block); anything malformed there is ignored.
 void read_positions(Graph& graph, const Json& j) {
   auto ui = j.find("ui");
   if (ui == j.end() || !ui->is_object()) return;
+  for (const auto& [key, value] : ui->items())
+    if (key != "positions" && value.is_string())
+      graph.set_ui_setting(key, value.get<std::string>());
   auto pos = ui->find("positions");
   if (pos == ui->end() || !pos->is_object()) return;
   for (const auto& [name, xy] : pos->items()) {

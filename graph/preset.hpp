@@ -9,7 +9,10 @@
 //                  "reference": "sub.json", "params": {...} } ],
 //     "wires": [ { "from": "C.out", "to": "S.in" } ],
 //     "exposed": { "gain": "S.factor" },
-//     "ui": { "positions": { "S": [120.0, 40.0] } } }
+//     "ui": { "output_folder": "renders", "positions": { "S": [120.0, 40.0] } } }
+//
+// The "ui" block is the editor's: node positions and its settings by name (strings, e.g. the
+// document's output folder; Graph::ui_setting); loading ignores what is malformed there.
 //
 // Saving writes every parameter in declaration order, nodes in creation order and wires by
 // target, so save -> load -> save is byte-identical. Loading an older type version runs the

@@ -56,9 +56,11 @@ class Export final : public graph::Node {
                       "(.glb or .gltf); obj_shapes: neutral.obj + shapes/NAME.obj; "
                       "obj_frames: frame_NNNN.obj per frame; csv: weights; json: report"));
     add_param(ParamSpec::text("path", "out.glb")
-                  .describe("file (gltf, csv, json) or folder (obj_*); `facegraph run` puts "
-                            "relative paths under --out")
-                  .hint("file:save"));
+                  .describe("file (gltf, csv, json) or folder (obj_*); a relative path lies "
+                            "under the output folder: `facegraph run`'s --out, the editor "
+                            "document's output folder")
+                  .hint("file:save")
+                  .writes_file());
     add_param(
         ParamSpec::real("fps", 30.0).range(1e-3, 1000).describe("gltf: key times are frame / fps"));
   }
@@ -80,7 +82,13 @@ class Export final : public graph::Node {
       write_weights_csv(path, ctx.input_as<Weights>("weights"));
     } else {
       const RetargetReport& r = ctx.input_as<RetargetReport>("report");
-      write_file_atomically(path, retarget_report_json(r.result, r.options));
+      // The cook of every node that fed the report, as the framework recorded it.
+      RetargetCosts costs;
+      for (const graph::NodeCook& cook : ctx.upstream_cooks()) {
+        costs.timings_ms.emplace_back(cook.name, cook.stats.cook_ms);
+        costs.output_bytes.emplace_back(cook.name, cook.stats.output_bytes);
+      }
+      write_file_atomically(path, retarget_report_json(r.result, r.options, &costs));
     }
     ctx.output("path", path.string());
   }

@@ -14,8 +14,10 @@
 #include <QSpinBox>
 #include <QToolButton>
 #include <QVBoxLayout>
+#include <QValidator>
 #include <climits>
 #include <cmath>
+#include <limits>
 
 #include "graph/error.hpp"
 #include "ui/graph_document.hpp"
@@ -25,11 +27,44 @@ namespace {
 
 constexpr int kSliderSteps = 1000;
 
+QString number_text(double v) {
+  return QString::fromStdString(graph::format_real(v));
+}
+
 QString doubles_text(const std::vector<double>& values) {
   QStringList parts;
-  for (double v : values) parts.push_back(QString::number(v, 'g', 10));
+  for (double v : values) parts.push_back(number_text(v));
   return parts.join(", ");
 }
+
+// A spin box that shows numbers as typed: the shortest text that reads back as the value (0.1,
+// 1e-06), not a fixed count of decimals, and that keeps every digit typed (QDoubleSpinBox rounds
+// values to its decimals, so they are set to the most it allows).
+class NumberSpinBox final : public QDoubleSpinBox {
+ public:
+  explicit NumberSpinBox(QWidget* parent) : QDoubleSpinBox(parent) {
+    setDecimals(std::numeric_limits<double>::max_exponent10 +
+                std::numeric_limits<double>::digits10);
+  }
+  QString textFromValue(double value) const override { return number_text(value); }
+  double valueFromText(const QString& text) const override { return text.trimmed().toDouble(); }
+  // Steps land on round numbers: 0.1 + 0.02 is 0.12, not 0.12000000000000001.
+  void stepBy(int steps) override {
+    const double stepped = value() + steps * singleStep();
+    setValue(QString::number(stepped, 'g', std::numeric_limits<double>::digits10).toDouble());
+    selectAll();
+  }
+  QValidator::State validate(QString& text, int&) const override {
+    const QString t = text.trimmed();
+    if (t.isEmpty() || t == "-" || t == "+" || t == "." || t.endsWith('e') || t.endsWith('E') ||
+        t.endsWith("e-") || t.endsWith("e+"))
+      return QValidator::Intermediate;
+    bool ok = false;
+    const double v = t.toDouble(&ok);
+    if (!ok) return QValidator::Invalid;
+    return v >= minimum() && v <= maximum() ? QValidator::Acceptable : QValidator::Intermediate;
+  }
+};
 
 int to_slider(const graph::ParamSpec& spec, double value) {
   return static_cast<int>(
@@ -167,7 +202,8 @@ void AttributeEditor::build_row(const graph::ParamSpec& spec, const QString& exp
   row.spec = spec;
   row.exposed_as = exposed_as;
   QString tip = QString::fromStdString(spec.doc);
-  if (spec.min && spec.max) tip += QString("\nrange %1 .. %2").arg(*spec.min).arg(*spec.max);
+  if (spec.min && spec.max)
+    tip += QString("\nrange %1 .. %2").arg(number_text(*spec.min), number_text(*spec.max));
   if (!exposed_as.isEmpty()) tip += "\nexposed as '" + exposed_as + "'";
   row.label =
       new QLabel(exposed_as.isEmpty() ? param : QString::fromUtf8("\u25C6 ") + param, body_);
@@ -199,8 +235,7 @@ void AttributeEditor::build_row(const graph::ParamSpec& spec, const QString& exp
                 [this, param](int v) { commit(param, std::int64_t{v}); });
         layout->addWidget(row.int_spin);
       } else {
-        row.double_spin = new QDoubleSpinBox(box);
-        row.double_spin->setDecimals(6);
+        row.double_spin = new NumberSpinBox(box);
         row.double_spin->setRange(spec.min.value_or(-1e12), spec.max.value_or(1e12));
         row.double_spin->setSingleStep(ranged ? (*spec.max - *spec.min) / 100 : 0.1);
         row.double_spin->setKeyboardTracking(false);

@@ -223,6 +223,21 @@ void SetEnabledCommand::revert() {
   graph().set_enabled(graph().id(node_), !enabled_);
 }
 
+SetOutputFolderCommand::SetOutputFolderCommand(GraphDocument& document, std::string folder)
+    : GraphCommand(document, "Set output folder " + quoted(folder)), folder_(std::move(folder)) {}
+
+void SetOutputFolderCommand::apply() {
+  before_ = graph().ui_setting(GraphDocument::kOutputFolderSetting);
+  if (before_ == folder_) throw graph::EditError("the output folder is already '" + folder_ + "'");
+  graph().set_ui_setting(GraphDocument::kOutputFolderSetting, folder_);
+  document_.apply_output_folder();
+}
+
+void SetOutputFolderCommand::revert() {
+  graph().set_ui_setting(GraphDocument::kOutputFolderSetting, before_);
+  document_.apply_output_folder();
+}
+
 PasteCommand::PasteCommand(GraphDocument& document, std::string fragment, QPointF offset)
     : GraphCommand(document, "Paste"), fragment_(std::move(fragment)), offset_(offset) {}
 

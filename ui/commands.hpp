@@ -162,6 +162,18 @@ class SetEnabledCommand : public GraphCommand {
   bool enabled_;
 };
 
+// The document's output folder (GraphDocument::set_output_folder), a setting in the preset's
+// ui section: "" is the default.
+class SetOutputFolderCommand : public GraphCommand {
+ public:
+  SetOutputFolderCommand(GraphDocument& document, std::string folder);
+  void apply() override;
+  void revert() override;
+
+ private:
+  std::string folder_, before_;
+};
+
 class PasteCommand : public GraphCommand {
  public:
   PasteCommand(GraphDocument& document, std::string fragment, QPointF offset);

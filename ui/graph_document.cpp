@@ -1,5 +1,6 @@
 #include "ui/graph_document.hpp"
 
+#include <QDir>
 #include <QFileInfo>
 #include <QMetaObject>
 #include <QThread>
@@ -118,12 +119,14 @@ void GraphDocument::install(std::unique_ptr<graph::Graph> graph) {
   holder->graph = std::move(graph);
   holder->graph->add_observer(holder->observer.get());
   holder_ = std::move(holder);
+  apply_output_folder();
   emit graph_reset();
 }
 
 void GraphDocument::set_file_path(const QString& path) {
   if (path == file_path_) return;
   file_path_ = path;
+  apply_output_folder();
   emit file_path_changed(path);
 }
 
@@ -299,6 +302,58 @@ bool GraphDocument::group(const QStringList& names, QString* group_name) {
   if (!push(std::move(command))) return false;
   if (group_name) *group_name = QString::fromStdString(raw->group_name());
   return true;
+}
+
+QString GraphDocument::output_folder_setting() const {
+  return QString::fromStdString(graph().ui_setting(kOutputFolderSetting));
+}
+
+QString GraphDocument::output_folder() const {
+  const QString setting = output_folder_setting();
+  const QString folder = setting.isEmpty() ? QString(kDefaultOutputFolder) : setting;
+  if (QDir::isAbsolutePath(folder)) return QDir::cleanPath(folder);
+  if (file_path_.isEmpty()) return {};
+  return QDir::cleanPath(QFileInfo(file_path_).absoluteDir().filePath(folder));
+}
+
+bool GraphDocument::set_output_folder(const QString& folder) {
+  QString stored = folder;
+  if (!file_path_.isEmpty() && QDir::isAbsolutePath(folder)) {
+    // Inside the preset's folder: relative, so the preset still works when moved.
+    const QDir preset_dir = QFileInfo(file_path_).absoluteDir();
+    const QString relative = preset_dir.relativeFilePath(folder);
+    if (!relative.startsWith("..") && !QDir::isAbsolutePath(relative))
+      stored = relative.isEmpty() ? QString(".") : relative;
+  }
+  return push(std::make_unique<SetOutputFolderCommand>(*this, stored.toStdString()));
+}
+
+QString GraphDocument::unplaced_outputs() const {
+  if (!output_folder().isEmpty()) return {};
+  const graph::Graph& g = graph();
+  QStringList writers;
+  for (graph::NodeId id : g.nodes()) {
+    const auto node = g.node(id);
+    for (const graph::ParamSpec& spec : node->params()) {
+      if (!spec.output_file) continue;
+      const graph::ParamValue param = g.param(id, spec.name);
+      const auto* value = std::get_if<std::string>(&param);
+      if (value && !value->empty() && QDir::isRelativePath(QString::fromStdString(*value)))
+        writers.push_back(
+            QString::fromStdString(g.name(id) + " (" + spec.name + " '" + *value + "')"));
+    }
+  }
+  if (writers.isEmpty()) return {};
+  return "the untitled document has no output folder for " + writers.join(", ") +
+         ": choose one (File > Output Folder...) or save the preset (its outputs then go to " +
+         kDefaultOutputFolder + "/ beside it)";
+}
+
+void GraphDocument::apply_output_folder() {
+  if (!holder_) return;
+  const QString folder = output_folder();
+  graph().set_output_dir(folder.toStdString());
+  emit output_folder_changed(folder);
 }
 
 QString GraphDocument::copy(const QStringList& names) const {

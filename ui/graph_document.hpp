@@ -82,6 +82,22 @@ class GraphDocument : public QObject {
   // For commands: tells the views a node moved (positions are not engine edits).
   void notify_moved(graph::NodeId id) { emit node_moved(id); }
 
+  // --- the output folder: where Export nodes (and every ParamSpec::writes_file parameter) put
+  // relative paths, never the process's current folder. A setting of the document, saved in the
+  // preset's ui section as typed: relative to the preset's folder, or absolute. ---
+  static constexpr const char* kOutputFolderSetting = "output_folder";
+  static constexpr const char* kDefaultOutputFolder = "out";  // when the setting is absent
+  QString output_folder_setting() const;                      // as saved; "" for the default
+  // The absolute folder, or "" for an untitled document whose setting is not absolute.
+  QString output_folder() const;
+  // Undoable; "" goes back to the default. A folder inside the preset's is stored relative.
+  bool set_output_folder(const QString& folder);
+  // Why evaluating would write into the process's folder, or "": the nodes writing a relative
+  // path while the document has no output folder (untitled, setting not absolute).
+  QString unplaced_outputs() const;
+  // For commands and file changes: points the graph's output folder at output_folder().
+  void apply_output_folder();
+
  signals:
   void graph_reset();  // a new graph object: views rebuild
   void node_added(quint64 id);
@@ -97,6 +113,7 @@ class GraphDocument : public QObject {
   void modified_changed(bool modified);
   void file_path_changed(QString path);
   void autosaved(QString recovery_file);
+  void output_folder_changed(QString folder);  // output_folder(), after any change
 
  private:
   struct Holder;

@@ -40,11 +40,13 @@ GraphScene::GraphScene(GraphDocument& document, QObject* parent)
   connect(&document_, &GraphDocument::state_changed, this, [this](quint64 id, int state) {
     // Only the notification says Computing (Graph::state() never does); the other states are
     // read back from the graph, as notifications from several threads can arrive out of order.
-    if (NodeItem* item = node_item(id))
+    if (NodeItem* item = node_item(id)) {
       item->set_state(state == static_cast<int>(graph::NodeState::Computing)
                           ? graph::NodeState::Computing
                           : document_.graph().state(id),
                       QString::fromStdString(document_.graph().error(id)));
+      item->set_cook(document_.graph().cook_stats(id));
+    }
   });
   // A cancelled node is not always notified back to Dirty: once the worker is idle, nothing
   // computes, so the graph's states are the whole truth.
@@ -139,8 +141,10 @@ void GraphScene::remove_wire(WireItem* wire) {
 
 void GraphScene::sync_states() {
   const graph::Graph& g = document_.graph();
-  for (const auto& [id, item] : nodes_)
+  for (const auto& [id, item] : nodes_) {
     item->set_state(g.state(id), QString::fromStdString(g.error(id)));
+    item->set_cook(g.cook_stats(id));
+  }
 }
 
 NodeItem* GraphScene::node_item(graph::NodeId id) const {

@@ -4,6 +4,7 @@
 #include <QApplication>
 #include <QClipboard>
 #include <QKeyEvent>
+#include <QResizeEvent>
 #include <QScrollBar>
 #include <QWheelEvent>
 #include <algorithm>
@@ -71,15 +72,41 @@ QPointF GraphView::cursor_scene_pos() const {
   return mapToScene(rect().contains(local) ? local : viewport()->rect().center());
 }
 
-void GraphView::frame(const QRectF& rect) {
+void GraphView::frame(const QRectF& rect, double min_zoom) {
   if (rect.isEmpty()) return;
-  fitInView(rect.adjusted(-40, -40, 40, 40), Qt::KeepAspectRatio);
+  constexpr double kMargin = 40;
+  fitInView(rect.adjusted(-kMargin, -kMargin, kMargin, kMargin), Qt::KeepAspectRatio);
   const double level = zoom_level();
   if (level > 1.0) zoom(1.0 / level);  // framing one small node should not blow it up
-  centerOn(rect.center());             // zoom() anchors under the mouse
+  if (level < min_zoom) zoom(min_zoom / level);
+  // Centred (zoom() anchors under the mouse); what does not fit shows from its top-left corner.
+  const QRectF visible = mapToScene(viewport()->rect()).boundingRect();
+  QPointF centre = rect.center();
+  if (rect.width() + 2 * kMargin > visible.width())
+    centre.setX(rect.left() - kMargin + visible.width() / 2);
+  if (rect.height() + 2 * kMargin > visible.height())
+    centre.setY(rect.top() - kMargin + visible.height() / 2);
+  centerOn(centre);
+}
+
+QRectF GraphView::nodes_rect() const {
+  QRectF box;
+  for (NodeItem* item : scene_->node_items()) box |= item->sceneBoundingRect();
+  return box;
+}
+
+void GraphView::frame_for_reading() {
+  reframe_on_resize_ = true;
+  frame(nodes_rect(), kReadableZoom);
+}
+
+void GraphView::resizeEvent(QResizeEvent* event) {
+  QGraphicsView::resizeEvent(event);
+  if (reframe_on_resize_) frame(nodes_rect(), kReadableZoom);
 }
 
 void GraphView::frame_selected() {
+  reframe_on_resize_ = false;
   QRectF box;
   for (NodeItem* item : scene_->node_items())
     if (item->isSelected()) box |= item->sceneBoundingRect();
@@ -90,9 +117,8 @@ void GraphView::frame_selected() {
 }
 
 void GraphView::frame_all() {
-  QRectF box;
-  for (NodeItem* item : scene_->node_items()) box |= item->sceneBoundingRect();
-  frame(box);
+  reframe_on_resize_ = false;
+  frame(nodes_rect());
 }
 
 double GraphView::zoom_level() const {
@@ -120,6 +146,7 @@ bool GraphView::event(QEvent* event) {
 }
 
 void GraphView::wheelEvent(QWheelEvent* event) {
+  reframe_on_resize_ = false;
   zoom(std::pow(1.0015, event->angleDelta().y()));
   event->accept();
 }
@@ -128,6 +155,7 @@ void GraphView::mousePressEvent(QMouseEvent* event) {
   if (event->button() == Qt::MiddleButton ||
       (event->button() == Qt::LeftButton && event->modifiers() & Qt::AltModifier)) {
     panning_ = true;
+    reframe_on_resize_ = false;
     pan_from_ = event->pos();
     setCursor(Qt::ClosedHandCursor);
     event->accept();

@@ -20,8 +20,15 @@ class GraphView : public QGraphicsView {
   GraphScene* graph_scene() const { return scene_; }
   NodeSearch* node_search() const { return search_; }
 
+  // The zoom at which node names can be read (a 9 pt name is then about 9 px tall).
+  static constexpr double kReadableZoom = 0.75;
+
   void frame_selected();  // or everything when nothing is selected
   void frame_all();
+  // What opening a preset does: everything framed, but never below kReadableZoom; a graph too
+  // big for that shows its top-left part (where its loaders are). Done again when the view is
+  // resized (docks settling after the window opens) until the user zooms or pans.
+  void frame_for_reading();
   void zoom(double factor);
   double zoom_level() const;
   // Opens the node search; the chosen type is added at `view_pos`.
@@ -42,11 +49,13 @@ class GraphView : public QGraphicsView {
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
   void mouseReleaseEvent(QMouseEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
   void drawBackground(QPainter* painter, const QRectF& rect) override;
 
  private:
   QAction* make_action(const QString& text, const QKeySequence& key);
-  void frame(const QRectF& rect);
+  void frame(const QRectF& rect, double min_zoom = 0);
+  QRectF nodes_rect() const;
   QPointF cursor_scene_pos() const;
 
   GraphScene* scene_;
@@ -54,6 +63,7 @@ class GraphView : public QGraphicsView {
   QPointF search_at_;  // scene position where the searched node goes
   QPoint pan_from_;
   bool panning_ = false;
+  bool reframe_on_resize_ = false;  // frame_for_reading() until the user moves the view
   QAction *delete_, *duplicate_, *copy_, *paste_, *bypass_, *group_, *frame_selected_, *frame_all_;
 };
 

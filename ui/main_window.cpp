@@ -29,6 +29,7 @@
 #include "ui/graph_scene.hpp"
 #include "ui/graph_view.hpp"
 #include "ui/node_item.hpp"
+#include "ui/performance_panel.hpp"
 #include "ui/views/inspector_panel.hpp"
 
 namespace fg::ui {
@@ -36,6 +37,10 @@ namespace {
 
 constexpr int kMaxRecent = 8;
 constexpr const char* kRecentKey = "recent_files";
+
+QString folder_with_dialog(const QString& current) {
+  return QFileDialog::getExistingDirectory(QApplication::activeWindow(), "Output folder", current);
+}
 
 QMessageBox::StandardButton ask_with_box(const QString& title, const QString& question,
                                          QMessageBox::StandardButtons buttons) {
@@ -63,7 +68,10 @@ std::vector<graph::Plug> leaf_plugs(const graph::Graph& g) {
 MainWindow::MainWindow(QWidget* parent) : MainWindow(nodes::face_registry(), parent) {}
 
 MainWindow::MainWindow(const graph::Registry& registry, QWidget* parent)
-    : QMainWindow(parent), registry_(registry), prompt_(ask_with_box) {
+    : QMainWindow(parent),
+      registry_(registry),
+      prompt_(ask_with_box),
+      choose_folder_(folder_with_dialog) {
   document_ = new GraphDocument(registry_, this);
   scene_ = new GraphScene(*document_, this);
   view_ = new GraphView(scene_, this);
@@ -72,6 +80,8 @@ MainWindow::MainWindow(const graph::Registry& registry, QWidget* parent)
   log_ = new QPlainTextEdit(this);
   log_->setReadOnly(true);
   log_->setMaximumBlockCount(5000);
+  performance_ = new PerformancePanel(*document_, this);
+  connect(performance_, &PerformancePanel::node_activated, this, &MainWindow::select_node);
 #ifdef FACEGRAPH_HAS_UI_VIEWS
   inspector_ = new InspectorPanel(this);
 #endif
@@ -84,7 +94,10 @@ MainWindow::MainWindow(const graph::Registry& registry, QWidget* parent)
   progress_->setTextVisible(false);
   cancel_button_ = new QPushButton("Cancel", this);
   status_label_ = new QLabel(this);
+  output_label_ = new QLabel(this);
+  output_label_->setToolTip("Where Export nodes write relative paths (File > Output Folder...)");
   statusBar()->addWidget(status_label_, 1);
+  statusBar()->addPermanentWidget(output_label_);
   statusBar()->addPermanentWidget(progress_);
   statusBar()->addPermanentWidget(cancel_button_);
   progress_->hide();
@@ -94,6 +107,11 @@ MainWindow::MainWindow(const graph::Registry& registry, QWidget* parent)
   connect(document_, &GraphDocument::edit_failed, this,
           [this](const QString& message) { log("error: " + message); });
   connect(document_, &GraphDocument::modified_changed, this, &MainWindow::update_title);
+  const auto show_output_folder = [this](const QString& folder) {
+    output_label_->setText("Output: " + (folder.isEmpty() ? QString("(none: untitled)") : folder));
+  };
+  connect(document_, &GraphDocument::output_folder_changed, this, show_output_folder);
+  show_output_folder(document_->output_folder());
   connect(document_, &GraphDocument::file_path_changed, this, &MainWindow::update_title);
   connect(document_, &GraphDocument::state_changed, this, [this] { update_progress(); });
   connect(document_, &GraphDocument::progress_changed, this, [this] { update_progress(); });
@@ -122,6 +140,9 @@ void MainWindow::build_docks() {
     splitDockWidget(attributes, inspector, Qt::Vertical);
   }
   QDockWidget* log = dock("Log", log_, Qt::BottomDockWidgetArea);
+  QDockWidget* performance = dock("Performance", performance_, Qt::BottomDockWidgetArea);
+  tabifyDockWidget(log, performance);
+  log->raise();
   // The right column runs the full height; the log sits under the node editor only.
   setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
   resizeDocks({attributes}, {420}, Qt::Horizontal);
@@ -138,6 +159,8 @@ void MainWindow::build_menus() {
   rebuild_recent_menu();
   file->addAction("&Save", QKeySequence::Save, this, [this] { save_preset(); });
   file->addAction("Save &As...", QKeySequence::SaveAs, this, [this] { choose_and_save(); });
+  file->addSeparator();
+  file->addAction("Output &Folder...", this, &MainWindow::choose_output_folder);
   file->addSeparator();
   file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
 
@@ -230,7 +253,7 @@ bool MainWindow::open_preset(const QString& path) {
     return false;
   }
   add_recent(document_->file_path());
-  view_->frame_all();
+  view_->frame_for_reading();
   return true;
 }
 
@@ -266,6 +289,12 @@ bool MainWindow::save_preset_as(const QString& path) {
   add_recent(document_->file_path());
   log("saved " + document_->file_path());
   return true;
+}
+
+void MainWindow::choose_output_folder() {
+  const QString chosen = choose_folder_(document_->output_folder());
+  if (chosen.isEmpty()) return;
+  if (document_->set_output_folder(chosen)) log("output folder " + document_->output_folder());
 }
 
 void MainWindow::choose_and_open() {
@@ -327,6 +356,11 @@ void MainWindow::evaluate() {
   const std::vector<graph::Plug> plugs = leaf_plugs(g);
   if (plugs.empty()) {
     log("nothing to evaluate: the graph is empty");
+    emit evaluation_finished(false);
+    return;
+  }
+  if (const QString unplaced = document_->unplaced_outputs(); !unplaced.isEmpty()) {
+    log("error: " + unplaced);
     emit evaluation_finished(false);
     return;
   }

@@ -1,8 +1,8 @@
 // The editor's main window: the node editor in the middle, the attribute editor and the
-// inspector docked right, the log panel below; File (New / Open / Open Recent / Save / Save As),
-// Edit (undo, redo and the node editor's actions), View and Evaluate menus; a status bar with
-// evaluation progress and Cancel. Evaluation runs on the document's worker thread, so the UI
-// never blocks; what the inspector shows is fetched there too.
+// inspector docked right, the log and performance panels below; File (New / Open / Open Recent /
+// Save / Save As), Edit (undo, redo and the node editor's actions), View and Evaluate menus; a
+// status bar with evaluation progress and Cancel. Evaluation runs on the document's worker thread,
+// so the UI never blocks; what the inspector shows is fetched there too.
 #pragma once
 
 #include <QMainWindow>
@@ -27,6 +27,7 @@ class GraphDocument;
 class GraphScene;
 class GraphView;
 class InspectorPanel;
+class PerformancePanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -54,6 +55,7 @@ class MainWindow : public QMainWindow {
   GraphScene* scene() const { return scene_; }
   GraphView* view() const { return view_; }
   AttributeEditor* attribute_editor() const { return attributes_; }
+  PerformancePanel* performance_panel() const { return performance_; }
   QPlainTextEdit* log_panel() const { return log_; }
   QStringList recent_files() const;
   void log(const QString& message);
@@ -65,6 +67,11 @@ class MainWindow : public QMainWindow {
   void set_prompt(Prompt prompt) { prompt_ = std::move(prompt); }
   // Save / Discard / Cancel when there are unsaved edits; false means "stay".
   bool maybe_save();
+  // File > Output Folder...: picks a folder (a dialog by default; "" keeps the current one).
+  using FolderChooser = std::function<QString(const QString& current)>;
+  void set_folder_chooser(FolderChooser chooser) { choose_folder_ = std::move(chooser); }
+  void choose_output_folder();
+  QLabel* output_folder_label() const { return output_label_; }
 
  signals:
   void evaluation_finished(bool ok);
@@ -90,12 +97,15 @@ class MainWindow : public QMainWindow {
   GraphView* view_;
   AttributeEditor* attributes_;
   InspectorPanel* inspector_ = nullptr;
+  PerformancePanel* performance_;
   QPlainTextEdit* log_;
   QProgressBar* progress_;
   QPushButton* cancel_button_;
   QLabel* status_label_;
+  QLabel* output_label_;
   QMenu* recent_menu_ = nullptr;
   Prompt prompt_;
+  FolderChooser choose_folder_;
   bool evaluating_ = false;
   std::vector<std::uint64_t> evaluated_nodes_;  // the nodes the running evaluation had to compute
   std::uint64_t evaluation_serial_ = 0;         // only the latest evaluate() reports

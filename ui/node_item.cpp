@@ -4,6 +4,7 @@
 #include <QStyleOptionGraphicsItem>
 #include <algorithm>
 
+#include "ui/performance_panel.hpp"
 #include "ui/port_item.hpp"
 #include "ui/theme.hpp"
 #include "ui/wire_item.hpp"
@@ -30,6 +31,7 @@ NodeItem::NodeItem(const graph::Graph& graph, graph::NodeId id) : id_(id) {
   enabled_ = graph.enabled(id);
   state_ = graph.state(id);
   error_ = QString::fromStdString(graph.error(id));
+  cook_ = graph.cook_stats(id);
   setToolTip(type_name_ + (node->type_info().doc.empty()
                                ? QString()
                                : "\n" + QString::fromStdString(node->type_info().doc)));
@@ -95,6 +97,10 @@ void NodeItem::paint(QPainter* painter, const QStyleOptionGraphicsItem* option, 
   painter->setPen(QColor(200, 200, 200));
   painter->drawText(QRectF(8, 17, kWidth - 16, 15), Qt::AlignLeft | Qt::AlignVCenter,
                     enabled_ ? type_name_ : type_name_ + "  (bypassed)");
+  if (const QString cost = cook_label(); !cost.isEmpty() && enabled_) {
+    painter->setPen(QColor(225, 225, 160));
+    painter->drawText(QRectF(8, 17, kWidth - 14, 15), Qt::AlignRight | Qt::AlignVCenter, cost);
+  }
   // Port labels.
   painter->setPen(QColor(190, 190, 190));
   for (PortItem* p : inputs_)
@@ -145,21 +151,37 @@ void NodeItem::set_state(graph::NodeState state, const QString& error) {
   update();
 }
 
+void NodeItem::set_cook(const graph::CookStats& stats) {
+  cook_ = stats;
+  setToolTip(badge_tooltip());
+  update();
+}
+
+QString NodeItem::cook_label() const {
+  return cook_text(cook_);
+}
+
 void NodeItem::set_progress(double fraction) {
   progress_ = std::clamp(fraction, 0.0, 1.0);
   update(badge_rect().adjusted(-4, -4, 4, 4));
 }
 
 QString NodeItem::badge_tooltip() const {
+  const QString cost = cook_.cooks == 0
+                           ? QString()
+                           : QString("\nlast cook %1, outputs %2, %3 cooks%4")
+                                 .arg(duration_text(cook_.cook_ms), bytes_text(cook_.output_bytes))
+                                 .arg(cook_.cooks)
+                                 .arg(cook_.cached ? " (then found in the cache)" : "");
   switch (state_) {
     case graph::NodeState::Clean:
-      return name_ + ": cached";
+      return name_ + ": cached" + cost;
     case graph::NodeState::Dirty:
       return name_ + ": dirty (will compute)";
     case graph::NodeState::Computing:
       return name_ + QString(": running %1%").arg(static_cast<int>(progress_ * 100));
     case graph::NodeState::Failed:
-      return name_ + ": error: " + error_;
+      return name_ + ": error: " + error_ + cost;
   }
   return name_;
 }

@@ -1,5 +1,6 @@
-// A node box: name and type in a header coloured by category, typed ports with labels, and a
-// state badge (cached, dirty, running with progress, error with the message as tooltip).
+// A node box: name and type in a header coloured by category, typed ports with labels, a
+// state badge (cached, dirty, running with progress, error with the message as tooltip) and the
+// last cook's time and memory (graph::CookStats) beside the type.
 // Bypassed nodes are drawn faded with a "bypassed" strip.
 #pragma once
 
@@ -38,6 +39,9 @@ class NodeItem : public QGraphicsItem {
   void set_state(graph::NodeState state, const QString& error = {});
   graph::NodeState state() const { return state_; }
   void set_progress(double fraction);
+  void set_cook(const graph::CookStats& stats);
+  const graph::CookStats& cook() const { return cook_; }
+  QString cook_label() const;  // what the box shows: "12.3 ms · 4.1 MB", "" before a cook
   double progress() const { return progress_; }
   QString badge_tooltip() const;
 
@@ -57,6 +61,7 @@ class NodeItem : public QGraphicsItem {
   graph::NodeState state_ = graph::NodeState::Dirty;
   QString error_;
   double progress_ = 0;
+  graph::CookStats cook_;
   std::vector<PortItem*> inputs_, outputs_;
   std::vector<WireItem*> wires_;
 };

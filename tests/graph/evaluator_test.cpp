@@ -335,3 +335,115 @@ TEST_F(GraphEvaluatorTest, RefreshFilesRecomputesOnlyNodesWhoseFilesChanged) {
 
 }  // namespace
 }  // namespace fg::graph
+
+namespace fg::graph {
+namespace {
+
+// Lists what ComputeContext::upstream_cooks() says: "name:cooks" per upstream node.
+class UpstreamList : public Node {
+ public:
+  UpstreamList() {
+    add_input("in", "Any");
+    add_output("out", "String");
+  }
+  void compute(ComputeContext& ctx) const override {
+    std::string text;
+    for (const NodeCook& c : ctx.upstream_cooks())
+      text += (text.empty() ? "" : ",") + c.name + ":" + std::to_string(c.stats.cooks);
+    ctx.output("out", text);
+  }
+};
+
+// Names the file it would write: its writes_file parameter, as resolved.
+class WriterNode : public Node {
+ public:
+  WriterNode() {
+    add_output("out", "String");
+    add_param(ParamSpec::text("path", "a.txt").writes_file());
+  }
+  void compute(ComputeContext& ctx) const override {
+    compute_log().record(ctx.node_name());
+    ctx.output("out", ctx.param_as<std::string>("path"));
+  }
+};
+
+// An output parameter's relative value lies under the graph's output folder (never the base
+// folder); changing that folder re-runs the writer; an absolute value or no folder keeps it.
+TEST_F(GraphEvaluatorTest, OutputParametersResolveAgainstTheOutputFolder) {
+  registry.register_node<WriterNode>({"Writer", "Test", 1, ""});
+  const NodeId w = add("Writer", "W");
+  graph.set_base_dir("/presets");
+  const auto written = [&] {
+    const EvalResult r = evaluator.evaluate(graph.plug("W.out"));
+    EXPECT_TRUE(r.ok()) << r.error;
+    return r.ok() ? *value_if<std::string>(*r.value) : std::string();
+  };
+  EXPECT_EQ(written(), "a.txt");
+  graph.set_output_dir("/shots/out");
+  EXPECT_EQ(graph.state(w), NodeState::Dirty);
+  EXPECT_EQ(written(), "/shots/out/a.txt");
+  graph.set_output_dir("/shots/renders");
+  EXPECT_EQ(written(), "/shots/renders/a.txt");
+  EXPECT_EQ(compute_log().count("W"), 3);
+  graph.set_param(w, "path", std::string("/abs/b.txt"));
+  EXPECT_EQ(written(), "/abs/b.txt");
+}
+
+// The evaluator records each compute(): its count, the bytes of its outputs and a wall time;
+// a re-keyed node found in the cache says so and keeps its last cook; a bypassed one costs 0.
+TEST_F(GraphEvaluatorTest, CookStatsAreRecordedAroundEachCompute) {
+  build_small_graph();
+  graph.set_param(add("Blob", "B"), "size", std::int64_t{100000});
+  const NodeId s = graph.id("S"), b = graph.id("B");
+  EXPECT_EQ(graph.cook_stats(s).cooks, 0u);
+  value("A.out");
+  ASSERT_TRUE(evaluator.evaluate(graph.plug("B.out")).ok());
+  const CookStats blob = graph.cook_stats(b);
+  EXPECT_EQ(blob.cooks, 1u);
+  EXPECT_GE(blob.output_bytes, 100000 * sizeof(double));
+  EXPECT_GT(blob.cook_ms, 0.0);
+  EXPECT_FALSE(blob.cached);
+  EXPECT_EQ(graph.cook_stats(s).cooks, 1u);
+  EXPECT_EQ(graph.cook_stats(s).output_bytes, make_value(1.0)->byte_size());
+
+  value("A.out");  // clean: nothing runs, nothing recorded
+  EXPECT_EQ(graph.cook_stats(s).cooks, 1u);
+  graph.set_param(s, "factor", 4.0);
+  value("A.out");
+  EXPECT_EQ(graph.cook_stats(s).cooks, 2u);
+  graph.set_param(s, "factor", 3.0);  // back: found under its old key
+  value("A.out");
+  EXPECT_EQ(graph.cook_stats(s).cooks, 2u);
+  EXPECT_TRUE(graph.cook_stats(s).cached);
+  EXPECT_GE(graph.cook_stats(s).cook_ms, 0.0);
+
+  graph.set_enabled(s, false);
+  value("A.out");
+  EXPECT_EQ(graph.cook_stats(s).cook_ms, 0.0);
+  EXPECT_EQ(graph.cook_stats(s).output_bytes, 0u);
+}
+
+TEST_F(GraphEvaluatorTest, AFailedComputeRecordsItsTimeButNoOutputBytes) {
+  graph.set_param(add("Const", "C"), "value", 1.0);
+  add("Fail", "F");
+  wire("C.out", "F.in");
+  EXPECT_FALSE(evaluator.evaluate(graph.plug("F.out")).ok());
+  EXPECT_EQ(graph.cook_stats(graph.id("F")).cooks, 1u);
+  EXPECT_EQ(graph.cook_stats(graph.id("F")).output_bytes, 0u);
+}
+
+// A report writer sees every node upstream of it (not its siblings), in graph order, each
+// already committed with this evaluation's cook.
+TEST_F(GraphEvaluatorTest, UpstreamCooksListTheNodesThatFedThisOne) {
+  registry.register_node<UpstreamList>({"UpstreamList", "Test", 1, ""});
+  build_small_graph();
+  graph.set_param(add("Const", "Other"), "value", 5.0);
+  add("UpstreamList", "L");
+  wire("A.out", "L.in");
+  EvalResult r = evaluator.evaluate(graph.plug("L.out"));
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(*value_if<std::string>(*r.value), "C:1,S:1,K:1,A:1");
+}
+
+}  // namespace
+}  // namespace fg::graph

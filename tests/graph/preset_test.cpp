@@ -43,6 +43,7 @@ TEST_F(GraphPresetTest, SaveLoadSaveIsByteIdentical) {
   g.set_enabled(s, false);
   g.expose("gain", s, "factor");
   g.set_position(c, 10, 20.5);
+  g.set_ui_setting("output_folder", "renders");
   const std::string first = save_preset(g);
   const auto loaded = load_preset(registry, first);
   const std::string second = save_preset(*loaded);
@@ -53,6 +54,13 @@ TEST_F(GraphPresetTest, SaveLoadSaveIsByteIdentical) {
   EXPECT_EQ(loaded->param(loaded->id("C"), "value"), ParamValue(0.1));
   EXPECT_EQ(loaded->wires().size(), 3u);
   EXPECT_EQ(*loaded->position(loaded->id("C")), (std::array<double, 2>{10, 20.5}));
+  EXPECT_EQ(loaded->ui_setting("output_folder"), "renders");
+  EXPECT_THAT(first, HasSubstr("\"output_folder\": \"renders\""));
+  // Malformed settings are ignored, as malformed positions are.
+  const auto odd = load_preset(
+      registry, R"({"format_version": 1, "nodes": [], "ui": {"output_folder": 3, "x": "y"}})");
+  EXPECT_EQ(odd->ui_setting("output_folder"), "");
+  EXPECT_EQ(odd->ui_setting("x"), "y");
 }
 
 TEST_F(GraphPresetTest, FileRoundTripAndLoadedGraphEvaluates) {

@@ -50,6 +50,20 @@ TEST(GraphCache, CountsHitsMissesAndBytesOncePerValue) {
   EXPECT_EQ(cache.stats().evictions, 2u);
 }
 
+// Numbers print as typed: the shortest text that parses back to the same double.
+TEST(GraphParam, NumbersFormatAsTheShortestRoundTrip) {
+  EXPECT_EQ(format_param(ParamValue(0.1)), "0.1");
+  EXPECT_EQ(format_param(ParamValue(1e-6)), "1e-06");
+  EXPECT_EQ(format_param(ParamValue(100000.0)), "100000");
+  EXPECT_EQ(format_param(ParamValue(0.0001)), "0.0001");
+  EXPECT_EQ(format_param(ParamValue(-2.5e16)), "-2.5e+16");
+  EXPECT_EQ(format_param(ParamValue(std::vector<double>{0.1, 0.2, 300})), "[0.1, 0.2, 300]");
+  for (double v : {0.1, 1.0 / 3.0, 0.95, 1e-300, 123456789.125})
+    EXPECT_EQ(std::stod(format_real(v)), v) << format_real(v);
+  EXPECT_EQ(parse_param(ParamSpec::real("v", 0), format_real(0.1 + 0.2), "v"),
+            ParamValue(0.1 + 0.2));
+}
+
 TEST(GraphParam, ParseFromCommandLineText) {
   EXPECT_EQ(parse_param(ParamSpec::real("v", 0), "0.95", "v"), ParamValue(0.95));
   EXPECT_EQ(parse_param(ParamSpec::integer("n", 0), "12", "n"), ParamValue(std::int64_t{12}));

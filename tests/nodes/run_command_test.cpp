@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "core/io_gltf.hpp"
 #include "core/io_rig.hpp"
@@ -76,11 +77,31 @@ TEST_F(RunCommand, ResultsDoNotDependOnThreads) {
                 (out_ / "t1").string())
                 .code,
             0);
-  ASSERT_EQ(run(preset("supplemental_retarget.json") + case_sets() + " --quiet --threads 2 --out " +
-                (out_ / "t2").string())
-                .code,
-            0);
+  // The second run also logs JSON lines: each node's recorded cook, the same figures as in
+  // report.json's timings_ms and output_bytes.
+  const Outcome logged = run(preset("supplemental_retarget.json") + case_sets() +
+                             " --log json --threads 2 --out " + (out_ / "t2").string());
+  ASSERT_EQ(logged.code, 0) << logged.output;
   EXPECT_EQ(read_file(out_ / "t1" / "weights.csv"), read_file(out_ / "t2" / "weights.csv"));
+
+  const auto report = nlohmann::json::parse(read_file(out_ / "t2" / "report.json"));
+  ASSERT_TRUE(report["timings_ms"].is_object());
+  EXPECT_TRUE(report["timings_ms"].contains("Report")) << report["timings_ms"].dump();
+  EXPECT_GT(report["output_bytes"]["Report"].get<double>(), 0);
+  std::istringstream lines(logged.output);
+  int matched = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] != '{') continue;
+    const auto j = nlohmann::json::parse(line);
+    if (j.value("event", "") != "node" || j["state"] != "clean") continue;
+    EXPECT_GE(j["cook_ms"].get<double>(), 0.0) << line;
+    const std::string node = j["node"];
+    if (!report["timings_ms"].contains(node)) continue;  // not upstream of the report's Export
+    EXPECT_EQ(j["cook_ms"], report["timings_ms"][node]) << node;
+    EXPECT_EQ(j["output_bytes"], report["output_bytes"][node]) << node;
+    ++matched;
+  }
+  EXPECT_EQ(matched, static_cast<int>(report["timings_ms"].size())) << logged.output;
 }
 
 TEST_F(RunCommand, MissingSampleNamesTheParameterAndTheCommand) {
@@ -262,6 +283,10 @@ TEST_F(RunCommand, HelpOnEveryCommand) {
     EXPECT_EQ(o.code, 0) << cmd;
     EXPECT_NE(o.output.find("Usage"), std::string::npos) << o.output;
   }
+  // Defaults show as typed (the shortest text that reads back as the number).
+  const Outcome o = run("retarget --help");
+  EXPECT_NE(o.output.find("default 0.1)"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("0000000000"), std::string::npos) << o.output;
 }
 
 }  // namespace

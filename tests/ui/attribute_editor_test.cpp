@@ -105,6 +105,27 @@ TEST_F(UiAttributeEditor, EveryWidgetMakesAnUndoableEdit) {
   EXPECT_EQ(param("gain"), graph::ParamValue(0.5));
 }
 
+// Numbers show as typed, the shortest text that reads back as the value: 0.1, not 0.100000 or
+// 0.10000000000000001; and every digit typed is kept.
+TEST_F(UiAttributeEditor, NumbersShowAsTyped) {
+  QLineEdit* gain = row("gain").double_spin->findChild<QLineEdit*>();
+  EXPECT_EQ(gain->text(), "0.5");
+  QLineEdit* free = row("free").double_spin->findChild<QLineEdit*>();
+  for (const auto& [typed, value] : {std::pair<QString, double>{"0.1", 0.1},
+                                     {"1e-07", 1e-7},
+                                     {"0.123456789012345", 0.123456789012345},
+                                     {"-2500", -2500.0}}) {
+    type_into(free, typed);
+    EXPECT_EQ(param("free"), graph::ParamValue(value)) << typed.toStdString();
+    EXPECT_EQ(free->text(), typed);
+  }
+  // The arrow key steps from the value as typed.
+  type_into(gain, "0.1");
+  QTest::keyClick(gain, Qt::Key_Up);
+  EXPECT_EQ(gain->text(), "0.12");
+  EXPECT_NE(row("gain").label->toolTip().indexOf("range 0 .. 2"), -1);
+}
+
 TEST_F(UiAttributeEditor, SliderDragIsOneUndoStep) {
   QSlider* slider = row("gain").slider;
   const int index = doc.undo_stack()->index();

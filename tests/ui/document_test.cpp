@@ -5,6 +5,7 @@
 
 #include <QSignalSpy>
 #include <QTest>
+#include <filesystem>
 #include <fstream>
 
 #include "../core/temp_folder.hpp"
@@ -214,6 +215,56 @@ TEST(UiDocument, SaveOpenAndTheModifiedFlag) {
   EXPECT_THROW(reopened.open(QString::fromStdString((dir / "missing.json").string())),
                std::exception);
   EXPECT_EQ(reopened.preset_text(), doc.preset_text());  // unchanged by the failed open
+}
+
+// Export-like nodes write relative paths under the document's output folder: out/ beside the
+// preset by default, or the folder set (an undoable edit saved in the preset's ui section, kept
+// relative when inside the preset's folder); an untitled document says it has none.
+TEST(UiDocument, OutputsGoUnderTheDocumentsOutputFolder) {
+  TempFolder dir;
+  GraphDocument doc(test_registry());
+  QString number, write;
+  ASSERT_TRUE(doc.add_node("Number", {0, 0}, &number));
+  ASSERT_TRUE(doc.add_node("Write", {220, 0}, &write));
+  ASSERT_TRUE(doc.connect_ports(number, "out", write, "in"));
+  EXPECT_EQ(doc.output_folder(), "");
+  EXPECT_NE(doc.unplaced_outputs().indexOf("Write1 (path 'number.txt')"), -1)
+      << doc.unplaced_outputs().toStdString();
+
+  const QString preset = QString::fromStdString((dir / "shot" / "graph.json").string());
+  std::filesystem::create_directories(dir / "shot");
+  doc.save_as(preset);
+  const std::filesystem::path shot = dir / "shot";
+  EXPECT_EQ(doc.output_folder(), QString::fromStdString((shot / "out").string()));
+  EXPECT_EQ(doc.unplaced_outputs(), "");
+  const auto written = [&](const std::string& dotted) {
+    graph::Evaluator evaluator(doc.graph(), doc.cache());
+    const graph::EvalResult r = evaluator.evaluate(doc.graph().plug(dotted));
+    EXPECT_TRUE(r.ok()) << r.error;
+    return r.ok() ? *graph::value_if<std::string>(*r.value) : std::string();
+  };
+  EXPECT_EQ(written("Write1.path"), (shot / "out" / "number.txt").string());
+  EXPECT_TRUE(std::filesystem::exists(shot / "out" / "number.txt"));
+
+  expect_undoable(doc, [&] {
+    return doc.set_output_folder(QString::fromStdString((shot / "renders").string()));
+  });
+  ASSERT_TRUE(doc.set_output_folder(QString::fromStdString((shot / "renders").string())));
+  EXPECT_EQ(doc.output_folder_setting(), "renders");  // inside the preset's folder: relative
+  EXPECT_NE(doc.preset_text().find("\"output_folder\": \"renders\""), std::string::npos);
+  EXPECT_EQ(written("Write1.path"), (shot / "renders" / "number.txt").string());  // re-ran
+  EXPECT_TRUE(std::filesystem::exists(shot / "renders" / "number.txt"));
+  const QString elsewhere = QString::fromStdString((dir / "elsewhere").string());
+  ASSERT_TRUE(doc.set_output_folder(elsewhere));
+  EXPECT_EQ(doc.output_folder_setting(), elsewhere);  // outside it: absolute
+  doc.undo_stack()->undo();
+  doc.save();
+
+  GraphDocument reopened(test_registry());
+  reopened.open(preset);
+  EXPECT_EQ(reopened.output_folder_setting(), "renders");
+  EXPECT_EQ(reopened.output_folder(), QString::fromStdString((shot / "renders").string()));
+  EXPECT_EQ(reopened.graph().output_dir(), (shot / "renders").string());
 }
 
 TEST(UiDocument, AutosaveRecoversAfterACrash) {

@@ -11,6 +11,7 @@
 #include <QMouseEvent>
 #include <QTest>
 #include <QUndoStack>
+#include <QWheelEvent>
 
 #include "graph/evaluator.hpp"
 #include "test_nodes.hpp"
@@ -229,6 +230,41 @@ TEST_F(UiScene, FramingAndZoom) {
   EXPECT_TRUE(view.mapToScene(view.viewport()->rect())
                   .boundingRect()
                   .contains(scene.node_item(QString("Knobs1"))->sceneBoundingRect()));
+}
+
+// Opening a preset frames it where names can be read: a small graph whole, a wide one from its
+// left (its loaders), also after the view is resized, until the user zooms.
+TEST_F(UiScene, FramingForReadingKeepsNamesReadable) {
+  const QRectF visible_before = [&] {
+    view.frame_for_reading();
+    return view.mapToScene(view.viewport()->rect()).boundingRect();
+  }();
+  for (NodeItem* item : scene.node_items())
+    EXPECT_TRUE(visible_before.contains(item->sceneBoundingRect())) << item->name().toStdString();
+  EXPECT_GE(view.zoom_level(), GraphView::kReadableZoom);
+
+  for (int i = 0; i < 14; ++i) ASSERT_TRUE(doc.add_node("Number", {260.0 * (i + 2), 0}));
+  view.frame_for_reading();
+  EXPECT_GE(view.zoom_level(), GraphView::kReadableZoom - 1e-9);
+  const auto leftmost_visible = [&] {
+    return view.mapToScene(view.viewport()->rect())
+        .boundingRect()
+        .contains(scene.node_item(QString("Number1"))->sceneBoundingRect());
+  };
+  EXPECT_TRUE(leftmost_visible());
+  view.resize(700, 500);
+  QTest::qWait(10);
+  EXPECT_GE(view.zoom_level(), GraphView::kReadableZoom - 1e-9);
+  EXPECT_TRUE(leftmost_visible());
+  // The user's own zoom is kept through later resizes.
+  QWheelEvent wheel(QPointF(300, 200), view.viewport()->mapToGlobal(QPointF(300, 200)), {},
+                    QPoint(0, -240), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+  QApplication::sendEvent(view.viewport(), &wheel);
+  const double zoomed = view.zoom_level();
+  EXPECT_LT(zoomed, GraphView::kReadableZoom);
+  view.resize(900, 600);
+  QTest::qWait(10);
+  EXPECT_DOUBLE_EQ(view.zoom_level(), zoomed);
 }
 
 TEST_F(UiScene, BadgesFollowEvaluation) {

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 
@@ -75,6 +77,23 @@ class KnobsNode : public graph::Node {
   }
 };
 
+// Writes its input as text to `path` (an output parameter: relative paths go under the
+// document's output folder) and outputs the path it wrote.
+class WriteNode : public graph::Node {
+ public:
+  WriteNode() {
+    add_input("in", "Double");
+    add_output("path", "String");
+    add_param(graph::ParamSpec::text("path", "number.txt").hint("file:save").writes_file());
+  }
+  void compute(graph::ComputeContext& ctx) const override {
+    const std::filesystem::path path = ctx.param_as<std::string>("path");
+    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+    std::ofstream(path) << ctx.input_as<double>("in");
+    ctx.output("path", path.string());
+  }
+};
+
 inline const graph::Registry& test_registry() {
   static const graph::Registry* registry = [] {
     auto* r = new graph::Registry;
@@ -82,6 +101,7 @@ inline const graph::Registry& test_registry() {
     r->register_node<AddNode>({"Add", "Test", 1, "a + b"});
     r->register_node<SlowNode>({"Slow", "Test", 1, "takes its time"});
     r->register_node<KnobsNode>({"Knobs", "Test", 1, "every parameter kind"});
+    r->register_node<WriteNode>({"Write", "Output", 1, "writes a number"});
     return r;
   }();
   return *registry;
