@@ -449,16 +449,16 @@ Eigen::MatrixXd marker_residuals(const ProportionMatch& m, const Rig& deformed,
   return m.D - marker_basis(deformed, m.marker_vertices, m.regions) * W.transpose();
 }
 
-Eigen::MatrixXd held_out_marker_errors(const ProportionMatch& m, const Eigen::MatrixXd& B,
-                                       const WeightSolveOptions& options,
-                                       const ShapeRelations& relations, int folds) {
+Eigen::MatrixXd held_out_marker_distances(const ProportionMatch& m, const Eigen::MatrixXd& B,
+                                          const WeightSolveOptions& options,
+                                          const ShapeRelations& relations, int folds) {
   if (folds < 2) throw InputError("held-out validation needs at least 2 folds");
-  const int M = m.markers.size(), R = m.regions.size(), F = m.num_frames();
+  const int M = m.markers.size(), F = m.num_frames();
   std::vector<int> fold_of(static_cast<size_t>(M), 0);
   for (const std::vector<int>& region : m.regions.markers)
     for (size_t i = 0; i < region.size(); ++i)
       fold_of[static_cast<size_t>(region[i])] = static_cast<int>(i) % folds;
-  Eigen::MatrixXd squared = Eigen::MatrixXd::Zero(M, F);  // per marker and frame
+  Eigen::MatrixXd distances = Eigen::MatrixXd::Zero(M, F);  // per marker and frame
   for (int k = 0; k < folds; ++k) {
     Eigen::MatrixXd B_kept = B, D_kept = m.D;
     for (int mk = 0; mk < M; ++mk)
@@ -470,8 +470,17 @@ Eigen::MatrixXd held_out_marker_errors(const ProportionMatch& m, const Eigen::Ma
         m.D - B * solve_shape_weights(B_kept, D_kept, options, relations).transpose();
     for (int mk = 0; mk < M; ++mk)
       if (fold_of[static_cast<size_t>(mk)] == k)
-        squared.row(mk) = E.middleRows(3 * mk, 3).colwise().squaredNorm();
+        distances.row(mk) = E.middleRows(3 * mk, 3).colwise().norm();
   }
+  return distances;
+}
+
+Eigen::MatrixXd held_out_marker_errors(const ProportionMatch& m, const Eigen::MatrixXd& B,
+                                       const WeightSolveOptions& options,
+                                       const ShapeRelations& relations, int folds) {
+  const Eigen::MatrixXd squared =
+      held_out_marker_distances(m, B, options, relations, folds).array().square().matrix();
+  const int M = m.markers.size(), R = m.regions.size(), F = m.num_frames();
   Eigen::MatrixXd out(F, R + 1);
   for (int r = 0; r < R; ++r) {
     const std::vector<int>& region = m.regions.markers[static_cast<size_t>(r)];

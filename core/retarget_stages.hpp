@@ -138,6 +138,11 @@ Eigen::MatrixXd marker_residuals(const ProportionMatch& match, const Rig& deform
 Eigen::MatrixXd held_out_marker_errors(const ProportionMatch& match, const Eigen::MatrixXd& B,
                                        const WeightSolveOptions& options,
                                        const ShapeRelations& relations, int folds = 5);
+// The same validation per marker: #M×#F, the error at each marker in each frame from the solve
+// that held it out (held_out_marker_errors' figures are these, as RMS per region and overall).
+Eigen::MatrixXd held_out_marker_distances(const ProportionMatch& match, const Eigen::MatrixXd& B,
+                                          const WeightSolveOptions& options,
+                                          const ShapeRelations& relations, int folds = 5);
 
 // Fills every frame's held_out_* fields (core/retarget.hpp) from held_out_marker_errors on the
 // base rig (the first `base_shapes` shapes of `deformed`) and on the whole of it. shape_regions

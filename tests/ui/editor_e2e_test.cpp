@@ -10,9 +10,12 @@
 
 #include <QBuffer>
 #include <QChartView>
+#include <QCheckBox>
 #include <QDockWidget>
 #include <QLineSeries>
+#include <QListWidget>
 #include <QProcess>
+#include <QRadioButton>
 #include <QScatterSeries>
 #include <QSignalSpy>
 #include <QTest>
@@ -25,7 +28,9 @@
 #include "core/atomic_file.hpp"
 #include "ui/graph_view.hpp"
 #include "ui/main_window.hpp"
+#include "ui/views/error_heat.hpp"
 #include "ui/views/error_plot_widget.hpp"
+#include "ui/views/heat_legend.hpp"
 #include "ui/views/inspector_panel.hpp"
 #include "ui/views/pca_plot_widget.hpp"
 #include "ui/views/timeline_widget.hpp"
@@ -177,6 +182,49 @@ TEST(EditorEndToEnd, EvaluatesTheSupplementalPresetAndDrawsMeshesAndTheFig4Plot)
   EXPECT_EQ(errors->surface_final_series()->count(), kFrames);  // the sample has a truth
   EXPECT_EQ(viewport->num_panes(), 2);
 
+  // The error heat map on the target (the sample has a truth): it recolours the target pane, the
+  // base result (B) looks different again, and off is the plain shading.
+  InspectorPanel* inspector = window.inspector();
+  ASSERT_NE(inspector->heat(), nullptr);
+  EXPECT_TRUE(inspector->heat_legend()->isVisible());
+  QListWidget* worst = inspector->worst_frames();
+  ASSERT_TRUE(worst->isVisible());
+  ASSERT_GE(worst->count(), 2);
+  // A real click on the second-worst frame goes there.
+  QTest::mouseClick(worst->viewport(), Qt::LeftButton, {},
+                    worst->visualItemRect(worst->item(1)).center());
+  const int second = worst->item(1)->data(Qt::UserRole).toInt();
+  EXPECT_EQ(inspector->timeline()->frame(), second);
+  EXPECT_EQ(viewport->frame(), second);
+  const QRect target_box = scaled(viewport->projected_bounds(1), scale);
+  const QImage heat_a = viewport->grabFramebuffer();
+  QTest::mouseClick(inspector->show_base(), Qt::LeftButton);
+  const QImage heat_b = viewport->grabFramebuffer();
+  QTest::mouseClick(inspector->heat_toggle(), Qt::LeftButton);
+  const QImage plain = viewport->grabFramebuffer();
+  QTest::mouseClick(inspector->heat_toggle(), Qt::LeftButton);
+  QTest::mouseClick(inspector->show_supplemental(), Qt::LeftButton);
+  const auto differing = [&](const QImage& a, const QImage& b) {
+    int n = 0;
+    for (int y = target_box.top(); y <= target_box.bottom(); ++y)
+      for (int x = target_box.left(); x <= target_box.right(); ++x)
+        n += a.pixel(x, y) != b.pixel(x, y);
+    return n;
+  };
+  const int mesh_pixels = pixel_stats(plain, target_box, clear).not_clear;
+  EXPECT_GT(differing(heat_a, plain), mesh_pixels / 3) << "the heat map does not recolour";
+  EXPECT_GT(differing(heat_a, heat_b), 0) << "base and supplemental look the same";
+  // A click in the error chart goes to the frame under the cursor.
+  {
+    QChartView* chart = errors->chart_view();
+    ASSERT_EQ(inspector->heat()->num_frames(), kFrames);
+    QLineSeries* base_series = errors->marker_base_series();
+    const QPoint at = chart->mapFromScene(chart->chart()->mapToScene(
+        chart->chart()->mapToPosition(base_series->at(12), base_series)));
+    QTest::mouseClick(chart->viewport(), Qt::LeftButton, {}, at);
+    EXPECT_EQ(inspector->timeline()->frame(), 12);
+  }
+
   // Compare: Fig. 4 with the problematic frames in red.
   select_and_wait(window, "Compare");
   PcaPlotWidget* plot = window.inspector()->pca_plot();
@@ -215,6 +263,11 @@ TEST(EditorEndToEnd, EvaluatesTheSupplementalPresetAndDrawsMeshesAndTheFig4Plot)
     QTest::qWait(100);
     const QImage editor = window.grab().toImage();
     save_png(editor, out / "editor.png");
+    // The error heat map: Report selected, its worst frame shown.
+    select_and_wait(window, "Report");
+    window.inspector()->timeline()->set_frame(window.inspector()->heat()->worst_frames(1).front());
+    QTest::qWait(100);
+    save_png(window.grab().toImage(), out / "heat_map.png");
     // The scatter alone, at a readable size.
     PcaPlotWidget large;
     large.set_spaces(plot->spaces());

@@ -6,24 +6,32 @@
 #include <gtest/gtest.h>
 
 #include <QChartView>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QCoreApplication>
 #include <QKeyEvent>
 #include <QLineSeries>
+#include <QListWidget>
 #include <QMouseEvent>
 #include <QProcess>
+#include <QRadioButton>
 #include <QScatterSeries>
+#include <QSignalSpy>
+#include <QTest>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
 #include <memory>
 
 #include "../core/temp_folder.hpp"
+#include "core/error_field.hpp"
 #include "core/retarget.hpp"
 #include "core/retarget_case.hpp"
 #include "core/retarget_stages.hpp"
 #include "nodes/face_values.hpp"
+#include "ui/views/error_heat.hpp"
 #include "ui/views/error_plot_widget.hpp"
+#include "ui/views/heat_legend.hpp"
 #include "ui/views/inspector_panel.hpp"
 #include "ui/views/pca_plot_widget.hpp"
 #include "ui/views/timeline_widget.hpp"
@@ -249,6 +257,154 @@ TEST_F(ViewsPlots, InspectorShowsWhatEachNodesValuesCallFor) {
       inspection("FinalSolve", "NNLS Solve", {}, {InspectedPort{"weights", "Weights", nullptr}}));
   EXPECT_EQ(panel.viewport()->num_panes(), 0);
   EXPECT_FALSE(panel.pca_plot()->isVisibleTo(&panel));
+}
+
+// The heat map's field is the report's own error, vertex by vertex: with a truth, each frame's
+// RMS over the target's vertices is the report's surface RMS, base and supplemental; without
+// one, the warped source delta of this full-mesh source; for a marker-only source, the held-out
+// distance at each marker (the report's held-out RMS per frame), spread over the face.
+TEST_F(ViewsPlots, ErrorHeatIsTheReportsErrorPerVertex) {
+  const RetargetCase& c = data_->c;
+  const RetargetResult& r = data_->result;
+  const auto match = std::make_shared<ProportionMatch>(match_proportions(
+      c.target, c.markers, std::make_shared<Animation>(c.source), c.source_neutral,
+      source_marker_options(data_->options), data_->options.tps));
+  ErrorHeatInputs in{data_->report,
+                     match,
+                     std::make_shared<Rig>(r.target),
+                     std::make_shared<Rig>(r.deformed),
+                     std::make_shared<Weights>(r.base_weights),
+                     std::make_shared<Weights>(r.weights),
+                     std::make_shared<Animation>(*c.truth)};
+  const auto truth = ErrorHeat::make(in);
+  ASSERT_NE(truth, nullptr);
+  EXPECT_EQ(truth->kind(), ErrorFieldKind::Truth);
+  EXPECT_EQ(truth->num_vertices(), r.target.num_vertices());
+  double worst_rms = 0;
+  for (int f : {0, 7, kFrames - 1}) {
+    for (bool supplemental : {false, true}) {
+      const Eigen::VectorXd e = truth->field(f, supplemental);
+      const double rms = std::sqrt(e.squaredNorm() / double(e.size()));
+      const auto& stats = supplemental ? r.frames[f].surface_final : r.frames[f].surface_base;
+      EXPECT_NEAR(rms, stats->rms, 1e-9 * (1 + stats->rms)) << f;
+      EXPECT_NEAR(e.maxCoeff(), stats->max, 1e-9 * (1 + stats->max)) << f;
+    }
+  }
+  for (const FrameReport& fr : r.frames) worst_rms = std::max(worst_rms, fr.surface_final->rms);
+  const std::vector<int> worst = truth->worst_frames(3);
+  ASSERT_EQ(worst.size(), 3u);
+  EXPECT_EQ(r.frames[worst[0]].surface_final->rms, worst_rms);
+  EXPECT_GE(truth->frame_error(worst[0], true), truth->frame_error(worst[2], true));
+  EXPECT_GT(truth->scale(), 0);
+  EXPECT_FALSE(truth->region_errors(worst[0]).empty());
+
+  in.truth = nullptr;
+  const auto source = ErrorHeat::make(in);
+  ASSERT_NE(source, nullptr);
+  EXPECT_EQ(source->kind(), ErrorFieldKind::SourceDelta);
+  EXPECT_EQ(source->field(3, true).size(), r.target.num_vertices());
+  EXPECT_TRUE(source->field(3, false).allFinite());
+
+  auto markers_only = std::make_shared<ProportionMatch>(*match);
+  auto animation = std::make_shared<Animation>(c.source);
+  animation->kind = Animation::Kind::MarkersOnly;
+  markers_only->source = animation;
+  in.match = markers_only;
+  const auto held_out = ErrorHeat::make(in);
+  ASSERT_NE(held_out, nullptr);
+  EXPECT_EQ(held_out->kind(), ErrorFieldKind::HeldOutMarkers);
+  for (int f : {0, 11}) {
+    EXPECT_NEAR(held_out->frame_error(f, true), r.frames[f].held_out_final, 1e-12);
+    const Eigen::VectorXd e = held_out->field(f, true);
+    EXPECT_EQ(e.size(), r.target.num_vertices());
+    EXPECT_GE(e.minCoeff(), -1e-9);  // a blend of distances stays within their range
+  }
+}
+
+// A click in the error chart goes to the frame under the cursor; one on a Fig. 4 point to its
+// frame (real mouse events on the shown charts).
+TEST_F(ViewsPlots, ClickingAFrameInThePlotsNamesIt) {
+  ErrorPlotWidget errors;
+  errors.set_report(data_->report);
+  errors.resize(700, 400);
+  errors.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&errors));
+  QChartView* view = errors.chart_view();
+  const auto& frames = data_->result.frames;
+  const QPointF value(frames[12].frame_number, frames[12].marker_base.rms);
+  const QPoint at = view->mapFromScene(
+      view->chart()->mapToScene(view->chart()->mapToPosition(value, errors.marker_base_series())));
+  QSignalSpy clicked(&errors, &ErrorPlotWidget::frame_clicked);
+  QTest::mouseClick(view->viewport(), Qt::LeftButton, {}, at);
+  ASSERT_EQ(clicked.count(), 1);
+  EXPECT_EQ(clicked[0][0].toInt(), 12);
+
+  PcaPlotWidget pca;
+  pca.set_spaces(data_->spaces);
+  pca.resize(700, 500);
+  pca.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&pca));
+  ASSERT_GE(pca.problematic_series()->count(), 1);
+  const PcaScatter scatter =
+      pca_scatter(data_->spaces->regions[pca.region()], pca.axis_x(), pca.axis_y());
+  QChartView* pview = pca.chart_view();
+  const QPoint red = pview->mapFromScene(pview->chart()->mapToScene(
+      pview->chart()->mapToPosition(scatter.problematic.front(), pca.problematic_series())));
+  QSignalSpy picked(&pca, &PcaPlotWidget::frame_clicked);
+  QTest::mouseClick(pview->viewport(), Qt::LeftButton, {}, red);
+  ASSERT_EQ(picked.count(), 1);
+  EXPECT_EQ(picked[0][0].toInt(), scatter.problematic_frames.front());
+}
+
+TEST_F(ViewsPlots, InspectorPaintsTheHeatMapWithABAndTheWorstFrames) {
+  const RetargetCase& c = data_->c;
+  const RetargetResult& r = data_->result;
+  const graph::ValuePtr warp = as_value(match_proportions(
+      c.target, c.markers, std::make_shared<Animation>(c.source), c.source_neutral,
+      source_marker_options(data_->options), data_->options.tps));
+  InspectorPanel panel;
+  panel.resize(900, 800);
+  panel.inspect(inspection("Report", "Error Report",
+                           {{"warp", "Warp", warp},
+                            {"target", "Rig", as_value(r.target)},
+                            {"deformed", "Rig", as_value(r.deformed)},
+                            {"base_weights", "Weights", as_value(r.base_weights)},
+                            {"weights", "Weights", as_value(r.weights)},
+                            {"truth", "Animation", as_value(*c.truth)}},
+                           {InspectedPort{"report", "Report", data_->report_value}}));
+  ASSERT_NE(panel.heat(), nullptr);
+  EXPECT_EQ(panel.heat()->kind(), ErrorFieldKind::Truth);
+  EXPECT_EQ(panel.heat_legend()->scale(), panel.heat()->scale());
+  EXPECT_EQ(panel.heat_legend()->title().toStdString(), describe(ErrorFieldKind::Truth));
+  ASSERT_EQ(panel.viewport()->num_panes(), 2);
+  panel.timeline()->set_frame(7);
+  const Eigen::VectorXf heat = panel.viewport()->drawn_heat(1);
+  ASSERT_EQ(heat.size(), r.target.num_vertices());
+  EXPECT_TRUE(heat.isApprox((panel.heat()->field(7, true) / panel.heat()->scale()).cast<float>()));
+  EXPECT_TRUE(panel.viewport()->drawn_positions(1).isApprox(r.target_frame(7)));
+  // B: the base result, posed and measured; back to A; the heat map off.
+  QTest::mouseClick(panel.show_base(), Qt::LeftButton);
+  EXPECT_TRUE(panel.viewport()->drawn_positions(1).isApprox(r.target_frame(7, false)));
+  EXPECT_TRUE(panel.viewport()->drawn_heat(1).isApprox(
+      (panel.heat()->field(7, false) / panel.heat()->scale()).cast<float>()));
+  QTest::mouseClick(panel.show_supplemental(), Qt::LeftButton);
+  EXPECT_TRUE(panel.viewport()->drawn_positions(1).isApprox(r.target_frame(7)));
+  panel.heat_toggle()->setChecked(false);
+  EXPECT_EQ(panel.viewport()->drawn_heat(1).size(), 0);
+  panel.heat_toggle()->setChecked(true);
+  // The worst frames, worst first; choosing one goes there.
+  QListWidget* worst = panel.worst_frames();
+  ASSERT_EQ(worst->count(), 10);
+  const int first = worst->item(0)->data(Qt::UserRole).toInt();
+  EXPECT_EQ(first, panel.heat()->worst_frames(1).front());
+  emit worst->itemClicked(worst->item(0));
+  EXPECT_EQ(panel.timeline()->frame(), first);
+  EXPECT_EQ(panel.viewport()->frame(), first);
+  // Another node: no heat map.
+  panel.inspect(
+      inspection("TargetRig", "Load Rig", {}, {InspectedPort{"rig", "Rig", as_value(c.target)}}));
+  EXPECT_EQ(panel.heat(), nullptr);
+  EXPECT_FALSE(panel.worst_frames()->isVisibleTo(&panel));
 }
 
 TEST_F(ViewsPlots, SmoothPreviewShadesTheOpenSubdivRefinementOfTheCurrentFrame) {

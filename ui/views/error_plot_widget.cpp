@@ -3,9 +3,11 @@
 #include <QChart>
 #include <QChartView>
 #include <QLineSeries>
+#include <QMouseEvent>
 #include <QVBoxLayout>
 #include <QValueAxis>
 #include <algorithm>
+#include <cmath>
 
 #include "ui/views/chart_style.hpp"
 
@@ -53,6 +55,29 @@ ErrorPlotWidget::ErrorPlotWidget(QWidget* parent)
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(view_);
+  view_->viewport()->installEventFilter(this);
+}
+
+int ErrorPlotWidget::frame_at(QPoint pos) const {
+  if (!report_ || report_->result.frames.empty()) return -1;
+  QChart* chart = view_->chart();
+  const QPointF in_chart = chart->mapFromScene(view_->mapToScene(pos));
+  if (!chart->plotArea().contains(in_chart)) return -1;
+  const double x = chart->mapToValue(in_chart, marker_base_).x();
+  int best = 0;
+  const auto& frames = report_->result.frames;
+  for (int f = 1; f < int(frames.size()); ++f)
+    if (std::abs(frames[f].frame_number - x) < std::abs(frames[best].frame_number - x)) best = f;
+  return best;
+}
+
+bool ErrorPlotWidget::eventFilter(QObject* watched, QEvent* event) {
+  if (watched == view_->viewport() && event->type() == QEvent::MouseButtonPress) {
+    const auto* press = static_cast<QMouseEvent*>(event);
+    if (press->button() == Qt::LeftButton)
+      if (const int f = frame_at(press->position().toPoint()); f >= 0) emit frame_clicked(f);
+  }
+  return QWidget::eventFilter(watched, event);
 }
 
 void ErrorPlotWidget::set_report(std::shared_ptr<const nodes::RetargetReport> report) {

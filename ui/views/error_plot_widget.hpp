@@ -1,6 +1,6 @@
 // Error Report's per-frame errors: marker RMS before (base weights) and after (supplemental
 // shapes), and the full-surface RMS against the truth when the report has it; the timeline's
-// current frame is a vertical line.
+// current frame is a vertical line. A click in the plot names the frame under the cursor.
 #pragma once
 
 #include <QPointF>
@@ -35,6 +35,14 @@ class ErrorPlotWidget : public QWidget {
   QLineSeries* marker_final_series() const { return marker_final_; }
   QLineSeries* surface_base_series() const { return surface_base_; }
   QLineSeries* surface_final_series() const { return surface_final_; }
+  // The frame index nearest the chart view position `pos` (viewport pixels), or −1.
+  int frame_at(QPoint pos) const;
+
+ signals:
+  void frame_clicked(int frame);  // frame index
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
   std::shared_ptr<const nodes::RetargetReport> report_;

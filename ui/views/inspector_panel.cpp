@@ -3,7 +3,9 @@
 #include <QCheckBox>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QListWidget>
 #include <QPushButton>
+#include <QRadioButton>
 #include <QSplitter>
 #include <QStackedWidget>
 #include <QVBoxLayout>
@@ -14,7 +16,9 @@
 #include "core/supplemental.hpp"
 #include "core/weights.hpp"
 #include "nodes/face_values.hpp"
+#include "ui/views/error_heat.hpp"
 #include "ui/views/error_plot_widget.hpp"
+#include "ui/views/heat_legend.hpp"
 #include "ui/views/pca_plot_widget.hpp"
 #include "ui/views/timeline_widget.hpp"
 #include "ui/views/viewport_widget.hpp"
@@ -84,6 +88,31 @@ ViewPane posed_pane(const std::string& label, std::shared_ptr<const Rig> rig,
   return pane;
 }
 
+// What the heat map shows: on or off, and which result (the A/B toggle).
+struct HeatChoice {
+  bool on = true;
+  bool supplemental = true;
+};
+
+// The target posed by the base or the final weights as `choice` says, with the error heat map
+// of that result on it (ErrorHeat: one scale for both).
+ViewPane heat_pane(std::shared_ptr<const Rig> rig, std::shared_ptr<const Weights> base,
+                   std::shared_ptr<const Weights> final_weights,
+                   std::shared_ptr<const ErrorHeat> heat,
+                   std::shared_ptr<const HeatChoice> choice) {
+  ViewPane pane = posed_pane("target", rig, final_weights);
+  const ViewPane base_pane = posed_pane("target", rig, base);
+  pane.positions = [final_positions = pane.positions, base_positions = base_pane.positions,
+                    choice](int f) {
+    return choice->supplemental ? final_positions(f) : base_positions(f);
+  };
+  pane.heat = [heat, choice](int f) -> Eigen::VectorXf {
+    if (!choice->on) return {};
+    return (heat->field(f, choice->supplemental) / heat->scale()).cast<float>();
+  };
+  return pane;
+}
+
 // An animation on `topology` when the vertex counts agree, else as points.
 ViewPane animation_pane(const std::string& label, std::shared_ptr<const Animation> animation,
                         std::shared_ptr<const Mesh> topology) {
@@ -133,6 +162,13 @@ struct InspectorPanel::Parts {
   QStackedWidget* plots = nullptr;
   PcaPlotWidget* pca = nullptr;
   ErrorPlotWidget* errors = nullptr;
+  QWidget* heat_bar = nullptr;
+  QCheckBox* heat_on = nullptr;
+  QRadioButton *show_base = nullptr, *show_final = nullptr;
+  HeatLegend* legend = nullptr;
+  QListWidget* worst = nullptr;
+  std::shared_ptr<ErrorHeat> heat;
+  std::shared_ptr<HeatChoice> choice = std::make_shared<HeatChoice>();
   QCheckBox *wireframe = nullptr, *regions = nullptr, *markers = nullptr, *flat = nullptr,
             *smooth = nullptr;
   // The last mesh seen per vertex count: a node without one of its own (Load Markers, an OBJ
@@ -171,16 +207,45 @@ InspectorPanel::InspectorPanel(QWidget* parent)
   toggles->addWidget(frame);
   toggles->addStretch();
 
+  // The heat map's row: on/off, base | supplemental (A/B), the legend.
+  p.heat_bar = new QWidget(this);
+  auto* heat_row = new QHBoxLayout(p.heat_bar);
+  heat_row->setContentsMargins(0, 0, 0, 0);
+  p.heat_on = new QCheckBox(tr("Error heat map"), p.heat_bar);
+  p.heat_on->setChecked(true);
+  p.heat_on->setToolTip(tr("Per-vertex error on the target, on one scale for both results"));
+  p.show_base = new QRadioButton(tr("Base"), p.heat_bar);
+  p.show_final = new QRadioButton(tr("Supplemental"), p.heat_bar);
+  p.show_final->setChecked(true);
+  p.show_base->setToolTip(tr("The target posed by the base weights, and its error (A/B: B)"));
+  p.show_final->setToolTip(tr("The target posed with the supplemental shapes, and its error"));
+  p.legend = new HeatLegend(p.heat_bar);
+  heat_row->addWidget(p.heat_on);
+  heat_row->addWidget(p.show_base);
+  heat_row->addWidget(p.show_final);
+  heat_row->addWidget(p.legend, 1);
+  p.heat_bar->hide();
+
   p.view_area = new QWidget(this);
   auto* view_layout = new QVBoxLayout(p.view_area);
   view_layout->setContentsMargins(0, 0, 0, 0);
   view_layout->addLayout(toggles);
+  view_layout->addWidget(p.heat_bar);
   view_layout->addWidget(p.viewport, 1);
   view_layout->addWidget(p.timeline);
 
+  p.worst = new QListWidget(this);
+  p.worst->setToolTip(tr("The frames with the largest supplemental error; click to go there"));
+  p.worst->setMaximumWidth(190);
+  p.worst->hide();
+  auto* plots_row = new QSplitter(Qt::Horizontal, this);
+  plots_row->addWidget(p.plots);
+  plots_row->addWidget(p.worst);
+  plots_row->setStretchFactor(0, 1);
+
   auto* splitter = new QSplitter(Qt::Vertical, this);
   splitter->addWidget(p.view_area);
-  splitter->addWidget(p.plots);
+  splitter->addWidget(plots_row);
   splitter->setStretchFactor(0, 3);
   splitter->setStretchFactor(1, 2);
   auto* layout = new QVBoxLayout(this);
@@ -198,6 +263,21 @@ InspectorPanel::InspectorPanel(QWidget* parent)
   connect(p.smooth, &QCheckBox::toggled, this,
           [this](bool on) { parts_->viewport->set_smooth_levels(on ? 2 : 0); });
   connect(frame, &QPushButton::clicked, p.viewport, &ViewportWidget::frame_all);
+  const auto heat_changed = [this] {
+    Parts& q = *parts_;
+    q.choice->on = q.heat_on->isChecked();
+    q.choice->supplemental = q.show_final->isChecked();
+    q.legend->setVisible(q.choice->on);
+    q.viewport->refresh();
+  };
+  connect(p.heat_on, &QCheckBox::toggled, this, heat_changed);
+  connect(p.show_final, &QRadioButton::toggled, this, heat_changed);
+  // Clicking a frame in the error chart, the Fig. 4 scatter or the worst-frames list goes there.
+  connect(p.errors, &ErrorPlotWidget::frame_clicked, p.timeline, &TimelineWidget::set_frame);
+  connect(p.pca, &PcaPlotWidget::frame_clicked, p.timeline, &TimelineWidget::set_frame);
+  connect(p.worst, &QListWidget::itemClicked, this, [this](QListWidgetItem* item) {
+    parts_->timeline->set_frame(item->data(Qt::UserRole).toInt());
+  });
   connect(p.timeline, &TimelineWidget::frame_changed, this, [this](int f) {
     parts_->viewport->set_frame(f);
     parts_->pca->set_current_frame(f);
@@ -216,6 +296,10 @@ void InspectorPanel::clear() {
   p.pca->clear();
   p.errors->clear();
   p.plots->hide();
+  p.heat.reset();
+  p.heat_bar->hide();
+  p.worst->clear();
+  p.worst->hide();
 }
 
 void InspectorPanel::inspect(const Inspection& inspection) {
@@ -238,12 +322,19 @@ void InspectorPanel::inspect(const Inspection& inspection) {
     panes.push_back(std::move(target));
   };
 
+  p.heat.reset();
   if (const auto report = port_value<RetargetReport>(out)) {
     p.errors->set_report(report);
     plot = p.errors;
     const auto rig = port_value<Rig>(in, "target");
     const auto weights = port_value<Weights>(in, "weights");
-    if (rig && weights) with_source(posed_pane("target (final weights)", rig, weights));
+    const auto base = port_value<Weights>(in, "base_weights");
+    p.heat = ErrorHeat::make({report, match, rig, port_value<Rig>(in, "deformed"), base, weights,
+                              port_value<Animation>(in, "truth")});
+    if (p.heat)
+      with_source(heat_pane(rig, base, weights, p.heat, p.choice));
+    else if (rig && weights)
+      with_source(posed_pane("target (final weights)", rig, weights));
   } else if (const auto spaces = port_value<ExpressionSpaces>(out)) {
     p.pca->set_spaces(spaces);
     plot = p.pca;
@@ -343,6 +434,25 @@ void InspectorPanel::inspect(const Inspection& inspection) {
   }
   if (plot != p.pca) p.pca->clear();
   if (plot != p.errors) p.errors->clear();
+  p.heat_bar->setVisible(p.heat != nullptr);
+  p.worst->clear();
+  p.worst->setVisible(p.heat != nullptr);
+  if (p.heat) {
+    p.legend->set_scale(p.heat->scale(), QString::fromUtf8(describe(p.heat->kind())));
+    const std::vector<FrameReport>& frames = port_value<RetargetReport>(out)->result.frames;
+    for (int f : p.heat->worst_frames(10)) {
+      auto* item = new QListWidgetItem(tr("frame %1: %2 (base %3)")
+                                           .arg(frames[size_t(f)].frame_number)
+                                           .arg(p.heat->frame_error(f, true), 0, 'g', 3)
+                                           .arg(p.heat->frame_error(f, false), 0, 'g', 3));
+      item->setData(Qt::UserRole, f);
+      QString regions;
+      for (const auto& [name, rms] : p.heat->region_errors(f))
+        regions += QString("\n%1: %2").arg(QString::fromStdString(name)).arg(rms, 0, 'g', 3);
+      item->setToolTip(tr("RMS per region, supplemental:") + regions);
+      p.worst->addItem(item);
+    }
+  }
   p.timeline->set_frame(first_frame);
   p.viewport->set_frame(first_frame);
 }
@@ -358,6 +468,24 @@ PcaPlotWidget* InspectorPanel::pca_plot() const {
 }
 ErrorPlotWidget* InspectorPanel::error_plot() const {
   return parts_->errors;
+}
+const ErrorHeat* InspectorPanel::heat() const {
+  return parts_->heat.get();
+}
+HeatLegend* InspectorPanel::heat_legend() const {
+  return parts_->legend;
+}
+QCheckBox* InspectorPanel::heat_toggle() const {
+  return parts_->heat_on;
+}
+QRadioButton* InspectorPanel::show_base() const {
+  return parts_->show_base;
+}
+QRadioButton* InspectorPanel::show_supplemental() const {
+  return parts_->show_final;
+}
+QListWidget* InspectorPanel::worst_frames() const {
+  return parts_->worst;
 }
 
 }  // namespace fg::ui

@@ -1,5 +1,6 @@
 #include "ui/views/mesh_renderer.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <stdexcept>
 
@@ -16,13 +17,16 @@ layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
 layout(location = 2) in vec3 edge;
 layout(location = 3) in float region;
+layout(location = 4) in float heat;
 uniform mat4 view;
 uniform mat4 projection;
 out vec3 v_position;
 out vec3 v_normal;
 out vec3 v_edge;
+out float v_heat;
 flat out int v_region;
 void main() {
+  v_heat = heat;
   vec4 p = view * vec4(position, 1.0);
   v_position = p.xyz;
   v_normal = mat3(view) * normal;
@@ -36,19 +40,29 @@ constexpr const char* surface_fragment = R"(#version 330 core
 in vec3 v_position;
 in vec3 v_normal;
 in vec3 v_edge;
+in float v_heat;
 flat in int v_region;
 uniform bool flat_shading;
 uniform bool wireframe;
 uniform bool region_tint;
 uniform vec3 palette[8];
+uniform vec3 heat_ramp[5];
 out vec4 color;
+vec3 heat_color(float t) {
+  float x = clamp(t, 0.0, 1.0) * 4.0;
+  int i = min(int(x), 3);
+  return mix(heat_ramp[i], heat_ramp[i + 1], x - float(i));
+}
 void main() {
   vec3 n = flat_shading ? cross(dFdx(v_position), dFdy(v_position)) : v_normal;
   n = normalize(n);
   vec3 to_eye = normalize(-v_position);
   if (dot(n, to_eye) < 0.0) n = -n;  // two-sided: open meshes show their inside lit too
   vec3 base = vec3(0.78, 0.74, 0.70);
-  if (region_tint && v_region >= 0) base = mix(base, palette[v_region % 8], 0.45);
+  if (v_heat >= 0.0)
+    base = heat_color(v_heat);  // the heat map replaces the region tint
+  else if (region_tint && v_region >= 0)
+    base = mix(base, palette[v_region % 8], 0.45);
   // Key light from the upper left of the eye, a dimmer fill, a soft rim and a little specular.
   vec3 key = normalize(vec3(-0.4, 0.6, 0.7));
   vec3 fill = normalize(vec3(0.6, -0.2, 0.5));
@@ -107,6 +121,23 @@ QColor region_color(int r) {
   return palette[((r % 8) + 8) % 8];
 }
 
+QColor heat_stop(int i) {
+  static const QColor stops[kHeatStops] = {QColor(25, 30, 110), QColor(40, 110, 230),
+                                           QColor(60, 190, 90), QColor(245, 215, 50),
+                                           QColor(220, 40, 30)};
+  return stops[std::clamp(i, 0, kHeatStops - 1)];
+}
+
+QColor heat_color(double t) {
+  const double x = std::clamp(t, 0.0, 1.0) * (kHeatStops - 1);
+  const int i = std::min(static_cast<int>(x), kHeatStops - 2);
+  const double u = x - i;
+  const QColor a = heat_stop(i), b = heat_stop(i + 1);
+  return QColor::fromRgbF(float(a.redF() + (b.redF() - a.redF()) * u),
+                          float(a.greenF() + (b.greenF() - a.greenF()) * u),
+                          float(a.blueF() + (b.blueF() - a.blueF()) * u));
+}
+
 MeshRenderer::MeshRenderer() = default;
 MeshRenderer::~MeshRenderer() = default;
 
@@ -131,6 +162,9 @@ void MeshRenderer::initialize() {
   glEnableVertexAttribArray(3);
   glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, stride,
                         reinterpret_cast<void*>(offsetof(RenderVertex, region)));
+  glEnableVertexAttribArray(4);
+  glVertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(offsetof(RenderVertex, heat)));
   surface_vao_.release();
 
   points_vao_.create();
@@ -181,6 +215,11 @@ void MeshRenderer::draw(const float* view, const float* projection, const DrawOp
     for (int r = 0; r < 8; ++r) {
       const QColor c = region_color(r);
       surface_.setUniformValue(QString("palette[%1]").arg(r).toUtf8().constData(),
+                               QVector3D(c.redF(), c.greenF(), c.blueF()));
+    }
+    for (int i = 0; i < kHeatStops; ++i) {
+      const QColor c = heat_stop(i);
+      surface_.setUniformValue(QString("heat_ramp[%1]").arg(i).toUtf8().constData(),
                                QVector3D(c.redF(), c.greenF(), c.blueF()));
     }
     surface_vao_.bind();

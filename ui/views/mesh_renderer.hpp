@@ -1,5 +1,6 @@
 // The GL 3.3 core drawing of one viewport pane: a shaded triangle soup (smooth or flat normals,
-// region tint, wireframe from per-corner edge coordinates in the same pass) and marker points.
+// region tint or an error heat map, wireframe from per-corner edge coordinates in the same pass)
+// and marker points.
 // Create, upload and draw with the owning QOpenGLWidget's context current.
 #pragma once
 
@@ -52,5 +53,11 @@ class MeshRenderer : protected QOpenGLExtraFunctions {
 
 // Tint of region r (cycled) for surfaces and markers.
 QColor region_color(int r);
+
+// The heat map's colour ramp (dark blue, blue, green, yellow, red) at t ∈ [0, 1]: the shader and
+// the legend both use these stops.
+inline constexpr int kHeatStops = 5;
+QColor heat_stop(int i);
+QColor heat_color(double t);
 
 }  // namespace fg::ui

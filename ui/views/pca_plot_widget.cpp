@@ -1,5 +1,8 @@
 #include "ui/views/pca_plot_widget.hpp"
 
+#include <QMouseEvent>
+#include <cmath>
+
 #include <QChart>
 #include <QChartView>
 #include <QComboBox>
@@ -94,6 +97,7 @@ PcaPlotWidget::PcaPlotWidget(QWidget* parent)
   layout->addLayout(choosers);
   layout->addWidget(view_, 1);
 
+  view_->viewport()->installEventFilter(this);
   connect(region_box_, &QComboBox::currentIndexChanged, this,
           [this](int r) { set_view(r, axis_x_, axis_y_); });
   connect(axis_x_box_, &QComboBox::currentIndexChanged, this,
@@ -191,6 +195,7 @@ void PcaPlotWidget::rebuild() {
   for (QXYSeries* series :
        std::initializer_list<QXYSeries*>{target_, source_, problematic_, range_box_})
     series->clear();
+  shown_ = {};
   QChart* chart = view_->chart();
   if (!spaces_ || spaces_->regions.empty()) {
     chart->setTitle(tr("PCA Compare: no expression space"));
@@ -199,6 +204,7 @@ void PcaPlotWidget::rebuild() {
   }
   const auto& space = spaces_->regions[region_];
   const PcaScatter data = pca_scatter(space, axis_x_, axis_y_);
+  shown_ = data;
   target_->append(QList<QPointF>(data.target.begin(), data.target.end()));
   source_->append(QList<QPointF>(data.source.begin(), data.source.end()));
   problematic_->append(QList<QPointF>(data.problematic.begin(), data.problematic.end()));
@@ -227,6 +233,37 @@ void PcaPlotWidget::rebuild() {
     axes_y.front()->setTitleText(axis_y_box_->currentText());
   }
   set_current_frame(current_frame_);
+}
+
+int PcaPlotWidget::frame_at(QPoint pos) const {
+  constexpr double kReach = 8;  // pixels: about a marker's size
+  const QPointF at = view_->mapToScene(pos);
+  QChart* chart = view_->chart();
+  int best = -1;
+  double best_distance = kReach;
+  const auto consider = [&](const std::vector<QPointF>& points, const std::vector<int>& frames,
+                            QScatterSeries* series) {
+    for (size_t i = 0; i < points.size() && i < frames.size(); ++i) {
+      const QPointF p = chart->mapToScene(chart->mapToPosition(points[i], series));
+      const double d = std::hypot(p.x() - at.x(), p.y() - at.y());
+      if (d <= best_distance) {
+        best_distance = d;
+        best = frames[i];
+      }
+    }
+  };
+  consider(shown_.source, shown_.source_frames, source_);
+  consider(shown_.problematic, shown_.problematic_frames, problematic_);
+  return best;
+}
+
+bool PcaPlotWidget::eventFilter(QObject* watched, QEvent* event) {
+  if (watched == view_->viewport() && event->type() == QEvent::MouseButtonPress) {
+    const auto* press = static_cast<QMouseEvent*>(event);
+    if (press->button() == Qt::LeftButton)
+      if (const int f = frame_at(press->position().toPoint()); f >= 0) emit frame_clicked(f);
+  }
+  return QWidget::eventFilter(watched, event);
 }
 
 }  // namespace fg::ui

@@ -1,6 +1,7 @@
 // PCA Compare's scatter (Kim et al. 2011, Fig. 4): for one region and a chosen pair of kept axes,
 // the deformed target's shapes (and neutral), the source frames, the target's range box, and the
-// problematic source frames in red; the timeline's current frame is ringed.
+// problematic source frames in red; the timeline's current frame is ringed. A click on a source
+// point names its frame.
 #pragma once
 
 #include <QPointF>
@@ -50,6 +51,15 @@ class PcaPlotWidget : public QWidget {
   QScatterSeries* source_series() const { return source_; }
   QScatterSeries* problematic_series() const { return problematic_; }
   QLineSeries* range_box() const { return range_box_; }
+  // The frame index of the source point within a few pixels of chart view position `pos`
+  // (viewport pixels), or −1.
+  int frame_at(QPoint pos) const;
+
+ signals:
+  void frame_clicked(int frame);  // frame index
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
   void rebuild();
@@ -61,6 +71,7 @@ class PcaPlotWidget : public QWidget {
   QChartView* view_;
   QScatterSeries *target_, *source_, *problematic_, *current_;
   QLineSeries* range_box_;
+  PcaScatter shown_;  // what rebuild() drew (the points' frames)
 };
 
 }  // namespace fg::ui

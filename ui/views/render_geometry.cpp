@@ -1,6 +1,7 @@
 #include "ui/views/render_geometry.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 
 namespace fg::ui {
 
@@ -31,7 +32,9 @@ std::array<Eigen::Vector3d, 2> bounds_of(const Positions& P) {
 }
 
 RenderGeometry build_render_geometry(const Mesh& topology, const Positions& V,
-                                     const std::vector<int>& vertex_region) {
+                                     const std::vector<int>& vertex_region,
+                                     const Eigen::VectorXf& vertex_heat) {
+  const bool heat = vertex_heat.size() == V.rows();
   RenderGeometry geometry;
   const Positions N = vertex_normals(topology, V);
   const std::vector<int> offsets = topology.face_offsets();
@@ -44,6 +47,7 @@ RenderGeometry build_render_geometry(const Mesh& topology, const Positions& V,
     }
     out.edge = edge;
     out.region = vertex_region.empty() ? -1.0f : static_cast<float>(vertex_region[v]);
+    out.heat = heat ? std::clamp(vertex_heat(v), 0.0f, 1.0f) : -1.0f;
     geometry.corners.push_back(out);
   };
   for (int f = 0; f < topology.num_faces(); ++f) {

@@ -18,6 +18,7 @@ struct RenderVertex {
   // fan diagonal of a polygon gets +1 on the component opposite it, so the wireframe skips it.
   std::array<float, 3> edge;
   float region;  // index into the region palette, −1 for none
+  float heat;    // heat-map value in [0, 1], −1 for none
 };
 
 struct RenderGeometry {
@@ -30,9 +31,10 @@ struct RenderGeometry {
 Positions vertex_normals(const Mesh& topology, const Positions& V);
 
 // Triangle soup of `topology` at positions V (#V×3). `vertex_region` is empty or #V region
-// indices (−1: none).
+// indices (−1: none); `vertex_heat` empty or #V heat-map values in [0, 1] (clamped).
 RenderGeometry build_render_geometry(const Mesh& topology, const Positions& V,
-                                     const std::vector<int>& vertex_region);
+                                     const std::vector<int>& vertex_region,
+                                     const Eigen::VectorXf& vertex_heat = {});
 
 // Bounds (lo, hi) of the rows of P (#N×3); zeros when P is empty.
 std::array<Eigen::Vector3d, 2> bounds_of(const Positions& P);

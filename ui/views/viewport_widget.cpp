@@ -105,6 +105,8 @@ void ViewportWidget::update_geometry() {
     const ViewPane& pane = state.pane;
     const int f = std::clamp(frame_, 0, std::max(pane.num_frames - 1, 0));
     state.drawn = pane.positions ? pane.positions(f) : Positions();
+    state.heat = pane.heat ? pane.heat(f) : Eigen::VectorXf();
+    if (state.heat.size() != state.drawn.rows()) state.heat.resize(0);
     if (smooth_levels_ > 0 && pane.topology &&
         state.drawn.rows() == pane.topology->num_vertices()) {
       if (!state.refinement) {
@@ -136,10 +138,16 @@ void ViewportWidget::update_geometry() {
 void ViewportWidget::upload(PaneState& state) {
   const ViewPane& pane = state.pane;
   const bool has_faces = state.surface.num_faces() > 0;
+  // The refinement carries the heat as it carries positions (the same stencils).
+  const Eigen::VectorXf heat =
+      state.refined && state.heat.size() > 0
+          ? Eigen::VectorXf((state.refinement->S * state.heat.cast<double>()).cast<float>())
+          : state.heat;
   state.renderer->upload(
-      has_faces ? build_render_geometry(state.surface, state.surface.V,
-                                        state.refined ? state.refined_region : pane.vertex_region)
-                : RenderGeometry{});
+      has_faces
+          ? build_render_geometry(state.surface, state.surface.V,
+                                  state.refined ? state.refined_region : pane.vertex_region, heat)
+          : RenderGeometry{});
 
   // Markers at their vertices; without faces every position is a point.
   std::vector<MarkerPoint> points;

@@ -30,6 +30,9 @@ struct ViewPane {
   std::vector<int> vertex_region;         // empty or #V region indices (−1: none)
   std::vector<int> marker_vertices;       // vertices drawn as marker points
   std::vector<int> marker_region;         // empty or one region per marker (its colour)
+  // Heat map of frame f: #V values in [0, 1] painted over the shading (an empty vector or no
+  // callback: none). Read again by refresh(), e.g. when the A/B choice behind it changes.
+  std::function<Eigen::VectorXf(int)> heat;
 };
 
 class ViewportWidget : public QOpenGLWidget {
@@ -46,6 +49,10 @@ class ViewportWidget : public QOpenGLWidget {
 
   void set_frame(int frame);
   int frame() const { return frame_; }
+  // Reads every pane's positions and heat map at the current frame again.
+  void refresh() { update_geometry(); }
+  // Pane p's heat values at the current frame (#V of the cage; empty: none).
+  const Eigen::VectorXf& drawn_heat(int p) const { return panes_[p].heat; }
 
   void set_options(const DrawOptions& options);
   const DrawOptions& options() const { return options_; }
@@ -86,6 +93,7 @@ class ViewportWidget : public QOpenGLWidget {
     std::optional<SubdivisionOperator> refinement;  // for smooth preview, built on demand
     std::vector<int> refined_region;                // the refined vertices' regions
     Positions drawn;                                // positions at the current frame
+    Eigen::VectorXf heat;                           // heat at the current frame (cage)
     Mesh surface;                                   // what is shaded: cage or refinement
     bool refined = false;                           // surface is the refinement
     std::unique_ptr<MeshRenderer> renderer;         // created with the GL context
