@@ -3,17 +3,30 @@
 #include <QAction>
 #include <QApplication>
 #include <QClipboard>
+#include <QContextMenuEvent>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QFileInfo>
 #include <QKeyEvent>
+#include <QMenu>
+#include <QMimeData>
 #include <QResizeEvent>
 #include <QScrollBar>
+#include <QUndoStack>
+#include <QUrl>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
+#include "ui/file_drop.hpp"
 #include "ui/graph_document.hpp"
 #include "ui/graph_scene.hpp"
 #include "ui/node_item.hpp"
 #include "ui/node_search.hpp"
+#include "ui/port_item.hpp"
+#include "ui/wire_item.hpp"
 
 namespace fg::ui {
 namespace {
@@ -32,6 +45,7 @@ GraphView::GraphView(GraphScene* scene, QWidget* parent)
   setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   setFocusPolicy(Qt::StrongFocus);
+  setAcceptDrops(true);
 
   delete_ = make_action("Delete", QKeySequence::Delete);
   delete_->setShortcuts({QKeySequence::Delete, QKeySequence(Qt::Key_Backspace)});
@@ -198,6 +212,107 @@ void GraphView::drawBackground(QPainter* painter, const QRectF& rect) {
   for (double y = top; y < rect.bottom(); y += kGrid)
     lines.append(QLineF(rect.left(), y, rect.right(), y));
   painter->drawLines(lines);
+}
+
+QMenu* GraphView::context_menu(QPoint view_pos) {
+  auto* menu = new QMenu(this);
+  const QPointF at = mapToScene(view_pos);
+  GraphDocument& document = scene_->document();
+  QGraphicsItem* item = itemAt(view_pos);
+  // A port's dot, a wire, or anything of a node box (its ports are children).
+  if (item && item->type() == PortItem::Type) {
+    auto* port = static_cast<PortItem*>(item);
+    const QString node = port->node()->name(), name = QString::fromStdString(port->name());
+    if (port->is_input() && scene_->wire_into(node, name))
+      menu->addAction("Disconnect " + node + "." + name, this,
+                      [&document, node, name] { document.disconnect_port(node, name); });
+    item = port->node();
+  }
+  if (item && item->type() == WireItem::Type) {
+    auto* wire = static_cast<WireItem*>(item);
+    const QString node = wire->to()->node()->name();
+    const QString input = QString::fromStdString(wire->to()->name());
+    menu->addAction("Disconnect", this,
+                    [&document, node, input] { document.disconnect_port(node, input); });
+    return menu;
+  }
+  while (item && item->type() != NodeItem::Type) item = item->parentItem();
+  if (item) {
+    auto* node = static_cast<NodeItem*>(item);
+    if (!node->isSelected()) scene_->select_nodes({node->name()});
+    for (QAction* a : {delete_, bypass_, duplicate_, copy_}) menu->addAction(a);
+    if (scene_->selected_names().size() > 1) menu->addAction(group_);
+    menu->addSeparator();
+    menu->addAction(frame_selected_);
+    return menu;
+  }
+  menu->addAction("Add Node...", this, [this, view_pos] { open_node_search(view_pos); });
+  menu->addAction("Paste", this,
+                  [this, at] { scene_->paste(QApplication::clipboard()->text(), at); });
+  menu->addSeparator();
+  menu->addAction(frame_all_);
+  return menu;
+}
+
+void GraphView::contextMenuEvent(QContextMenuEvent* event) {
+  QMenu* menu = context_menu(event->pos());
+  menu->setAttribute(Qt::WA_DeleteOnClose);
+  menu->popup(event->globalPos());
+  event->accept();
+}
+
+int GraphView::drop_files(const QStringList& paths, QPoint view_pos) {
+  GraphDocument& document = scene_->document();
+  QPointF at = mapToScene(view_pos);
+  QStringList made, presets;
+  std::vector<std::pair<QString, FileDrop>> loads;
+  for (const QString& path : paths) {
+    const FileDrop drop = file_drop_for(path);
+    if (drop.kind == FileDrop::Preset) presets.push_back(path);
+    if (drop.kind == FileDrop::LoadNode) loads.emplace_back(path, drop);
+  }
+  if (!loads.empty()) {
+    document.undo_stack()->beginMacro(
+        loads.size() == 1 ? "Drop " + QFileInfo(loads[0].first).fileName() : QString("Drop files"));
+    for (const auto& [path, drop] : loads) {
+      QString name;
+      if (!document.add_node(drop.node_type, at, &name)) continue;
+      document.set_param(name, drop.param, path.toStdString());
+      made.push_back(name);
+      at += QPointF(0, 120);  // a column of loaders
+    }
+    document.undo_stack()->endMacro();
+  }
+  if (!made.isEmpty()) scene_->select_nodes(made);
+  for (const QString& path : presets) emit preset_dropped(path);
+  return static_cast<int>(made.size());
+}
+
+namespace {
+QStringList local_files(const QMimeData* mime) {
+  QStringList paths;
+  if (mime)
+    for (const QUrl& url : mime->urls())
+      if (url.isLocalFile()) paths.push_back(url.toLocalFile());
+  return paths;
+}
+}  // namespace
+
+void GraphView::dragEnterEvent(QDragEnterEvent* event) {
+  if (local_files(event->mimeData()).isEmpty()) return QGraphicsView::dragEnterEvent(event);
+  event->acceptProposedAction();
+}
+
+void GraphView::dragMoveEvent(QDragMoveEvent* event) {
+  if (local_files(event->mimeData()).isEmpty()) return QGraphicsView::dragMoveEvent(event);
+  event->acceptProposedAction();
+}
+
+void GraphView::dropEvent(QDropEvent* event) {
+  const QStringList paths = local_files(event->mimeData());
+  if (paths.isEmpty()) return QGraphicsView::dropEvent(event);
+  drop_files(paths, event->position().toPoint());
+  event->acceptProposedAction();
 }
 
 }  // namespace fg::ui

@@ -7,6 +7,7 @@
 #include <QGraphicsView>
 
 class QAction;
+class QMenu;
 
 namespace fg::ui {
 
@@ -43,12 +44,29 @@ class GraphView : public QGraphicsView {
   QAction* frame_selected_action() const { return frame_selected_; }
   QAction* frame_all_action() const { return frame_all_; }
 
+  // The right-click menu at `view_pos`, for what lies there: a node (delete, bypass, duplicate,
+  // copy, group the selection), a wire or a wired input port (disconnect), or the canvas (add a
+  // node, paste, frame all). Every entry is a document edit (undoable) or a view action. The
+  // caller owns the menu.
+  QMenu* context_menu(QPoint view_pos);
+  // Loads for dropped files (file_drop.hpp): one Load node per file at `view_pos`, each with its
+  // path set, as one undo step, then selected. Presets are not loaded here: preset_dropped says
+  // which to open. Returns how many nodes were made.
+  int drop_files(const QStringList& paths, QPoint view_pos);
+
+ signals:
+  void preset_dropped(QString path);
+
  protected:
   bool event(QEvent* event) override;  // Tab is a focus key unless caught first
   void wheelEvent(QWheelEvent* event) override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
   void mouseReleaseEvent(QMouseEvent* event) override;
+  void contextMenuEvent(QContextMenuEvent* event) override;
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dragMoveEvent(QDragMoveEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
   void resizeEvent(QResizeEvent* event) override;
   void drawBackground(QPainter* painter, const QRectF& rect) override;
 

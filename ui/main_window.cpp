@@ -115,6 +115,9 @@ MainWindow::MainWindow(const graph::Registry& registry, QWidget* parent)
   connect(document_, &GraphDocument::file_path_changed, this, &MainWindow::update_title);
   connect(document_, &GraphDocument::state_changed, this, [this] { update_progress(); });
   connect(document_, &GraphDocument::progress_changed, this, [this] { update_progress(); });
+  connect(view_, &GraphView::preset_dropped, this, [this](const QString& path) {
+    if (maybe_save()) open_preset(path);
+  });
   connect(scene_, &GraphScene::selected_nodes_changed, this, [this](const QStringList& names) {
     attributes_->show_node(names.size() == 1 ? names[0] : QString());
     request_inspection();

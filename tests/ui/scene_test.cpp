@@ -7,13 +7,25 @@
 #include <QAction>
 #include <QApplication>
 #include <QClipboard>
+#include <QContextMenuEvent>
+#include <QDropEvent>
 #include <QLineEdit>
+#include <QMenu>
+#include <QMimeData>
 #include <QMouseEvent>
+#include <QSignalSpy>
 #include <QTest>
 #include <QUndoStack>
+#include <QUrl>
 #include <QWheelEvent>
 
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "../core/temp_folder.hpp"
 #include "graph/evaluator.hpp"
+#include "nodes/face_nodes.hpp"
 #include "test_nodes.hpp"
 #include "ui/evaluation_worker.hpp"
 #include "ui/graph_document.hpp"
@@ -265,6 +277,110 @@ TEST_F(UiScene, FramingForReadingKeepsNamesReadable) {
   view.resize(900, 600);
   QTest::qWait(10);
   EXPECT_DOUBLE_EQ(view.zoom_level(), zoomed);
+}
+
+QStringList action_texts(const QMenu& menu) {
+  QStringList texts;
+  for (QAction* a : menu.actions())
+    if (!a->isSeparator()) texts.push_back(a->text());
+  return texts;
+}
+
+QAction* action(const QMenu& menu, const QString& text) {
+  for (QAction* a : menu.actions())
+    if (a->text().startsWith(text)) return a;
+  return nullptr;
+}
+
+// Right-click menus offer what fits what is under the cursor, and each entry is an undoable
+// document edit: a node (delete, bypass, ...), a wired input (disconnect), the canvas (add).
+TEST_F(UiScene, ContextMenusActOnWhatIsUnderTheCursor) {
+  // A real right-click event pops the node's menu up.
+  NodeItem* add = scene.node_item(QString("Add1"));
+  const QPoint on_add = at(add, QPointF(90, 10));
+  QContextMenuEvent click(QContextMenuEvent::Mouse, on_add, view.viewport()->mapToGlobal(on_add));
+  QApplication::sendEvent(view.viewport(), &click);
+  auto* popup = qobject_cast<QMenu*>(QApplication::activePopupWidget());
+  ASSERT_NE(popup, nullptr);
+  EXPECT_TRUE(action_texts(*popup).contains("Delete"))
+      << action_texts(*popup).join(", ").toStdString();
+  popup->close();
+  EXPECT_EQ(scene.selected_names(), QStringList{"Add1"});
+
+  std::unique_ptr<QMenu> menu(view.context_menu(on_add));
+  action(*menu, "Toggle Bypass")->trigger();
+  EXPECT_FALSE(doc.graph().enabled(doc.graph().id("Add1")));
+  doc.undo_stack()->undo();
+  EXPECT_TRUE(doc.graph().enabled(doc.graph().id("Add1")));
+  action(*menu, "Delete")->trigger();
+  EXPECT_EQ(doc.graph().find("Add1"), graph::kNoNode);
+  doc.undo_stack()->undo();
+  ASSERT_NE(doc.graph().find("Add1"), graph::kNoNode);
+
+  // The wired input port: disconnect it.
+  menu.reset(view.context_menu(at(port("Add1", "a", true))));
+  QAction* disconnect = action(*menu, "Disconnect Add1.a");
+  ASSERT_NE(disconnect, nullptr) << action_texts(*menu).join(", ").toStdString();
+  disconnect->trigger();
+  EXPECT_FALSE(doc.graph().source(doc.graph().plug("Add1.a")));
+  doc.undo_stack()->undo();
+  EXPECT_TRUE(doc.graph().source(doc.graph().plug("Add1.a")));
+
+  // The canvas: add a node through the search.
+  menu.reset(view.context_menu(QPoint(5, 5)));
+  ASSERT_NE(action(*menu, "Add Node"), nullptr) << action_texts(*menu).join(", ").toStdString();
+  action(*menu, "Add Node")->trigger();
+  EXPECT_TRUE(view.node_search()->isVisible());
+  QTest::keyClick(view.node_search()->filter(), Qt::Key_Escape);
+}
+
+// Files dropped on the canvas become the Load node that reads them, path set, as one undo
+// step; a preset is handed on to be opened.
+TEST(UiSceneDrops, DroppedFilesMakeTheRightLoadNodes) {
+  fg::testing::TempFolder dir;
+  std::filesystem::create_directories(dir / "rig" / "shapes");
+  std::filesystem::create_directories(dir / "frames");
+  for (const auto& f :
+       {dir / "face.obj", dir / "rig" / "neutral.obj", dir / "frames" / "frame_0001.obj",
+        dir / "capture.trc", dir / "markers.json", dir / "shot.json"})
+    std::ofstream(f) << "\n";
+  GraphDocument doc(nodes::face_registry());
+  GraphScene scene(doc);
+  GraphView view(&scene);
+  view.resize(800, 600);
+  view.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&view));
+  QSignalSpy presets(&view, &GraphView::preset_dropped);
+  QMimeData mime;
+  QList<QUrl> urls;
+  for (const char* name : {"face.obj", "rig", "frames", "capture.trc", "markers.json", "shot.json"})
+    urls.push_back(QUrl::fromLocalFile(QString::fromStdString((dir / name).string())));
+  mime.setUrls(urls);
+  const QPoint where(200, 150);
+  QDragEnterEvent enter(where, Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(view.viewport(), &enter);
+  EXPECT_TRUE(enter.isAccepted());
+  QDropEvent drop(where, Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(view.viewport(), &drop);
+  const graph::Graph& g = doc.graph();
+  ASSERT_EQ(g.nodes().size(), 5u);
+  const std::vector<std::pair<std::string, std::string>> expected = {
+      {"Load Mesh", "face.obj"},
+      {"Load Rig", "rig"},
+      {"Load Animation", "frames"},
+      {"Load Animation", "capture.trc"},
+      {"Load Markers", "markers.json"}};
+  for (size_t i = 0; i < expected.size(); ++i) {
+    const graph::NodeId id = g.nodes()[i];
+    EXPECT_EQ(g.type(id), expected[i].first);
+    const std::string param = expected[i].first == "Load Markers" ? "markers" : "path";
+    EXPECT_EQ(std::get<std::string>(g.param(id, param)), (dir / expected[i].second).string());
+  }
+  EXPECT_EQ(scene.selected_names().size(), 5);
+  ASSERT_EQ(presets.count(), 1);
+  EXPECT_EQ(presets[0][0].toString(), QString::fromStdString((dir / "shot.json").string()));
+  doc.undo_stack()->undo();  // one step
+  EXPECT_TRUE(doc.graph().nodes().empty());
 }
 
 TEST_F(UiScene, BadgesFollowEvaluation) {
