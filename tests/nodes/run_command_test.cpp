@@ -195,12 +195,18 @@ TEST_F(RunCommand, RetargetIsTheSupplementalPreset) {
             0);
   for (const char* f : {"rig.glb", "weights.csv", "weights_base.csv", "rig/neutral.obj"})
     EXPECT_EQ(read_file(out_ / "retarget" / f), read_file(out_ / "run" / f)) << f;
-  // The reports differ only in the id of the run that wrote them.
+  // The reports differ only in the id of the run that wrote them and in the wall times of the
+  // same nodes.
   auto shortcut_report = nlohmann::json::parse(read_file(out_ / "retarget" / "report.json"));
   auto run_report = nlohmann::json::parse(read_file(out_ / "run" / "report.json"));
   EXPECT_NE(shortcut_report["run"], run_report["run"]);
-  shortcut_report.erase("run");
-  run_report.erase("run");
+  ASSERT_EQ(shortcut_report["timings_ms"].size(), run_report["timings_ms"].size());
+  for (const auto& [node, ms] : run_report["timings_ms"].items())
+    EXPECT_TRUE(shortcut_report["timings_ms"].contains(node)) << node;
+  for (const char* varying : {"run", "timings_ms"}) {
+    shortcut_report.erase(varying);
+    run_report.erase(varying);
+  }
   EXPECT_EQ(shortcut_report, run_report);
 }
 

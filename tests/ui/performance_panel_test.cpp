@@ -66,7 +66,10 @@ TEST(UiPerformancePanel, ListsEachCookSortsByHeaderClicksAndNamesTheClickedNode)
             bytes_text(graph::make_value(1.0)->byte_size()));
   EXPECT_EQ(table->item(0, PerformancePanel::kCooks)->text(), "1");
   EXPECT_NE(panel.totals()->text().indexOf("3 nodes"), -1);
-  // The node boxes carry the same record.
+  // The node boxes carry the same record (the evaluation's notifications came from worker
+  // threads: queued for this one).
+  EXPECT_TRUE(
+      QTest::qWaitFor([&] { return !scene.node_item(slow)->cook_label().isEmpty(); }, 5000));
   EXPECT_EQ(scene.node_item(slow)->cook_label(),
             cook_text(doc.graph().cook_stats(doc.graph().id(slow.toStdString()))));
   EXPECT_NE(scene.node_item(slow)->cook_label().indexOf(" ms"), -1);

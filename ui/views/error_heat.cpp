@@ -65,7 +65,12 @@ std::shared_ptr<ErrorHeat> ErrorHeat::make(ErrorHeatInputs in) {
   int worst = 0;
   for (int f = 1; f < h.num_frames_; ++f)
     if (h.frame_error(f, false) > h.frame_error(worst, false)) worst = f;
-  h.scale_ = h.field(worst, false).maxCoeff();
+  // The 99th percentile, not the maximum: one stray vertex should not turn the face dark.
+  Eigen::VectorXd e = h.field(worst, false);
+  const Eigen::Index at =
+      std::min<Eigen::Index>(e.size() - 1, Eigen::Index(0.99 * double(e.size())));
+  std::nth_element(e.data(), e.data() + at, e.data() + e.size());
+  h.scale_ = e.size() ? e(at) : 0.0;
   if (!(h.scale_ > 0)) h.scale_ = 1;
   return heat;
 }

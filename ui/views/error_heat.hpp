@@ -35,8 +35,8 @@ class ErrorHeat {
   int num_vertices() const;
   // #V target errors at frame f (clamped), of the supplemental result or the base one.
   Eigen::VectorXd field(int frame, bool supplemental) const;
-  // The colour scale's top, shared by both results: the largest base error at the frame whose
-  // base error is worst (frame_error).
+  // The colour scale's top, shared by both results: the 99th percentile of the base errors at
+  // the frame whose base error is worst (frame_error); errors above it show as the top colour.
   double scale() const { return scale_; }
   // The frame's one-number error (RMS over the vertices, or the report's held-out RMS).
   double frame_error(int frame, bool supplemental) const;

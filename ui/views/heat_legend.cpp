@@ -21,7 +21,8 @@ void HeatLegend::set_scale(double top, const QString& title) {
 }
 
 QStringList HeatLegend::tick_labels() const {
-  return {"0", QString::number(top_ / 2, 'g', 3), QString::number(top_, 'g', 3)};
+  return {"0", QString::number(top_ / 2, 'g', 3),
+          QString::fromUtf8("\u2265 ") + QString::number(top_, 'g', 3)};
 }
 
 void HeatLegend::paintEvent(QPaintEvent*) {

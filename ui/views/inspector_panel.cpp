@@ -236,7 +236,7 @@ InspectorPanel::InspectorPanel(QWidget* parent)
 
   p.worst = new QListWidget(this);
   p.worst->setToolTip(tr("The frames with the largest supplemental error; click to go there"));
-  p.worst->setMaximumWidth(190);
+  p.worst->setMaximumWidth(240);
   p.worst->hide();
   auto* plots_row = new QSplitter(Qt::Horizontal, this);
   plots_row->addWidget(p.plots);
