@@ -6,6 +6,7 @@
 #include <QFileDialog>
 #include <QFormLayout>
 #include <QHBoxLayout>
+#include <QInputDialog>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
@@ -84,6 +85,10 @@ QString file_filter(const graph::ParamSpec& spec) {
   return QString::fromStdString(spec.name) + " (" + hint + ");;All files (*)";
 }
 
+QString default_prompt_name(const QString& question, const QString& current) {
+  return QInputDialog::getText(nullptr, "Exposed parameter", question, QLineEdit::Normal, current);
+}
+
 QString default_choose_path(const graph::ParamSpec& spec, const QString& current, bool folder) {
   const QString title = "Choose " + QString::fromStdString(spec.name);
   if (folder) return QFileDialog::getExistingDirectory(nullptr, title, current);
@@ -94,7 +99,10 @@ QString default_choose_path(const graph::ParamSpec& spec, const QString& current
 }  // namespace
 
 AttributeEditor::AttributeEditor(GraphDocument& document, QWidget* parent)
-    : QWidget(parent), document_(document), choose_path_(default_choose_path) {
+    : QWidget(parent),
+      document_(document),
+      choose_path_(default_choose_path),
+      prompt_name_(default_prompt_name) {
   auto* outer = new QVBoxLayout(this);
   outer->setContentsMargins(0, 0, 0, 0);
   auto* scroll = new QScrollArea(this);
@@ -108,6 +116,7 @@ AttributeEditor::AttributeEditor(GraphDocument& document, QWidget* parent)
   form_->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
 
   connect(&document_, &GraphDocument::graph_reset, this, [this] { rebuild(); });
+  connect(&document_, &GraphDocument::exposed_changed, this, [this] { rebuild(); });
   connect(&document_, &GraphDocument::node_removed, this, [this] {
     if (!node_.isEmpty() && current_id() == graph::kNoNode) show_node({});
   });
@@ -208,6 +217,14 @@ void AttributeEditor::build_row(const graph::ParamSpec& spec, const QString& exp
   row.label =
       new QLabel(exposed_as.isEmpty() ? param : QString::fromUtf8("\u25C6 ") + param, body_);
   row.label->setToolTip(tip.trimmed());
+  row.label->setContextMenuPolicy(Qt::CustomContextMenu);
+  connect(row.label, &QLabel::customContextMenuRequested, this, [this, param](QPoint at) {
+    const Row* r = this->row(param);
+    if (!r) return;
+    QMenu* menu = parameter_menu(param);
+    menu->setAttribute(Qt::WA_DeleteOnClose);
+    menu->popup(r->label->mapToGlobal(at));
+  });
   if (!exposed_as.isEmpty()) row.label->setStyleSheet("color: #e0b050; font-weight: bold;");
 
   QWidget* field = nullptr;
@@ -377,6 +394,26 @@ void AttributeEditor::commit_text(const QString& param, const QString& text) {
     return;
   }
   commit(param, value);
+}
+
+QMenu* AttributeEditor::parameter_menu(const QString& param) {
+  auto* menu = new QMenu(this);
+  const Row* r = row(param);
+  if (!r) return menu;
+  const QString node = node_, exposed = r->exposed_as;
+  if (exposed.isEmpty()) {
+    menu->addAction("Expose...", this, [this, node, param] {
+      const QString name = prompt_name_("Expose " + node + "." + param + " as", param);
+      if (!name.isEmpty()) document_.expose_param(node, param, name);
+    });
+  } else {
+    menu->addAction("Rename Exposed Name...", this, [this, exposed] {
+      const QString name = prompt_name_("Rename the exposed '" + exposed + "' to", exposed);
+      if (!name.isEmpty() && name != exposed) document_.rename_exposed(exposed, name);
+    });
+    menu->addAction("Unexpose", this, [this, exposed] { document_.unexpose_param(exposed); });
+  }
+  return menu;
 }
 
 void AttributeEditor::browse(const QString& param, bool folder) {

@@ -2,7 +2,8 @@
 // graph::ParamSpec — check box (Bool), spin box plus slider when ranged (Int, Double), combo box
 // (Enum), line edit (String, Doubles as "1, 2, 3"), line edit with a file / folder dialog
 // (Path). The doc string is the tooltip; parameters exposed (promoted) on the graph are marked
-// with their public name. Every change is a document edit, so it is undoable; slider drags merge
+// with their public name (a label's right-click menu exposes, renames or unexposes it). Every
+// change is a document edit, so it is undoable; slider drags merge
 // into one undo step. Widgets follow the model (undo, other views) without echoing edits back.
 #pragma once
 
@@ -21,6 +22,7 @@ class QDoubleSpinBox;
 class QFormLayout;
 class QLabel;
 class QLineEdit;
+class QMenu;
 class QSlider;
 class QSpinBox;
 class QToolButton;
@@ -43,6 +45,12 @@ class AttributeEditor : public QWidget {
   QString node() const { return node_; }
   // A file dialog by default; tests substitute their own.
   void set_path_chooser(PathChooser chooser) { choose_path_ = std::move(chooser); }
+  // Asks for a public name (expose, rename); "" cancels. A text dialog by default.
+  using NamePrompt = std::function<QString(const QString& question, const QString& current)>;
+  void set_name_prompt(NamePrompt prompt) { prompt_name_ = std::move(prompt); }
+  // The right-click menu of a parameter's label: Expose... when it is not exposed, else Rename
+  // Exposed Name... and Unexpose; each an undoable document edit. The caller owns the menu.
+  QMenu* parameter_menu(const QString& param);
 
   // The widgets of one parameter (null where the kind has none), for tests and tooling.
   struct Row {
@@ -80,6 +88,7 @@ class AttributeEditor : public QWidget {
   QCheckBox* enabled_check_ = nullptr;
   std::map<QString, Row> rows_;
   PathChooser choose_path_;
+  NamePrompt prompt_name_;
   bool refreshing_ = false;  // widgets being set from the model: not an edit
 };
 

@@ -223,6 +223,61 @@ void SetEnabledCommand::revert() {
   graph().set_enabled(graph().id(node_), !enabled_);
 }
 
+ExposeCommand::ExposeCommand(GraphDocument& document, std::string node, std::string param,
+                             std::string public_name)
+    : GraphCommand(document, "Expose " + quoted(node + "." + param) + " as " + quoted(public_name)),
+      node_(std::move(node)),
+      param_(std::move(param)),
+      name_(std::move(public_name)) {}
+
+void ExposeCommand::apply() {
+  graph().expose(name_, graph().id(node_), param_);
+  document_.notify_exposed();
+}
+
+void ExposeCommand::revert() {
+  graph().unexpose(name_);
+  document_.notify_exposed();
+}
+
+namespace {
+const graph::ExposedParam& exposed_named(const std::vector<graph::ExposedParam>& all,
+                                         const std::string& name) {
+  for (const graph::ExposedParam& e : all)
+    if (e.name == name) return e;
+  throw graph::EditError("no exposed parameter named '" + name + "'");
+}
+}  // namespace
+
+UnexposeCommand::UnexposeCommand(GraphDocument& document, std::string public_name)
+    : SnapshotCommand(document, "Unexpose " + quoted(public_name)), name_(std::move(public_name)) {}
+
+void UnexposeCommand::change() {
+  exposed_named(graph().exposed(), name_);
+  graph().unexpose(name_);
+  document_.notify_exposed();
+}
+
+RenameExposedCommand::RenameExposedCommand(GraphDocument& document, std::string name,
+                                           std::string new_name)
+    : SnapshotCommand(document, "Rename exposed " + quoted(name) + " to " + quoted(new_name)),
+      name_(std::move(name)),
+      new_name_(std::move(new_name)) {}
+
+void RenameExposedCommand::change() {
+  const std::vector<graph::ExposedParam> all = graph().exposed();
+  exposed_named(all, name_);
+  if (new_name_.empty()) throw graph::EditError("an exposed parameter needs a name");
+  for (const graph::ExposedParam& e : all)
+    if (e.name == new_name_)
+      throw graph::EditError("exposed parameter '" + new_name_ + "' already exists");
+  // Re-exposed in the same order, the one renamed.
+  for (const graph::ExposedParam& e : all) graph().unexpose(e.name);
+  for (const graph::ExposedParam& e : all)
+    graph().expose(e.name == name_ ? new_name_ : e.name, e.node, e.param);
+  document_.notify_exposed();
+}
+
 SetOutputFolderCommand::SetOutputFolderCommand(GraphDocument& document, std::string folder)
     : GraphCommand(document, "Set output folder " + quoted(folder)), folder_(std::move(folder)) {}
 

@@ -162,6 +162,43 @@ class SetEnabledCommand : public GraphCommand {
   bool enabled_;
 };
 
+// Promoting a node's parameter to the graph's exposed set under a public name; undone by
+// unexposing it (it was appended last).
+class ExposeCommand : public GraphCommand {
+ public:
+  ExposeCommand(GraphDocument& document, std::string node, std::string param,
+                std::string public_name);
+  void apply() override;
+  void revert() override;
+
+ private:
+  std::string node_, param_, name_;
+};
+
+// Un-promoting, and renaming a public name in place (the exposed order is kept); undone from the
+// preset text, which holds the order.
+class UnexposeCommand : public SnapshotCommand {
+ public:
+  UnexposeCommand(GraphDocument& document, std::string public_name);
+
+ protected:
+  void change() override;
+
+ private:
+  std::string name_;
+};
+
+class RenameExposedCommand : public SnapshotCommand {
+ public:
+  RenameExposedCommand(GraphDocument& document, std::string name, std::string new_name);
+
+ protected:
+  void change() override;
+
+ private:
+  std::string name_, new_name_;
+};
+
 // The document's output folder (GraphDocument::set_output_folder), a setting in the preset's
 // ui section: "" is the default.
 class SetOutputFolderCommand : public GraphCommand {

@@ -304,6 +304,21 @@ bool GraphDocument::group(const QStringList& names, QString* group_name) {
   return true;
 }
 
+bool GraphDocument::expose_param(const QString& node, const QString& param,
+                                 const QString& public_name) {
+  return push(std::make_unique<ExposeCommand>(*this, node.toStdString(), param.toStdString(),
+                                              public_name.toStdString()));
+}
+
+bool GraphDocument::unexpose_param(const QString& public_name) {
+  return push(std::make_unique<UnexposeCommand>(*this, public_name.toStdString()));
+}
+
+bool GraphDocument::rename_exposed(const QString& public_name, const QString& new_name) {
+  return push(std::make_unique<RenameExposedCommand>(*this, public_name.toStdString(),
+                                                     new_name.toStdString()));
+}
+
 QString GraphDocument::output_folder_setting() const {
   return QString::fromStdString(graph().ui_setting(kOutputFolderSetting));
 }

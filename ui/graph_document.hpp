@@ -76,11 +76,17 @@ class GraphDocument : public QObject {
   bool paste(const QString& fragment, QPointF offset, QStringList* pasted = nullptr);
   bool group(const QStringList& names, QString* group_name = nullptr);
   QString copy(const QStringList& names) const;
+  // Promote a parameter to the graph's exposed set, un-promote it, rename its public name.
+  bool expose_param(const QString& node, const QString& param, const QString& public_name);
+  bool unexpose_param(const QString& public_name);
+  bool rename_exposed(const QString& public_name, const QString& new_name);
 
   // For commands: replaces the graph by one loaded from preset text (same file and base folder).
   void restore(const std::string& preset_text);
   // For commands: tells the views a node moved (positions are not engine edits).
   void notify_moved(graph::NodeId id) { emit node_moved(id); }
+  // For commands: the exposed set changed (the engine has no notification for it).
+  void notify_exposed() { emit exposed_changed(); }
 
   // --- the output folder: where Export nodes (and every ParamSpec::writes_file parameter) put
   // relative paths, never the process's current folder. A setting of the document, saved in the
@@ -113,7 +119,8 @@ class GraphDocument : public QObject {
   void modified_changed(bool modified);
   void file_path_changed(QString path);
   void autosaved(QString recovery_file);
-  void output_folder_changed(QString folder);  // output_folder(), after any change
+  void output_folder_changed(QString folder);
+  void exposed_changed();  // output_folder(), after any change
 
  private:
   struct Holder;

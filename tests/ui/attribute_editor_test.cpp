@@ -2,17 +2,22 @@
 // doc tooltips, exposed marks), each driving an undoable document edit, and following the model.
 #include <gtest/gtest.h>
 
+#include <QAction>
+#include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QContextMenuEvent>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMenu>
 #include <QSignalSpy>
 #include <QSlider>
 #include <QSpinBox>
 #include <QTest>
 #include <QToolButton>
 #include <QUndoStack>
+#include <memory>
 
 #include "test_nodes.hpp"
 #include "ui/attribute_editor.hpp"
@@ -172,6 +177,57 @@ TEST_F(UiAttributeEditor, ExposedParametersAreMarked) {
   EXPECT_TRUE(row("gain").label->text().startsWith(QString::fromUtf8("\u25C6")));
   EXPECT_NE(row("gain").label->toolTip().indexOf("exposed as 'knob_gain'"), -1);
   EXPECT_TRUE(row("count").exposed_as.isEmpty());
+}
+
+// A label's right-click menu promotes the parameter, renames its public name and un-promotes it,
+// each one undo step; the label follows.
+TEST_F(UiAttributeEditor, LabelMenusExposeRenameAndUnexpose) {
+  QString answer = "knob_gain";
+  editor.set_name_prompt([&](const QString&, const QString& current) {
+    EXPECT_FALSE(current.isEmpty());
+    return answer;
+  });
+  const auto trigger = [&](const char* param, const QString& text) {
+    std::unique_ptr<QMenu> menu(editor.parameter_menu(param));
+    for (QAction* a : menu->actions())
+      if (a->text() == text) return a->trigger(), true;
+    return false;
+  };
+  // A real right-click on the label pops its menu up.
+  QLabel* label = row("gain").label;
+  QContextMenuEvent click(QContextMenuEvent::Mouse, QPoint(2, 2), label->mapToGlobal(QPoint(2, 2)));
+  QApplication::sendEvent(label, &click);
+  auto* popup = qobject_cast<QMenu*>(QApplication::activePopupWidget());
+  ASSERT_NE(popup, nullptr);
+  EXPECT_EQ(popup->actions().value(0)->text(), "Expose...");
+  popup->close();
+
+  ASSERT_TRUE(trigger("gain", "Expose..."));
+  ASSERT_EQ(doc.graph().exposed().size(), 1u);
+  EXPECT_EQ(doc.graph().exposed()[0].name, "knob_gain");
+  EXPECT_EQ(row("gain").exposed_as, "knob_gain");
+  answer = "gain_of_knobs";
+  ASSERT_TRUE(trigger("gain", "Rename Exposed Name..."));
+  EXPECT_EQ(doc.graph().exposed()[0].name, "gain_of_knobs");
+  EXPECT_EQ(row("gain").exposed_as, "gain_of_knobs");
+  ASSERT_TRUE(trigger("gain", "Unexpose"));
+  EXPECT_TRUE(doc.graph().exposed().empty());
+  EXPECT_TRUE(row("gain").exposed_as.isEmpty());
+  doc.undo_stack()->undo();
+  EXPECT_EQ(row("gain").exposed_as, "gain_of_knobs");
+  doc.undo_stack()->undo();
+  EXPECT_EQ(row("gain").exposed_as, "knob_gain");
+  doc.undo_stack()->undo();
+  EXPECT_TRUE(doc.graph().exposed().empty());
+  EXPECT_TRUE(row("gain").exposed_as.isEmpty());
+  // A clash is refused with the engine's reason.
+  doc.graph().expose("taken", doc.graph().id("Knobs1"), "count");
+  editor.show_node("Knobs1");
+  answer = "taken";
+  QSignalSpy failures(&doc, &GraphDocument::edit_failed);
+  ASSERT_TRUE(trigger("gain", "Expose..."));
+  ASSERT_EQ(failures.count(), 1);
+  EXPECT_NE(failures[0][0].toString().indexOf("already exists"), -1);
 }
 
 TEST_F(UiAttributeEditor, RenamesAndBypassesTheNode) {

@@ -89,6 +89,15 @@ TEST(UiDocument, EveryCommandUndoesAndRedoesExactly) {
   expect_undoable(doc, [&] { return doc.set_enabled("Slow1", false); });
   expect_undoable(doc, [&] { return doc.paste(doc.copy({"Number1", "Add1"}), {30, 30}); });
   expect_undoable(doc, [&] { return doc.group({"Number2", "Add1"}); });
+  expect_undoable(doc, [&] { return doc.expose_param("Number1", "value", "base_value"); });
+  ASSERT_TRUE(doc.expose_param("Number1", "value", "base_value"));
+  ASSERT_TRUE(doc.expose_param("Slow1", "milliseconds", "wait"));
+  expect_undoable(doc, [&] { return doc.rename_exposed("base_value", "start"); });  // order kept
+  expect_undoable(doc, [&] { return doc.unexpose_param("base_value"); });
+  ASSERT_TRUE(doc.rename_exposed("base_value", "start"));
+  EXPECT_EQ(doc.graph().exposed().front().name, "start");
+  EXPECT_FALSE(doc.rename_exposed("start", "wait"));  // taken: refused, nothing changes
+  EXPECT_FALSE(doc.unexpose_param("nothing"));
   EXPECT_EQ(evaluate_number(doc, "Slow1.out"), 3.5);
   // Unwinding the whole history gives the empty graph back.
   while (doc.undo_stack()->canUndo()) doc.undo_stack()->undo();
