@@ -1,6 +1,9 @@
 #include "ui/commands.hpp"
 
+#include <QFileInfo>
+
 #include "graph/error.hpp"
+#include "graph/preset.hpp"
 #include "ui/graph_document.hpp"
 #include "ui/graph_fragment.hpp"
 
@@ -27,7 +30,7 @@ graph::Plug GraphCommand::plug(const NamedPlug& p) const {
 }
 
 namespace {
-QString quoted(const std::string& name) {
+QString in_quotes(const std::string& name) {
   return "'" + QString::fromStdString(name) + "'";
 }
 }  // namespace
@@ -45,6 +48,30 @@ void AddNodeCommand::apply() {
 }
 
 void AddNodeCommand::revert() {
+  graph().remove_node(graph().id(name_));
+}
+
+AddReferenceCommand::AddReferenceCommand(GraphDocument& document, std::string path,
+                                         QPointF position)
+    : GraphCommand(document, "Reference " + in_quotes(path)),
+      path_(std::move(path)),
+      position_(position) {}
+
+void AddReferenceCommand::apply() {
+  std::unique_ptr<graph::Node> node =
+      graph::make_reference_node(graph().registry(), path_, graph().base_dir());
+  if (name_.empty()) {
+    const std::string stem =
+        QFileInfo(QString::fromStdString(path_)).completeBaseName().toStdString();
+    name_ = graph().find(stem) == graph::kNoNode ? stem : std::string();
+  }
+  const graph::NodeId id = graph().add_node(std::move(node), name_);
+  name_ = graph().name(id);
+  graph().set_position(id, position_.x(), position_.y());
+  document_.notify_moved(id);
+}
+
+void AddReferenceCommand::revert() {
   graph().remove_node(graph().id(name_));
 }
 
@@ -66,7 +93,7 @@ void SnapshotCommand::revert() {
 }
 
 RemoveNodesCommand::RemoveNodesCommand(GraphDocument& document, std::vector<std::string> names)
-    : SnapshotCommand(document, names.size() == 1 ? "Delete " + quoted(names[0])
+    : SnapshotCommand(document, names.size() == 1 ? "Delete " + in_quotes(names[0])
                                                   : QString("Delete %1 nodes").arg(names.size())),
       names_(std::move(names)) {}
 
@@ -135,7 +162,7 @@ void DisconnectCommand::revert() {
 MoveNodesCommand::MoveNodesCommand(GraphDocument& document,
                                    std::map<std::string, QPointF> positions)
     : GraphCommand(document, positions.size() == 1
-                                 ? "Move " + quoted(positions.begin()->first)
+                                 ? "Move " + in_quotes(positions.begin()->first)
                                  : QString("Move %1 nodes").arg(positions.size())),
       after_(std::move(positions)) {
   for (const auto& [name, xy] : after_) {
@@ -162,7 +189,7 @@ void MoveNodesCommand::revert() {
 }
 
 RenameCommand::RenameCommand(GraphDocument& document, std::string name, std::string new_name)
-    : GraphCommand(document, "Rename " + quoted(name) + " to " + quoted(new_name)),
+    : GraphCommand(document, "Rename " + in_quotes(name) + " to " + in_quotes(new_name)),
       old_(std::move(name)),
       new_(std::move(new_name)) {}
 
@@ -207,7 +234,7 @@ bool SetParamCommand::mergeWith(const QUndoCommand* other) {
 }
 
 SetEnabledCommand::SetEnabledCommand(GraphDocument& document, std::string node, bool enabled)
-    : GraphCommand(document, (enabled ? "Enable " : "Bypass ") + quoted(node)),
+    : GraphCommand(document, (enabled ? "Enable " : "Bypass ") + in_quotes(node)),
       node_(std::move(node)),
       enabled_(enabled) {}
 
@@ -225,7 +252,8 @@ void SetEnabledCommand::revert() {
 
 ExposeCommand::ExposeCommand(GraphDocument& document, std::string node, std::string param,
                              std::string public_name)
-    : GraphCommand(document, "Expose " + quoted(node + "." + param) + " as " + quoted(public_name)),
+    : GraphCommand(document,
+                   "Expose " + in_quotes(node + "." + param) + " as " + in_quotes(public_name)),
       node_(std::move(node)),
       param_(std::move(param)),
       name_(std::move(public_name)) {}
@@ -250,7 +278,8 @@ const graph::ExposedParam& exposed_named(const std::vector<graph::ExposedParam>&
 }  // namespace
 
 UnexposeCommand::UnexposeCommand(GraphDocument& document, std::string public_name)
-    : SnapshotCommand(document, "Unexpose " + quoted(public_name)), name_(std::move(public_name)) {}
+    : SnapshotCommand(document, "Unexpose " + in_quotes(public_name)),
+      name_(std::move(public_name)) {}
 
 void UnexposeCommand::change() {
   exposed_named(graph().exposed(), name_);
@@ -260,7 +289,7 @@ void UnexposeCommand::change() {
 
 RenameExposedCommand::RenameExposedCommand(GraphDocument& document, std::string name,
                                            std::string new_name)
-    : SnapshotCommand(document, "Rename exposed " + quoted(name) + " to " + quoted(new_name)),
+    : SnapshotCommand(document, "Rename exposed " + in_quotes(name) + " to " + in_quotes(new_name)),
       name_(std::move(name)),
       new_name_(std::move(new_name)) {}
 
@@ -279,7 +308,8 @@ void RenameExposedCommand::change() {
 }
 
 SetOutputFolderCommand::SetOutputFolderCommand(GraphDocument& document, std::string folder)
-    : GraphCommand(document, "Set output folder " + quoted(folder)), folder_(std::move(folder)) {}
+    : GraphCommand(document, "Set output folder " + in_quotes(folder)),
+      folder_(std::move(folder)) {}
 
 void SetOutputFolderCommand::apply() {
   before_ = graph().ui_setting(GraphDocument::kOutputFolderSetting);

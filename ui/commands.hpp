@@ -56,6 +56,19 @@ class AddNodeCommand : public GraphCommand {
   QPointF position_;
 };
 
+// A Reference node for the preset at `path` (named after the file when the name is free).
+class AddReferenceCommand : public GraphCommand {
+ public:
+  AddReferenceCommand(GraphDocument& document, std::string path, QPointF position);
+  void apply() override;
+  void revert() override;
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string path_, name_;
+  QPointF position_;
+};
+
 // Undone by restoring the preset text from before (see the file comment).
 class SnapshotCommand : public GraphCommand {
  public:

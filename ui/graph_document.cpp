@@ -248,6 +248,14 @@ bool GraphDocument::add_node(const QString& type, QPointF position, QString* cre
   return true;
 }
 
+bool GraphDocument::add_reference(const QString& path, QPointF position, QString* created) {
+  auto command = std::make_unique<AddReferenceCommand>(*this, path.toStdString(), position);
+  AddReferenceCommand* raw = command.get();
+  if (!push(std::move(command))) return false;
+  if (created) *created = QString::fromStdString(raw->name());
+  return true;
+}
+
 bool GraphDocument::remove_nodes(const QStringList& names) {
   if (names.isEmpty()) return false;
   return push(std::make_unique<RemoveNodesCommand>(*this, to_std(names)));

@@ -62,6 +62,8 @@ class GraphDocument : public QObject {
   // --- edits: each pushes one undo command, or, if the engine refuses it, emits edit_failed
   // with the engine's message, changes nothing and returns false ---
   bool add_node(const QString& type, QPointF position, QString* created = nullptr);
+  // A Reference node for the preset file at `path` (PresetError etc. are refusals).
+  bool add_reference(const QString& path, QPointF position, QString* created = nullptr);
   bool remove_nodes(const QStringList& names);
   // Replaces an existing wire into `to` (like dropping a new wire on an occupied input).
   bool connect_ports(const QString& from_node, const QString& from_port, const QString& to_node,

@@ -261,23 +261,28 @@ void GraphView::contextMenuEvent(QContextMenuEvent* event) {
   event->accept();
 }
 
-int GraphView::drop_files(const QStringList& paths, QPoint view_pos) {
+int GraphView::drop_files(const QStringList& paths, QPoint view_pos, bool presets_as_references) {
   GraphDocument& document = scene_->document();
   QPointF at = mapToScene(view_pos);
   QStringList made, presets;
   std::vector<std::pair<QString, FileDrop>> loads;
   for (const QString& path : paths) {
     const FileDrop drop = file_drop_for(path);
-    if (drop.kind == FileDrop::Preset) presets.push_back(path);
-    if (drop.kind == FileDrop::LoadNode) loads.emplace_back(path, drop);
+    if (drop.kind == FileDrop::Preset && !presets_as_references) presets.push_back(path);
+    if (drop.kind == FileDrop::LoadNode || (drop.kind == FileDrop::Preset && presets_as_references))
+      loads.emplace_back(path, drop);
   }
   if (!loads.empty()) {
     document.undo_stack()->beginMacro(
         loads.size() == 1 ? "Drop " + QFileInfo(loads[0].first).fileName() : QString("Drop files"));
     for (const auto& [path, drop] : loads) {
       QString name;
-      if (!document.add_node(drop.node_type, at, &name)) continue;
-      document.set_param(name, drop.param, path.toStdString());
+      if (drop.kind == FileDrop::Preset) {
+        if (!document.add_reference(path, at, &name)) continue;
+      } else {
+        if (!document.add_node(drop.node_type, at, &name)) continue;
+        document.set_param(name, drop.param, path.toStdString());
+      }
       made.push_back(name);
       at += QPointF(0, 120);  // a column of loaders
     }
@@ -311,7 +316,8 @@ void GraphView::dragMoveEvent(QDragMoveEvent* event) {
 void GraphView::dropEvent(QDropEvent* event) {
   const QStringList paths = local_files(event->mimeData());
   if (paths.isEmpty()) return QGraphicsView::dropEvent(event);
-  drop_files(paths, event->position().toPoint());
+  drop_files(paths, event->position().toPoint(),
+             event->modifiers() & (Qt::ShiftModifier | Qt::ControlModifier));
   event->acceptProposedAction();
 }
 

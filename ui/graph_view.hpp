@@ -50,9 +50,10 @@ class GraphView : public QGraphicsView {
   // caller owns the menu.
   QMenu* context_menu(QPoint view_pos);
   // Loads for dropped files (file_drop.hpp): one Load node per file at `view_pos`, each with its
-  // path set, as one undo step, then selected. Presets are not loaded here: preset_dropped says
-  // which to open. Returns how many nodes were made.
-  int drop_files(const QStringList& paths, QPoint view_pos);
+  // path set, as one undo step, then selected. A preset becomes a Reference node when
+  // `presets_as_references` (Shift or Ctrl held on the drop); else preset_dropped says which to
+  // open. Returns how many nodes were made.
+  int drop_files(const QStringList& paths, QPoint view_pos, bool presets_as_references = false);
 
  signals:
   void preset_dropped(QString path);

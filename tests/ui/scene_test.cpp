@@ -381,6 +381,23 @@ TEST(UiSceneDrops, DroppedFilesMakeTheRightLoadNodes) {
   EXPECT_EQ(presets[0][0].toString(), QString::fromStdString((dir / "shot.json").string()));
   doc.undo_stack()->undo();  // one step
   EXPECT_TRUE(doc.graph().nodes().empty());
+
+  // With Shift held, a preset comes in as a Reference node named after it.
+  std::ofstream(dir / "sub.json") << R"({"format_version": 1, "nodes": [], "wires": []})";
+  QMimeData preset_mime;
+  preset_mime.setUrls({QUrl::fromLocalFile(QString::fromStdString((dir / "sub.json").string()))});
+  QDragEnterEvent enter_preset(where, Qt::CopyAction, &preset_mime, Qt::LeftButton,
+                               Qt::ShiftModifier);
+  QApplication::sendEvent(view.viewport(), &enter_preset);
+  QDropEvent shifted(where, Qt::CopyAction, &preset_mime, Qt::LeftButton, Qt::ShiftModifier);
+  QSignalSpy failed(&doc, &GraphDocument::edit_failed);
+  QApplication::sendEvent(view.viewport(), &shifted);
+  ASSERT_EQ(doc.graph().nodes().size(), 1u) << failed.value(0).value(0).toString().toStdString();
+  EXPECT_EQ(doc.graph().type(doc.graph().nodes()[0]), "Reference");
+  EXPECT_EQ(doc.graph().name(doc.graph().nodes()[0]), "sub");
+  EXPECT_EQ(presets.count(), 1);  // not opened
+  doc.undo_stack()->undo();
+  EXPECT_TRUE(doc.graph().nodes().empty());
 }
 
 TEST_F(UiScene, BadgesFollowEvaluation) {
