@@ -12,6 +12,7 @@
 #include <QChartView>
 #include <QCheckBox>
 #include <QDockWidget>
+#include <QLineEdit>
 #include <QLineSeries>
 #include <QListWidget>
 #include <QProcess>
@@ -26,8 +27,10 @@
 
 #include "../core/temp_folder.hpp"
 #include "core/atomic_file.hpp"
+#include "ui/graph_document.hpp"
 #include "ui/graph_view.hpp"
 #include "ui/main_window.hpp"
+#include "ui/node_search.hpp"
 #include "ui/views/error_heat.hpp"
 #include "ui/views/error_plot_widget.hpp"
 #include "ui/views/heat_legend.hpp"
@@ -275,6 +278,32 @@ TEST(EditorEndToEnd, EvaluatesTheSupplementalPresetAndDrawsMeshesAndTheFig4Plot)
     large.show();
     ASSERT_TRUE(QTest::qWaitForWindowExposed(&large));
     save_png(large.grab().toImage(), out / "pca_plot.png");
+  }
+  // Last (the undo replaces the graph, whose nodes then read as not evaluated): real keys on the
+  // shown window. Delete removes the selected node, Ctrl+Z brings it back,
+  // Ctrl+Shift+Z redoes, Ctrl+Z again; Tab opens the node search, Esc closes it.
+  {
+    window.activateWindow();
+    ASSERT_TRUE(QTest::qWaitForWindowActive(&window));
+    window.select_node("ExportWeights");
+    window.view()->setFocus();
+    const auto present = [&] {
+      return window.document()->graph().find("ExportWeights") != graph::kNoNode;
+    };
+    ASSERT_TRUE(present());
+    QTest::keyClick(window.view(), Qt::Key_Delete);
+    EXPECT_FALSE(present());
+    QTest::keyClick(window.view(), Qt::Key_Z, Qt::ControlModifier);
+    EXPECT_TRUE(present());
+    QTest::keyClick(window.view(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+    EXPECT_FALSE(present());
+    QTest::keyClick(window.view(), Qt::Key_Z, Qt::ControlModifier);
+    EXPECT_TRUE(present());
+    window.view()->setFocus();
+    QTest::keyClick(window.view(), Qt::Key_Tab);
+    EXPECT_TRUE(window.view()->node_search()->isVisible());
+    QTest::keyClick(window.view()->node_search()->filter(), Qt::Key_Escape);
+    EXPECT_FALSE(window.view()->node_search()->isVisible());
   }
 }
 
