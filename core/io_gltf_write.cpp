@@ -221,25 +221,9 @@ void write_gltf(const fs::path& path, const Rig& rig, const Weights* animation,
   rig.validate(path.string());
   if (!(options.fps > 0.0)) throw InputError(path.string() + ": fps must be positive");
   if (animation) {
-    if (animation->W.rows() == 0 || rig.num_shapes() == 0)
+    if (rig.num_shapes() == 0)
       throw InputError(path.string() + ": a weights animation needs frames and shapes");
-    if (animation->frame_numbers.size() != static_cast<size_t>(animation->W.rows()) ||
-        animation->shape_names.size() != static_cast<size_t>(animation->W.cols()))
-      throw InputError(path.string() +
-                       ": the weights' frame numbers or shape names do not match W");
-    for (Eigen::Index f = 0; f < animation->W.rows(); ++f)
-      for (Eigen::Index c = 0; c < animation->W.cols(); ++c)
-        if (!std::isfinite(static_cast<float>(animation->W(f, c))))
-          throw InputError(path.string() + ": the weight of '" +
-                           animation->shape_names[static_cast<size_t>(c)] + "' at frame " +
-                           std::to_string(animation->frame_numbers[static_cast<size_t>(f)]) +
-                           " is NaN, infinite or beyond glTF's 32-bit float");
-    for (size_t f = 0; f < animation->frame_numbers.size(); ++f) {
-      if (animation->frame_numbers[f] < 0 ||
-          (f > 0 && animation->frame_numbers[f] <= animation->frame_numbers[f - 1]))
-        throw InputError(path.string() + ": frame numbers must be ≥ 0 and increasing (frame " +
-                         std::to_string(animation->frame_numbers[f]) + ")");
-    }
+    check_keyframes(*animation, path.string());
   }
 
   BufferBuilder buffer;

@@ -1,5 +1,7 @@
 #include "core/weights.hpp"
 
+#include <cmath>
+
 #include "core/error.hpp"
 
 namespace fg {
@@ -21,6 +23,23 @@ Eigen::MatrixXd weights_in_rig_order(const Weights& w, const Rig& rig, const std
     W.col(k) = w.W.col(j);
   }
   return W;
+}
+
+void check_keyframes(const Weights& w, const std::string& context) {
+  if (w.W.rows() == 0) throw InputError(context + ": a weights animation needs frames and shapes");
+  if (w.frame_numbers.size() != static_cast<size_t>(w.W.rows()) ||
+      w.shape_names.size() != static_cast<size_t>(w.W.cols()))
+    throw InputError(context + ": the weights' frame numbers or shape names do not match W");
+  for (Eigen::Index f = 0; f < w.W.rows(); ++f)
+    for (Eigen::Index c = 0; c < w.W.cols(); ++c)
+      if (!std::isfinite(static_cast<float>(w.W(f, c))))
+        throw InputError(context + ": the weight of '" + w.shape_names[static_cast<size_t>(c)] +
+                         "' at frame " + std::to_string(w.frame_numbers[static_cast<size_t>(f)]) +
+                         " is NaN, infinite or beyond a 32-bit float");
+  for (size_t f = 0; f < w.frame_numbers.size(); ++f)
+    if (w.frame_numbers[f] < 0 || (f > 0 && w.frame_numbers[f] <= w.frame_numbers[f - 1]))
+      throw InputError(context + ": frame numbers must be ≥ 0 and increasing (frame " +
+                       std::to_string(w.frame_numbers[f]) + ")");
 }
 
 }  // namespace fg

@@ -24,4 +24,9 @@ struct Weights {
 // "<context>: weight column '<name>' is not a shape of the rig" (no prefix for an empty context).
 Eigen::MatrixXd weights_in_rig_order(const Weights& w, const Rig& rig, const std::string& context);
 
+// Checks `w` as the keys of an animation file (glTF, FBX, Maya .anim): at least one frame, frame
+// numbers and shape names matching W, frames ≥ 0 and increasing, every weight a finite 32-bit
+// float. Throws InputError "<context>: ..." naming the frame and shape.
+void check_keyframes(const Weights& w, const std::string& context);
+
 }  // namespace fg
