@@ -196,6 +196,27 @@ NameMapping read_name_mapping(const std::filesystem::path& path) {
   return mapping;
 }
 
+namespace {
+
+// The shapes the naming rule sends capture column `column` to, by `shape_index` (name → index or
+// −1): "JawLeft" is a direction, not a side, so a rig shape "jawLeft" wins over the _L rule; then
+// the rule's name; then both halves of a pair; then the column's own name.
+template <typename ShapeIndex>
+std::vector<int> rule_targets(const std::string& column, const ShapeIndex& shape_index) {
+  std::string lowered = column;
+  if (!lowered.empty())
+    lowered[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(lowered[0])));
+  const std::string rule = arkit_rule_name(column);
+  if (const int direct = shape_index(lowered); direct >= 0) return {direct};
+  if (const int k = shape_index(rule); k >= 0) return {k};
+  if (shape_index(rule + "_L") >= 0 && shape_index(rule + "_R") >= 0)
+    return {shape_index(rule + "_L"), shape_index(rule + "_R")};
+  if (const int own = shape_index(column); own >= 0) return {own};
+  return {};
+}
+
+}  // namespace
+
 MappedWeights map_weights_to_rig(const Weights& capture, const std::vector<std::string>& rig_shapes,
                                  const NameMapping& mapping, const std::string& context) {
   const auto shape_index = [&](const std::string& name) {
@@ -219,19 +240,7 @@ MappedWeights map_weights_to_rig(const Weights& capture, const std::vector<std::
       for (const std::string& name : listed->second)
         if (const int k = shape_index(name); k >= 0) targets.push_back(k);
     } else {
-      // "JawLeft" is a direction, not a side: a rig shape "jawLeft" wins over the _L rule.
-      std::string lowered = column;
-      lowered[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(lowered[0])));
-      const std::string rule = arkit_rule_name(column);
-      if (const int direct = shape_index(lowered); direct >= 0) {
-        targets = {direct};
-      } else if (const int k = shape_index(rule); k >= 0) {
-        targets = {k};
-      } else if (shape_index(rule + "_L") >= 0 && shape_index(rule + "_R") >= 0) {
-        targets = {shape_index(rule + "_L"), shape_index(rule + "_R")};
-      } else if (const int own = shape_index(column); own >= 0) {
-        targets = {own};
-      }
+      targets = rule_targets(column, shape_index);
     }
     if (targets.empty()) {
       out.unmapped_columns.push_back(column);
@@ -251,6 +260,81 @@ MappedWeights map_weights_to_rig(const Weights& capture, const std::vector<std::
   for (size_t k = 0; k < rig_shapes.size(); ++k)
     if (driver[k] < 0) out.undriven_shapes.push_back(rig_shapes[k]);
   return out;
+}
+
+const std::vector<std::string>& arkit_channel_names() {
+  // clang-format off
+  static const std::vector<std::string> names = {
+      "EyeBlinkLeft", "EyeLookDownLeft", "EyeLookInLeft", "EyeLookOutLeft", "EyeLookUpLeft",
+      "EyeSquintLeft", "EyeWideLeft", "EyeBlinkRight", "EyeLookDownRight", "EyeLookInRight",
+      "EyeLookOutRight", "EyeLookUpRight", "EyeSquintRight", "EyeWideRight", "JawForward",
+      "JawLeft", "JawRight", "JawOpen", "MouthClose", "MouthFunnel", "MouthPucker", "MouthLeft",
+      "MouthRight", "MouthSmileLeft", "MouthSmileRight", "MouthFrownLeft", "MouthFrownRight",
+      "MouthDimpleLeft", "MouthDimpleRight", "MouthStretchLeft", "MouthStretchRight",
+      "MouthRollLower", "MouthRollUpper", "MouthShrugLower", "MouthShrugUpper", "MouthPressLeft",
+      "MouthPressRight", "MouthLowerDownLeft", "MouthLowerDownRight", "MouthUpperUpLeft",
+      "MouthUpperUpRight", "BrowDownLeft", "BrowDownRight", "BrowInnerUp", "BrowOuterUpLeft",
+      "BrowOuterUpRight", "CheekPuff", "CheekSquintLeft", "CheekSquintRight", "NoseSneerLeft",
+      "NoseSneerRight", "TongueOut"};
+  // clang-format on
+  return names;
+}
+
+ArkitWeights weights_to_arkit(const Weights& w) {
+  const auto shape_index = [&](const std::string& name) { return w.find_shape(name); };
+  const std::vector<std::string>& channels = arkit_channel_names();
+  ArkitWeights out;
+  out.weights.shape_names = channels;
+  out.weights.frame_numbers = w.frame_numbers;
+  out.weights.W = Eigen::MatrixXd::Zero(w.W.rows(), static_cast<Eigen::Index>(channels.size()));
+  std::vector<bool> carried(static_cast<size_t>(w.num_shapes()), false);
+  for (size_t c = 0; c < channels.size(); ++c) {
+    const std::vector<int> targets = rule_targets(channels[c], shape_index);
+    if (targets.empty()) out.undriven_channels.push_back(channels[c]);
+    if (targets.size() > 1) out.merged_channels.push_back(channels[c]);
+    for (const int k : targets) {
+      out.weights.W.col(static_cast<Eigen::Index>(c)) +=
+          w.W.col(k) / static_cast<double>(targets.size());
+      carried[static_cast<size_t>(k)] = true;
+    }
+  }
+  for (size_t k = 0; k < carried.size(); ++k)
+    if (!carried[k]) out.uncarried_shapes.push_back(w.shape_names[k]);
+  return out;
+}
+
+ArkitWeights write_arkit_csv(const std::filesystem::path& path, const Weights& w, double fps) {
+  if (!(fps > 0.0) || !std::isfinite(fps))
+    throw InputError(path.string() + ": fps must be positive");
+  if (static_cast<size_t>(w.W.cols()) != w.shape_names.size() ||
+      static_cast<size_t>(w.W.rows()) != w.frame_numbers.size())
+    throw InputError(path.string() + ": the weights' frame numbers or shape names do not match W");
+  ArkitWeights arkit = weights_to_arkit(w);
+  for (Eigen::Index f = 0; f < arkit.weights.W.rows(); ++f)
+    for (Eigen::Index c = 0; c < arkit.weights.W.cols(); ++c)
+      if (!std::isfinite(arkit.weights.W(f, c)))
+        throw InputError(path.string() + ": refusing to write a NaN or infinite weight (channel '" +
+                         arkit.weights.shape_names[static_cast<size_t>(c)] + "' at frame " +
+                         std::to_string(w.frame_numbers[static_cast<size_t>(f)]) + ")");
+  static const char* const pose[] = {"HeadYaw",     "HeadPitch",     "HeadRoll",
+                                     "LeftEyeYaw",  "LeftEyePitch",  "LeftEyeRoll",
+                                     "RightEyeYaw", "RightEyePitch", "RightEyeRoll"};
+  std::string out = "frame_number,sub_frame,fps";
+  for (const std::string& name : arkit.weights.shape_names) out += "," + name;
+  for (const char* name : pose) out += std::string(",") + name;
+  out += '\n';
+  for (Eigen::Index f = 0; f < arkit.weights.W.rows(); ++f) {
+    out += std::to_string(w.frame_numbers[static_cast<size_t>(f)]) + ",0,";
+    append_double(out, fps);
+    for (Eigen::Index c = 0; c < arkit.weights.W.cols(); ++c) {
+      out += ',';
+      append_double(out, arkit.weights.W(f, c));
+    }
+    for (size_t p = 0; p < std::size(pose); ++p) out += ",0";
+    out += '\n';
+  }
+  write_file_atomically(path, out);
+  return arkit;
 }
 
 }  // namespace fg

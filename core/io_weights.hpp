@@ -55,4 +55,28 @@ struct MappedWeights {
 MappedWeights map_weights_to_rig(const Weights& capture, const std::vector<std::string>& rig_shapes,
                                  const NameMapping& mapping, const std::string& context);
 
+// The 52 ARKit blendshape channels in Apple's order, as the shared capture and Live Link Face
+// write them ("EyeBlinkLeft" … "TongueOut").
+const std::vector<std::string>& arkit_channel_names();
+
+struct ArkitWeights {
+  Weights weights;  // #F×52: arkit_channel_names(), in that order
+  // Channels that drive both halves of a pair read forward (BrowInnerUp, CheekPuff): they carry
+  // the mean of the _L and _R weights, the one value closest to both in the least-squares sense.
+  std::vector<std::string> merged_channels;
+  std::vector<std::string> undriven_channels;  // no shape of `w` maps to them: written as 0
+  std::vector<std::string> uncarried_shapes;   // shapes of `w` no channel carries (supplemental)
+};
+
+// map_weights_to_rig's naming rule run in reverse: each ARKit channel takes the weight of the
+// shape (or the mean of the _L/_R pair) the rule would send it to among w's shape names.
+ArkitWeights weights_to_arkit(const Weights& w);
+
+// Writes `w` (any shape names, mapped by weights_to_arkit) atomically in the layout of the shared
+// ARKit capture, which read_capture_csv reads: frame_number, sub_frame (0), fps, the 52 channels,
+// then head and eye yaw/pitch/roll (0: facegraph retargets expressions, not pose). Returns what
+// the mapping merged and lost. Throws InputError naming `path` on non-finite weights, frame
+// numbers or names that do not match W, or a non-positive fps.
+ArkitWeights write_arkit_csv(const std::filesystem::path& path, const Weights& w, double fps);
+
 }  // namespace fg

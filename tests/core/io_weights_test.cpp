@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/error.hpp"
 #include "temp_folder.hpp"
@@ -166,6 +167,75 @@ TEST(ArkitCapture, DaoPerformanceMapsOntoTheIctShapes) {
   EXPECT_EQ(m.weights.W.col(column(ict, "browInnerUp_L")), brow);
   EXPECT_EQ(m.weights.W.col(column(ict, "browInnerUp_R")), brow);
   EXPECT_GT(brow.maxCoeff(), 0.0);
+}
+
+// The ARKit export run through the project's own capture reader and forward rule.
+TEST(ArkitExport, ReadsBackThroughTheCaptureReader) {
+  Weights w;
+  w.shape_names = {"jawOpen",       "mouthSmile_L", "mouthSmile_R",  "browInnerUp_L",
+                   "browInnerUp_R", "jawLeft",      "supplemental_0"};
+  w.frame_numbers = {10, 11, 13};
+  w.W.resize(3, 7);
+  w.W << 0.1, 0.2, 0.3, 0.4, 0.6, 0.05, 0.9,  //
+      1.0 / 3, 0, 1, 0.25, 0.25, 0, 0.1,      //
+      0.7, 0.123456789012345678, 0, 0, 1, 0.5, 0;
+  TempFolder dir;
+  const ArkitWeights arkit = write_arkit_csv(dir / "arkit.csv", w, 60.0);
+  EXPECT_EQ(arkit.merged_channels, (std::vector<std::string>{"BrowInnerUp"}));
+  EXPECT_EQ(arkit.uncarried_shapes, (std::vector<std::string>{"supplemental_0"}));
+  EXPECT_EQ(arkit.undriven_channels.size(), 52u - 5u);  // JawOpen, JawLeft, smiles, BrowInnerUp
+
+  const Capture back = read_capture_csv(dir / "arkit.csv");
+  EXPECT_EQ(back.fps, 60.0);
+  EXPECT_EQ(back.weights.frame_numbers, w.frame_numbers);
+  ASSERT_EQ(back.weights.num_shapes(), 52 + 9);
+  EXPECT_TRUE(std::equal(arkit_channel_names().begin(), arkit_channel_names().end(),
+                         back.weights.shape_names.begin()));
+  const MappedWeights m = map_weights_to_rig(back.weights, w.shape_names, {}, "arkit.csv");
+  EXPECT_EQ(m.undriven_shapes, (std::vector<std::string>{"supplemental_0"}));
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(m.weights.W.col(k), w.W.col(k)) << w.shape_names[k];
+  EXPECT_EQ(m.weights.W.col(5), w.W.col(5)) << "JawLeft is a direction: jawLeft, not jaw_L";
+  const Eigen::VectorXd brow = (w.W.col(3) + w.W.col(4)) / 2;  // the pair's mean, both halves
+  EXPECT_TRUE(m.weights.W.col(3).isApprox(brow, 1e-15));
+  EXPECT_TRUE(m.weights.W.col(4).isApprox(brow, 1e-15));
+}
+
+TEST(ArkitExport, LayoutIsTheSharedCapturesAndIctWeightsSurvive) {
+  const auto csv = testing::shared_data("performance/dao_arkit_weights.csv");
+  if (!std::filesystem::exists(csv) ||
+      !std::filesystem::is_directory(testing::shared_data("ict-face/expressions")))
+    GTEST_SKIP() << "shared data absent: " << csv << " and ict-face/expressions are needed";
+  const Capture capture = read_capture_csv(csv);
+  const std::vector<std::string> ict = ict_shape_names();
+  const MappedWeights ict_weights = map_weights_to_rig(capture.weights, ict, {}, csv.string());
+  TempFolder dir;
+  const ArkitWeights arkit = write_arkit_csv(dir / "arkit.csv", ict_weights.weights, capture.fps);
+  EXPECT_EQ(arkit.merged_channels, (std::vector<std::string>{"BrowInnerUp", "CheekPuff"}));
+  EXPECT_EQ(arkit.undriven_channels, (std::vector<std::string>{"TongueOut"}));
+  EXPECT_EQ(arkit.uncarried_shapes, (std::vector<std::string>{"PupilDilate_L", "PupilDilate_R",
+                                                              "cheekRaiser_L", "cheekRaiser_R"}));
+  const std::string shared = testing::read_text(csv);
+  const std::string header = shared.substr(0, shared.find_first_of("\r\n"));  // it has CRLFs
+  const std::string ours = testing::read_text(dir / "arkit.csv");
+  EXPECT_EQ(ours.substr(0, ours.find('\n')), header) << "the shared capture's columns, in order";
+  const Capture back = read_capture_csv(dir / "arkit.csv");
+  const MappedWeights again = map_weights_to_rig(back.weights, ict, {}, "arkit.csv");
+  // Every channel the capture had comes back exactly (TongueOut has no ICT shape either way).
+  EXPECT_EQ(again.weights.W, ict_weights.weights.W);
+}
+
+TEST(ArkitExport, BadInputsNameTheFile) {
+  Weights w;
+  w.shape_names = {"jawOpen"};
+  w.frame_numbers = {1};
+  w.W = Eigen::MatrixXd::Constant(1, 1, std::nan(""));
+  TempFolder dir;
+  EXPECT_INPUT_ERROR(write_arkit_csv(dir / "a.csv", w, 30), "a.csv",
+                     "channel 'JawOpen' at frame 1");
+  w.W(0, 0) = 0.5;
+  EXPECT_INPUT_ERROR(write_arkit_csv(dir / "a.csv", w, 0), "a.csv", "fps must be positive");
+  testing::write_text(dir / "blocker", "");
+  EXPECT_INPUT_ERROR(write_arkit_csv(dir / "blocker" / "a.csv", w, 30), "blocker/a.csv");
 }
 
 }  // namespace
