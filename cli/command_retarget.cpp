@@ -77,8 +77,10 @@ void point_at_case(graph::Graph& g, const fs::path& dir) {
   g.set_exposed("markers", (dir / "markers.json").string());
   g.set_exposed("regions", fs::exists(dir / "regions.json") ? (dir / "regions.json").string() : "");
   g.set_exposed("truth", (dir / "truth").string());
-  if (const std::optional<double> fps = read_case_fps(dir))
+  if (const std::optional<double> fps = read_case_fps(dir)) {
     set_on_type(g, nodes::kLoadAnimation, "fps", *fps);
+    set_on_type(g, nodes::kExport, "fps", *fps);  // rig.glb and rig.fbx keyed at the case's rate
+  }
 }
 
 int run_retarget(RetargetArgs& a) {

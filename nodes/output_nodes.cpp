@@ -1,11 +1,14 @@
 // Subdivide and Export: refine a rig for rendering; write rigs, weights, frames and reports.
 #include <cstdint>
 #include <filesystem>
+#include <iostream>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/io_animation.hpp"
+#include "core/io_fbx_write.hpp"
 #include "core/io_gltf.hpp"
+#include "core/io_maya_anim.hpp"
 #include "core/io_obj.hpp"
 #include "core/io_rig.hpp"
 #include "core/io_weights.hpp"
@@ -45,24 +48,35 @@ class Subdivide final : public graph::Node {
 class Export final : public graph::Node {
  public:
   Export() {
-    add_input<Rig>("rig", "gltf, obj_shapes, obj_frames (topology)").optional = true;
-    add_input<Weights>("weights", "gltf (the weights animation), csv").optional = true;
+    add_input<Rig>("rig", "gltf, fbx, obj_shapes, obj_frames (topology)").optional = true;
+    add_input<Weights>("weights", "gltf, fbx (the weights animation), csv, arkit_csv, maya_anim")
+        .optional = true;
     add_input<Animation>("animation", "obj_frames: the frames to write").optional = true;
     add_input<RetargetReport>("report", "json").optional = true;
     add_output<std::string>("path", "the file or folder written");
-    add_param(
-        ParamSpec::choice("format", {"gltf", "obj_shapes", "obj_frames", "csv", "json"}, "gltf")
-            .describe("gltf: rig with morph targets, targetNames and the weights animation "
-                      "(.glb or .gltf); obj_shapes: neutral.obj + shapes/NAME.obj; "
-                      "obj_frames: frame_NNNN.obj per frame; csv: weights; json: report"));
+    add_param(ParamSpec::choice("format",
+                                {"gltf", "fbx", "obj_shapes", "obj_frames", "csv", "arkit_csv",
+                                 "maya_anim", "json"},
+                                "gltf")
+                  .describe("gltf: rig with morph targets, targetNames and the weights animation "
+                            "(.glb or .gltf); fbx: binary FBX 7.4 rig with blendshape channels "
+                            "keyed per frame; obj_shapes: neutral.obj + shapes/NAME.obj; "
+                            "obj_frames: frame_NNNN.obj per frame; csv: weights; arkit_csv: "
+                            "weights as the 52 ARKit channels (Live Link Face layout); "
+                            "maya_anim: .anim curves of a blendShape node's weights; json: "
+                            "report"));
     add_param(ParamSpec::text("path", "out.glb")
-                  .describe("file (gltf, csv, json) or folder (obj_*); a relative path lies "
-                            "under the output folder: `facegraph run`'s --out, the editor "
-                            "document's output folder")
+                  .describe("file (gltf, fbx, csv, arkit_csv, maya_anim, json) or folder "
+                            "(obj_*); a relative path lies under the output folder: `facegraph "
+                            "run`'s --out, the editor document's output folder")
                   .hint("file:save")
                   .writes_file());
-    add_param(
-        ParamSpec::real("fps", 30.0).range(1e-3, 1000).describe("gltf: key times are frame / fps"));
+    add_param(ParamSpec::real("fps", 30.0)
+                  .range(1e-3, 1000)
+                  .describe("gltf, fbx, arkit_csv, maya_anim: the frame rate (key times are "
+                            "frame / fps)"));
+    add_param(ParamSpec::text("blend_shape_node", "blendShape1")
+                  .describe("maya_anim: the blendShape node whose weights the curves key"));
   }
   void compute(ComputeContext& ctx) const override {
     const std::string& format = ctx.param_as<std::string>("format");
@@ -73,6 +87,11 @@ class Export final : public graph::Node {
       o.fps = ctx.param_as<double>("fps");
       const Weights* w = ctx.has_input("weights") ? &ctx.input_as<Weights>("weights") : nullptr;
       write_gltf(path, ctx.input_as<Rig>("rig"), w, o);
+    } else if (format == "fbx") {
+      FbxWriteOptions o;
+      o.fps = ctx.param_as<double>("fps");
+      const Weights* w = ctx.has_input("weights") ? &ctx.input_as<Weights>("weights") : nullptr;
+      write_fbx(path, ctx.input_as<Rig>("rig"), w, o);
     } else if (format == "obj_shapes") {
       write_rig_obj_folder(path, ctx.input_as<Rig>("rig"));
     } else if (format == "obj_frames") {
@@ -80,6 +99,21 @@ class Export final : public graph::Node {
                          ctx.input_as<Animation>("animation"));
     } else if (format == "csv") {
       write_weights_csv(path, ctx.input_as<Weights>("weights"));
+    } else if (format == "arkit_csv") {
+      const ArkitWeights arkit =
+          write_arkit_csv(path, ctx.input_as<Weights>("weights"), ctx.param_as<double>("fps"));
+      if (!arkit.uncarried_shapes.empty()) {
+        std::string names;
+        for (const std::string& name : arkit.uncarried_shapes)
+          names += (names.empty() ? "" : ", ") + name;
+        std::cerr << "facegraph: warning: " << path.string() << ": ARKit has no channel for "
+                  << arkit.uncarried_shapes.size() << " shape(s), left out: " << names << "\n";
+      }
+    } else if (format == "maya_anim") {
+      MayaAnimOptions o;
+      o.fps = ctx.param_as<double>("fps");
+      o.node = ctx.param_as<std::string>("blend_shape_node");
+      write_maya_anim(path, ctx.input_as<Weights>("weights"), o);
     } else {
       const RetargetReport& r = ctx.input_as<RetargetReport>("report");
       // The cook of every node that fed the report, as the framework recorded it.
@@ -103,8 +137,9 @@ void register_output_nodes(graph::Registry& registry) {
        "the same refinement operator."});
   registry.register_node<Export>(
       {kExport, "Output", 1,
-       "Writes a glTF 2.0 rig (morph targets, names, weights animation), OBJs per shape or per "
-       "frame, a weights CSV or the JSON report; every file atomically."});
+       "Writes a glTF 2.0 or FBX rig (blendshapes, names, weights animation), OBJs per shape or "
+       "per frame, weights as CSV, ARKit CSV or Maya .anim, or the JSON report; every file "
+       "atomically."});
 }
 
 }  // namespace fg::nodes

@@ -1,5 +1,6 @@
 # Real Blender, headless, on the procedural sample: the add-on (installed from its zip) and the
-# import of the exported glTF. Without blender on PATH the tests report why and are skipped.
+# import of the exported glTF and FBX rigs. Without blender on PATH the tests report why and are
+# skipped.
 # Sanitizer builds leave them out: they check facegraph's own code, which the cli and nodes tests
 # run on the same sample; here Blender's runtime would dominate.
 if(FACEGRAPH_SANITIZE)
@@ -46,6 +47,6 @@ if(TARGET blender_addon_zip)
     --zip "${PROJECT_BINARY_DIR}/blender/facegraph_blender.zip" --frames ${_frames})
 endif()
 if(TARGET facegraph)
-  facegraph_add_blender_test(blender_gltf_import_test gltf_import_test.py
+  facegraph_add_blender_test(blender_rig_import_test rig_import_test.py
     --facegraph "$<TARGET_FILE:facegraph>" --frames ${_frames})
 endif()

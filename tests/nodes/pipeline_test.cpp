@@ -2,6 +2,7 @@
 // core's retarget() gives, each node does its job, and an edit recomputes only what it must.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 
 #include "core/atomic_file.hpp"
@@ -275,6 +276,53 @@ TEST(NodesPipeline, ExportedGltfReadsBackAsTheRigAndWeights) {
   // Written atomically: no temporary files are left beside the outputs.
   for (const auto& entry : fs::directory_iterator(out))
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+}
+
+// The interchange formats (docs/interchange.md) through the Export node, on the sample's
+// supplemental rig: rig.fbx read back by the FBX reader, the ARKit CSV by the capture reader
+// (with the warning naming the shapes ARKit cannot carry), the .anim file's curve names.
+TEST(NodesPipeline, InterchangeExportsReadBack) {
+  SampleRun run;
+  graph::Graph& g = *run.graph;
+  const fs::path out = sample_root() / "export_interchange";
+  g.set_param(g.id("ExportRigFbx"), "path", (out / "rig.fbx").string());
+  const Rig& rig = run.get<Rig>("Sculpt.target");
+  const Weights& weights = run.get<Weights>("FinalSolve.weights");
+  ASSERT_EQ(run.get<std::string>("ExportRigFbx.path"), (out / "rig.fbx").string());
+  const Rig fbx = read_rig(out / "rig.fbx");
+  EXPECT_EQ(fbx.shape_names, rig.shape_names);
+  EXPECT_EQ(fbx.num_vertices(), rig.num_vertices());
+
+  const graph::NodeId exporter = g.id("ExportWeights");
+  g.set_param(exporter, "format", std::string("arkit_csv"));
+  g.set_param(exporter, "path", (out / "arkit.csv").string());
+  ::testing::internal::CaptureStderr();
+  run.get<std::string>("ExportWeights.path");
+  const std::string warning = ::testing::internal::GetCapturedStderr();
+  const Capture arkit = read_capture_csv(out / "arkit.csv");
+  EXPECT_EQ(arkit.weights.num_shapes(), 52 + 9);
+  const MappedWeights back = map_weights_to_rig(arkit.weights, rig.shape_names, {}, "arkit.csv");
+  int supplemental = 0;
+  for (int k = 0; k < rig.num_shapes(); ++k) {
+    const std::string& name = rig.shape_names[static_cast<size_t>(k)];
+    if (std::find(back.undriven_shapes.begin(), back.undriven_shapes.end(), name) !=
+        back.undriven_shapes.end()) {
+      EXPECT_NE(warning.find(name), std::string::npos) << name << " not in: " << warning;
+      supplemental += name.starts_with("supp_");
+    } else if (!name.starts_with("browInnerUp") && !name.starts_with("cheekPuff")) {
+      EXPECT_EQ(back.weights.W.col(k), weights.W.col(weights.find_shape(name))) << name;
+    }
+  }
+  EXPECT_GT(supplemental, 0) << "the sample adds shapes ARKit has no channel for";
+  EXPECT_NE(warning.find("ARKit has no channel for"), std::string::npos) << warning;
+
+  g.set_param(exporter, "format", std::string("maya_anim"));
+  g.set_param(exporter, "path", (out / "weights.anim").string());
+  run.get<std::string>("ExportWeights.path");
+  const std::string anim = read_file(out / "weights.anim");
+  for (const std::string& name : weights.shape_names)
+    EXPECT_NE(anim.find("anim weight." + name + " " + name + " blendShape1 "), std::string::npos)
+        << name;
 }
 
 // Every export format that writes glTF, on the sample's supplemental rig: 0 errors from the

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstring>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -66,7 +67,7 @@ TEST_F(RunCommand, SupplementalPresetPrintsTheReportAndWrites) {
   EXPECT_NE(o.output.find("base"), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("supplemental"), std::string::npos) << o.output;
   for (const char* f :
-       {"rig.glb", "weights.csv", "weights_base.csv", "report.json", "rig/neutral.obj"})
+       {"rig.glb", "rig.fbx", "weights.csv", "weights_base.csv", "report.json", "rig/neutral.obj"})
     EXPECT_TRUE(fs::exists(out_ / f)) << f;
   const auto report = nlohmann::json::parse(read_file(out_ / "report.json"));
   EXPECT_EQ(report["summary"]["frames"], 20);  // --frames limits what the analysis sees
@@ -193,7 +194,7 @@ TEST_F(RunCommand, RetargetIsTheSupplementalPreset) {
                 " --frames 1-20 --quiet --out " + (out_ / "run").string())
                 .code,
             0);
-  for (const char* f : {"rig.glb", "weights.csv", "weights_base.csv", "rig/neutral.obj"})
+  for (const char* f : {"rig.glb", "rig.fbx", "weights.csv", "weights_base.csv", "rig/neutral.obj"})
     EXPECT_EQ(read_file(out_ / "retarget" / f), read_file(out_ / "run" / f)) << f;
   // The reports differ only in the id of the run that wrote them and in the wall times of the
   // same nodes.
@@ -208,6 +209,29 @@ TEST_F(RunCommand, RetargetIsTheSupplementalPreset) {
     run_report.erase(varying);
   }
   EXPECT_EQ(shortcut_report, run_report);
+}
+
+// case.json's fps keys the rigs too (rig.glb's animation, rig.fbx's curves), not only the source.
+TEST_F(RunCommand, RetargetKeysTheRigsAtTheCaseRate) {
+  const fs::path c = out_ / "case24";
+  fs::create_directories(out_);
+  fs::copy(sample_root() / "out" / "sample", c, fs::copy_options::recursive);
+  write_file_atomically(c / "case.json", std::string("{\"fps\": 24}\n"));
+  const Outcome o =
+      run("retarget " + c.string() + " --frames 1-3 --quiet --out " + (out_ / "out").string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_NE(read_file(out_ / "out" / "rig.glb").find("\"extras\":{\"fps\":24.0}"),
+            std::string::npos);
+  // rig.fbx's GlobalSettings row P: "CustomFrameRate", "double", "Number", "", 24.0: the
+  // double follows three strings of 6, 6 and 0 characters (type byte and length each) and 'D'.
+  const std::string fbx = read_file(out_ / "out" / "rig.fbx");
+  const size_t row = fbx.find("CustomFrameRate");
+  ASSERT_NE(row, std::string::npos);
+  const size_t value = row + 15 + (1 + 4 + 6) * 2 + (1 + 4) + 1;
+  ASSERT_EQ(fbx[value - 1], 'D');
+  double rate = 0;
+  std::memcpy(&rate, fbx.data() + value, sizeof rate);
+  EXPECT_EQ(rate, 24.0);
 }
 
 // Its options set the nodes' parameters (checked by their specs) and change the result.

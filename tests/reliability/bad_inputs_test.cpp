@@ -643,12 +643,13 @@ const std::vector<BadInput>& catalogue() {
               graph_file(
                   dir,
                   graph_text(
-                      R"({ "name": "Out", "type": "Export", "type_version": 1, "params": { "format": "fbx" } })"))
+                      R"({ "name": "Out", "type": "Export", "type_version": 1, "params": { "format": "usd" } })"))
                   .string()});
        },
        2,
        "facegraph validate: error: <tmp>/graph-enum-not-in-choices/graph.json: node 'Out' "
-       "parameter 'format': \"fbx\" is not one of: gltf, obj_shapes, obj_frames, csv, json"},
+       "parameter 'format': \"usd\" is not one of: gltf, fbx, obj_shapes, obj_frames, csv, "
+       "arkit_csv, maya_anim, json"},
       {"graph-newer-format-version", "opened a graph saved by a newer facegraph",
        [](const fs::path& dir) {
          return program({"validate", graph_file(dir, graph_text(kExport, "", 2)).string()});
@@ -829,6 +830,21 @@ const std::vector<BadInput>& catalogue() {
        1,
        "facegraph run: error: Out.path: <ws>/good/huge.glb: shape 'jawOpen' vertex 0 coordinate x "
        "= 1.0000000000000001e+300 does not fit glTF's 32-bit float (or is not finite)"},
+      {"fbx-export-into-a-file", "an FBX Export whose folder is a regular file",
+       [](const fs::path& dir) {
+         write_text(dir / "blocker", "a file where the folder should be");
+         return program(run_graph(graph_file(
+             dir,
+             graph_text(
+                 R"({ "name": "Rig", "type": "Load Rig", "type_version": 1, "params": { "path": ")" +
+                     rig_copy(dir).string() +
+                     R"(" } }, { "name": "Out", "type": "Export", "type_version": 1, "params": { "format": "fbx", "path": ")" +
+                     (dir / "blocker" / "rig.fbx").string() + R"(" } })",
+                 R"({ "from": "Rig.rig", "to": "Out.rig" })"))));
+       },
+       1,
+       "facegraph run: error: Out.path: <tmp>/fbx-export-into-a-file/blocker/rig.fbx: cannot "
+       "create the folder <tmp>/fbx-export-into-a-file/blocker: Not a directory"},
       {"threads-huge", "`--threads 100000` (more threads than the machine has cores)",
        [](const fs::path& dir) {
          std::vector<std::string> args = run_base({});
