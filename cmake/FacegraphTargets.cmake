@@ -9,17 +9,45 @@ if(FACEGRAPH_SANITIZE)
   add_link_options(-fsanitize=${_fg_sanitizers})
 endif()
 
-# facegraph_add_test(NAME SOURCES src... LIBS lib... [LABELS label...])
-# One executable per test file; every GoogleTest case becomes a CTest test.
-function(facegraph_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main
-                        facegraph_warnings)
+# Test programs' own code is assertions and set-up; the algorithms they call are in the libraries,
+# built at the build type's optimisation. -O1 there compiles a test file about a third faster
+# (the CI build compiles ~70 of them twice, Release and sanitizers) and changes no result.
+set(FACEGRAPH_TEST_OPTIMIZE "$<$<CONFIG:Release>:-O1>")
+
+# The headers nearly every test file parses (GoogleTest, Eigen's core, JSON, the standard library)
+# precompiled once for all of them, by a program of their own whose flags the tests share
+# (GCC and clang only accept a precompiled header built with the same optimisation, PIC mode and
+# macros). Off for the editor's tests, whose Qt flags differ.
+set(FACEGRAPH_TEST_HEADERS <gtest/gtest.h> <Eigen/Core> <nlohmann/json.hpp> <algorithm> <chrono>
+    <cmath> <filesystem> <fstream> <functional> <map> <memory> <optional> <random> <set>
+    <sstream> <string> <thread> <vector>)
+
+function(facegraph_test_target_defaults name)
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gmock facegraph_warnings)
   target_compile_definitions(${name} PRIVATE
     FACEGRAPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FACEGRAPH_BINARY_DIR="${PROJECT_BINARY_DIR}"
     FACEGRAPH_DATA_DIR="${FACEGRAPH_DATA_DIR}")
+  target_compile_options(${name} PRIVATE ${FACEGRAPH_TEST_OPTIMIZE})
+endfunction()
+
+if(FACEGRAPH_BUILD_TESTS)
+  add_executable(facegraph_test_headers "${PROJECT_SOURCE_DIR}/tests/test_headers.cpp")
+  facegraph_test_target_defaults(facegraph_test_headers)
+  target_link_libraries(facegraph_test_headers PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
+  target_precompile_headers(facegraph_test_headers PRIVATE ${FACEGRAPH_TEST_HEADERS})
+endif()
+
+# facegraph_add_test(NAME SOURCES src... LIBS lib... [LABELS label...] [NO_PRECOMPILED_HEADERS])
+# One executable per test file; every GoogleTest case becomes a CTest test.
+function(facegraph_add_test name)
+  cmake_parse_arguments(ARG "NO_PRECOMPILED_HEADERS" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  facegraph_test_target_defaults(${name})
+  if(NOT ARG_NO_PRECOMPILED_HEADERS)
+    target_precompile_headers(${name} REUSE_FROM facegraph_test_headers)
+  endif()
   set(_labels ${ARG_LABELS})
   if(NOT _labels)
     set(_labels fast)

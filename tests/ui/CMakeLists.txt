@@ -33,7 +33,7 @@ foreach(_src IN LISTS _ui_tests)
   else()
     # ui_test_main.cpp defines main(), so gtest_main's archive member is never linked.
     facegraph_add_test(${_name} SOURCES "${_src}" "${CMAKE_CURRENT_SOURCE_DIR}/ui_test_main.cpp"
-                       LIBS ${_ui_libs} LABELS ui)
+                       LIBS ${_ui_libs} LABELS ui NO_PRECOMPILED_HEADERS)
     set(_env_script "${CMAKE_CURRENT_BINARY_DIR}/${_name}_environment.cmake")
     file(GENERATE OUTPUT "${_env_script}" CONTENT
       "if(DEFINED ${_name}_TESTS)\n  set_tests_properties(\${${_name}_TESTS} PROPERTIES ENVIRONMENT \"QT_QPA_PLATFORM=offscreen\")\nendif()\n")
