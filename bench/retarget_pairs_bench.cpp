@@ -67,6 +67,9 @@ const std::vector<Variant>& variants() {
       {"mocap default", true, [](RetargetOptions&) {}},
       {"mocap greedy", true,
        [](RetargetOptions& o) { o.strategy = SupplementalStrategy::Greedy; }},
+      {"mocap smooth 4 Hz", true, [](RetargetOptions& o) { o.smoothing_hz = 4; }, true},
+      {"mocap smooth 6 Hz", true, [](RetargetOptions& o) { o.smoothing_hz = 6; }, true},
+      {"mocap smooth 8 Hz", true, [](RetargetOptions& o) { o.smoothing_hz = 8; }, true},
       {"mocap greedy shell", true,
        [](RetargetOptions& o) {
          o.strategy = SupplementalStrategy::Greedy;

@@ -19,3 +19,5 @@ configure_file(embedded_presets.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/embedded_pre
 add_executable(facegraph ${FACEGRAPH_CLI_SOURCES} "${CMAKE_CURRENT_BINARY_DIR}/embedded_presets.cpp")
 target_link_libraries(facegraph PRIVATE facegraph_runner facegraph_core facegraph_samples
                       CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb facegraph_warnings)
+facegraph_precompile_headers(facegraph <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core> <iostream>
+                             ${FACEGRAPH_STD_HEADERS})

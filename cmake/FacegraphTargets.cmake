@@ -9,6 +9,18 @@ if(FACEGRAPH_SANITIZE)
   add_link_options(-fsanitize=${_fg_sanitizers})
 endif()
 
+# Precompiled headers: the heavy headers most files of a target include (Eigen, JSON, CLI11, the
+# standard library) parsed once per target instead of once per file, about a third of a file's
+# compile time. Off to check that every file includes what it uses.
+option(FACEGRAPH_PRECOMPILED_HEADERS "Precompile the headers each target's files share" ON)
+function(facegraph_precompile_headers target)
+  if(FACEGRAPH_PRECOMPILED_HEADERS)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
+set(FACEGRAPH_STD_HEADERS <algorithm> <cmath> <filesystem> <functional> <map> <memory>
+    <optional> <set> <sstream> <string> <vector>)
+
 # Test programs' own code is assertions and set-up; the algorithms they call are in the libraries,
 # built at the build type's optimisation. -O1 there compiles a test file about a third faster
 # (the CI build compiles ~70 of them twice, Release and sanitizers) and changes no result.
@@ -18,9 +30,8 @@ set(FACEGRAPH_TEST_OPTIMIZE "$<$<CONFIG:Release>:-O1>")
 # precompiled once for all of them, by a program of their own whose flags the tests share
 # (GCC and clang only accept a precompiled header built with the same optimisation, PIC mode and
 # macros). Off for the editor's tests, whose Qt flags differ.
-set(FACEGRAPH_TEST_HEADERS <gtest/gtest.h> <Eigen/Core> <nlohmann/json.hpp> <algorithm> <chrono>
-    <cmath> <filesystem> <fstream> <functional> <map> <memory> <optional> <random> <set>
-    <sstream> <string> <thread> <vector>)
+set(FACEGRAPH_TEST_HEADERS <gtest/gtest.h> <Eigen/Core> <nlohmann/json.hpp> <chrono> <fstream>
+    <random> <thread> ${FACEGRAPH_STD_HEADERS})
 
 function(facegraph_test_target_defaults name)
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gmock facegraph_warnings)
@@ -35,7 +46,7 @@ if(FACEGRAPH_BUILD_TESTS)
   add_executable(facegraph_test_headers "${PROJECT_SOURCE_DIR}/tests/test_headers.cpp")
   facegraph_test_target_defaults(facegraph_test_headers)
   target_link_libraries(facegraph_test_headers PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
-  target_precompile_headers(facegraph_test_headers PRIVATE ${FACEGRAPH_TEST_HEADERS})
+  facegraph_precompile_headers(facegraph_test_headers ${FACEGRAPH_TEST_HEADERS})
 endif()
 
 # facegraph_add_test(NAME SOURCES src... LIBS lib... [LABELS label...] [NO_PRECOMPILED_HEADERS])
@@ -45,7 +56,7 @@ function(facegraph_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   facegraph_test_target_defaults(${name})
-  if(NOT ARG_NO_PRECOMPILED_HEADERS)
+  if(FACEGRAPH_PRECOMPILED_HEADERS AND NOT ARG_NO_PRECOMPILED_HEADERS)
     target_precompile_headers(${name} REUSE_FROM facegraph_test_headers)
   endif()
   set(_labels ${ARG_LABELS})

@@ -5,3 +5,4 @@ target_include_directories(facegraph_nodes PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(facegraph_nodes
   PUBLIC facegraph_core facegraph_graph
   PRIVATE facegraph_warnings)
+facegraph_precompile_headers(facegraph_nodes <Eigen/Core> ${FACEGRAPH_STD_HEADERS})
