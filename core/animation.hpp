@@ -12,7 +12,10 @@ namespace fg {
 struct MarkerGapFill {
   std::string marker;
   int first_frame = 0, last_frame = 0;
-  std::string method;  // "linear" (between the recorded frames around it) or "hold" (at an end)
+  // "linear" (between the recorded frames around it), "hold" (at an end), or "dropped" (longer
+  // than the reader's max_gap: positions are placeholders, and the solves leave the marker out
+  // of these frames)
+  std::string method;
 };
 
 struct Animation {

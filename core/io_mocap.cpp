@@ -66,8 +66,10 @@ void check_unique_marker_names(const std::vector<std::string>& names, const std:
 
 // Fills the NaN rows (a marker missing in a frame: occluded) of a marker animation: a run of at
 // most max_gap frames between two recorded frames is interpolated linearly in frame number; one
-// at the start or end is held at the nearest recorded position. A longer run (or a marker never
-// recorded) is an error naming the marker and the frames. Every fill is recorded.
+// at the start or end is held at the nearest recorded position. A longer run is filled the same
+// way, so every position stays finite, but recorded as "dropped": the solves leave the marker out
+// of those frames (core/retarget_stages.hpp, SourceMarkers::dropped). A marker never recorded is
+// an error naming it. Every fill is recorded.
 void fill_marker_gaps(Animation& a, int max_gap, const fs::path& path) {
   const auto F = static_cast<size_t>(a.num_frames());
   const auto missing = [&](size_t f, Eigen::Index m) { return !a.frames[f].row(m).allFinite(); };
@@ -84,14 +86,9 @@ void fill_marker_gaps(Animation& a, int max_gap, const fs::path& path) {
       const int length = last - first + 1;
       if (f == 0 && end == F)
         throw InputError(path.string() + ": marker '" + name + "' has no recorded frame");
-      if (length > max_gap)
-        throw InputError(path.string() + ": marker '" + name + "' is missing in frames " +
-                         std::to_string(first) + "-" + std::to_string(last) + " (" +
-                         std::to_string(length) + " frames), longer than the largest gap filled (" +
-                         std::to_string(max_gap) + " frames, parameter 'max_gap')");
-      std::string method = "linear";
+      std::string method = length > max_gap ? "dropped" : "linear";
       if (f == 0 || end == F) {
-        method = "hold";
+        if (method != "dropped") method = "hold";
         const Eigen::RowVector3d held = a.frames[f == 0 ? end : f - 1].row(m);
         for (size_t g = f; g < end; ++g) a.frames[g].row(m) = held;
       } else {

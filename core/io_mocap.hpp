@@ -15,13 +15,14 @@ namespace fg {
 // Gaps (a marker occluded: its fields empty) are filled up to `max_gap` frames (frame numbers,
 // first to last missing): between two recorded frames by linear interpolation in frame number,
 // at the start or end of the take by holding the nearest recorded position. Each fill is listed
-// in Animation::gap_fills. A longer gap is an error naming the marker and its frames.
+// in Animation::gap_fills. A longer gap is filled the same way but listed as "dropped": the
+// retarget leaves that marker out of those frames' solves. A marker never recorded is an error.
 inline constexpr int kDefaultMaxMarkerGap = 10;
 
 // fps: `fps` if given, else from the frame and time columns, else from the median time spacing.
 // Throws InputError naming the file and line on a missing time column, a marker without all of
 // _x/_y/_z, two markers whose names are equal or differ only in case, a row with the wrong field
-// count, a non-numeric value, a gap longer than max_gap, or times that do not increase.
+// count, a non-numeric value, a marker without any recorded frame, or times that do not increase.
 Animation read_marker_csv(const std::filesystem::path& path, std::optional<double> fps = {},
                           int max_gap = kDefaultMaxMarkerGap);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <set>
 
 #include <Eigen/Eigenvalues>
@@ -218,6 +219,89 @@ struct Sculpting {
   DenseNormalEquations normal;
 };
 
+// SourceMarkers::dropped of a marker capture: the frames of every gap the reader dropped
+// (MarkerGapFill "dropped"), for each marker of the set reading that source marker.
+std::vector<std::vector<int>> dropped_markers(const Animation& anim, const MarkerSet& markers) {
+  std::vector<std::vector<int>> dropped(static_cast<size_t>(anim.num_frames()));
+  bool any = false;
+  for (const MarkerGapFill& fill : anim.gap_fills) {
+    if (fill.method != "dropped") continue;
+    for (int mk = 0; mk < markers.size(); ++mk) {
+      if (markers.markers[static_cast<size_t>(mk)].source_marker != fill.marker) continue;
+      for (int f = 0; f < anim.num_frames(); ++f) {
+        const int number = anim.frame_numbers[static_cast<size_t>(f)];
+        if (number < fill.first_frame || number > fill.last_frame) continue;
+        dropped[static_cast<size_t>(f)].push_back(mk);
+        any = true;
+      }
+    }
+  }
+  if (!any) return {};
+  for (std::vector<int>& frame : dropped) {
+    std::sort(frame.begin(), frame.end());
+    frame.erase(std::unique(frame.begin(), frame.end()), frame.end());
+  }
+  return dropped;
+}
+
+// m.D with every dropped marker's entries (SourceMarkers::dropped) replaced by what the basis B
+// (#3M×#K) predicts there from the frame's other markers: each frame with dropped markers is
+// solved without their rows (frames with the same dropped set in one batch) and B·w fills them.
+// A per-frame solve on the result is then the solve without those markers (the filled rows add a
+// term that is zero, with zero gradient, at its minimiser; up to the l2 prior's scale, which
+// follows BᵀB); temporal and spacetime solves see the filled values as data.
+Eigen::MatrixXd observed_marker_data(const ProportionMatch& m, const Eigen::MatrixXd& B,
+                                     const WeightSolveOptions& options,
+                                     const ShapeRelations& relations) {
+  const std::vector<std::vector<int>>& dropped = m.source_points.dropped;
+  if (dropped.empty()) return m.D;
+  std::map<std::vector<int>, std::vector<int>> frames_of;
+  for (size_t f = 0; f < dropped.size(); ++f)
+    if (!dropped[f].empty()) frames_of[dropped[f]].push_back(static_cast<int>(f));
+  WeightSolveOptions per_frame = options;
+  per_frame.temporal = per_frame.smoothing = per_frame.smoothing_first = 0;
+  per_frame.smoothing_hz = 0;
+  Eigen::MatrixXd D = m.D;
+  for (const auto& [markers, frames] : frames_of) {
+    Eigen::MatrixXd B_kept = B;
+    Eigen::MatrixXd D_kept(B.rows(), static_cast<Eigen::Index>(frames.size()));
+    for (size_t i = 0; i < frames.size(); ++i)
+      D_kept.col(static_cast<Eigen::Index>(i)) = m.D.col(frames[i]);
+    for (int mk : markers) {
+      B_kept.middleRows(3 * mk, 3).setZero();
+      D_kept.middleRows(3 * mk, 3).setZero();
+    }
+    const Eigen::MatrixXd predicted =
+        B * solve_shape_weights(B_kept, D_kept, per_frame, relations).transpose();
+    for (size_t i = 0; i < frames.size(); ++i)
+      for (int mk : markers)
+        D.block(3 * mk, frames[i], 3, 1) =
+            predicted.block(3 * mk, static_cast<Eigen::Index>(i), 3, 1);
+  }
+  return D;
+}
+
+// #M×#F: 1 where a marker has data in a frame, 0 where it is dropped (SourceMarkers::dropped).
+Eigen::MatrixXd observed_marker_mask(const ProportionMatch& m) {
+  Eigen::MatrixXd observed = Eigen::MatrixXd::Ones(m.markers.size(), m.num_frames());
+  const std::vector<std::vector<int>>& dropped = m.source_points.dropped;
+  for (size_t f = 0; f < dropped.size(); ++f)
+    for (int mk : dropped[f]) observed(mk, static_cast<Eigen::Index>(f)) = 0;
+  return observed;
+}
+
+// The markers with data in frame f (all of them, as an empty list, when none is dropped there).
+std::vector<int> observed_markers(const ProportionMatch& m, int f) {
+  const std::vector<std::vector<int>>& dropped = m.source_points.dropped;
+  if (dropped.empty() || dropped[static_cast<size_t>(f)].empty()) return {};
+  std::vector<int> kept;
+  for (int mk = 0; mk < m.markers.size(); ++mk)
+    if (!std::binary_search(dropped[static_cast<size_t>(f)].begin(),
+                            dropped[static_cast<size_t>(f)].end(), mk))
+      kept.push_back(mk);
+  return kept;
+}
+
 }  // namespace
 
 SourceMarkerOptions source_marker_options(const RetargetOptions& o) {
@@ -236,6 +320,12 @@ Positions neutral_capture_markers(const Animation& capture, const MarkerSet& mar
     if (row < 0)
       throw InputError(source + ": the neutral capture has no marker '" + marker.source_marker +
                        "' (marker '" + marker.name + "' of markers.json)");
+    for (const MarkerGapFill& fill : capture.gap_fills)
+      if (fill.method == "dropped" && fill.marker == marker.source_marker &&
+          fill.first_frame <= capture.frame_numbers[0] &&
+          capture.frame_numbers[0] <= fill.last_frame)
+        throw InputError(source + ": the neutral capture's first frame has no data for marker '" +
+                         marker.source_marker + "' (a gap longer than max_gap)");
     out.row(m) = capture.frames[0].row(row);
   }
   return out;
@@ -293,6 +383,7 @@ SourceMarkers source_markers(const Animation& anim, const Mesh* source_neutral,
     rows.push_back(row);
   }
   for (const Positions& frame : anim.frames) out.frames.push_back(gather_rows(frame, rows));
+  out.dropped = dropped_markers(anim, markers);
   if (o.neutral_markers) {
     if (o.neutral_markers->rows() != markers.size())
       throw InputError("neutral_markers has " + std::to_string(o.neutral_markers->rows()) +
@@ -301,6 +392,12 @@ SourceMarkers source_markers(const Animation& anim, const Mesh* source_neutral,
     out.neutral = *o.neutral_markers;
   } else {
     require_neutral_frame(o.neutral_frame, F);
+    if (!out.dropped.empty() && !out.dropped[static_cast<size_t>(o.neutral_frame)].empty())
+      throw InputError(
+          "neutral_frame " + std::to_string(o.neutral_frame) + ": marker '" +
+          markers.markers[static_cast<size_t>(out.dropped[static_cast<size_t>(o.neutral_frame)][0])]
+              .name +
+          "' has no data in that frame (a gap longer than max_gap); choose another neutral frame");
     out.neutral = out.frames[static_cast<size_t>(o.neutral_frame)];
   }
   if (!o.stable_markers.empty()) {
@@ -312,7 +409,7 @@ SourceMarkers source_markers(const Animation& anim, const Mesh* source_neutral,
       if (found < 0) throw InputError("stable_markers: no marker is named '" + name + "'");
       stable.push_back(found);
     }
-    out.frames = remove_rigid_motion(out.frames, out.neutral, stable);
+    out.frames = remove_rigid_motion(out.frames, out.neutral, stable, {}, out.dropped);
   }
   return out;
 }
@@ -386,8 +483,10 @@ std::vector<RegionExpressionSpace> compare_region_spaces(const ProportionMatch& 
 Eigen::MatrixXd solve_marker_weights(const ProportionMatch& m, const Rig& deformed,
                                      const std::vector<std::vector<int>>& shape_regions,
                                      const WeightSolveOptions& options) {
-  return solve_all_frames(marker_basis(deformed, m.marker_vertices, m.regions, shape_regions), m.D,
-                          options, deformed);
+  const Eigen::MatrixXd B = marker_basis(deformed, m.marker_vertices, m.regions, shape_regions);
+  const ShapeRelations relations =
+      resolve_shape_relations(deformed.description, deformed.shape_names);
+  return solve_shape_weights(B, observed_marker_data(m, B, options, relations), options, relations);
 }
 
 DenseSource dense_source(const ProportionMatch& m, const Rig& target, const Rig& deformed) {
@@ -446,7 +545,11 @@ Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const ProportionMa
 
 Eigen::MatrixXd marker_residuals(const ProportionMatch& m, const Rig& deformed,
                                  const Eigen::MatrixXd& W) {
-  return m.D - marker_basis(deformed, m.marker_vertices, m.regions) * W.transpose();
+  Eigen::MatrixXd R = m.D - marker_basis(deformed, m.marker_vertices, m.regions) * W.transpose();
+  const std::vector<std::vector<int>>& dropped = m.source_points.dropped;
+  for (size_t f = 0; f < dropped.size(); ++f)
+    for (int mk : dropped[f]) R.block(3 * mk, static_cast<Eigen::Index>(f), 3, 1).setZero();
+  return R;
 }
 
 Eigen::MatrixXd held_out_marker_distances(const ProportionMatch& m, const Eigen::MatrixXd& B,
@@ -458,19 +561,23 @@ Eigen::MatrixXd held_out_marker_distances(const ProportionMatch& m, const Eigen:
   for (const std::vector<int>& region : m.regions.markers)
     for (size_t i = 0; i < region.size(); ++i)
       fold_of[static_cast<size_t>(region[i])] = static_cast<int>(i) % folds;
+  // Dropped markers (SourceMarkers::dropped) are filled from the other markers, and not measured
+  // (distance 0 there; observed_marker_mask tells them apart).
+  const Eigen::MatrixXd D = observed_marker_data(m, B, options, relations);
+  const Eigen::MatrixXd observed = observed_marker_mask(m);
   Eigen::MatrixXd distances = Eigen::MatrixXd::Zero(M, F);  // per marker and frame
   for (int k = 0; k < folds; ++k) {
-    Eigen::MatrixXd B_kept = B, D_kept = m.D;
+    Eigen::MatrixXd B_kept = B, D_kept = D;
     for (int mk = 0; mk < M; ++mk)
       if (fold_of[static_cast<size_t>(mk)] == k) {
         B_kept.middleRows(3 * mk, 3).setZero();
         D_kept.middleRows(3 * mk, 3).setZero();
       }
     const Eigen::MatrixXd E =
-        m.D - B * solve_shape_weights(B_kept, D_kept, options, relations).transpose();
+        D - B * solve_shape_weights(B_kept, D_kept, options, relations).transpose();
     for (int mk = 0; mk < M; ++mk)
       if (fold_of[static_cast<size_t>(mk)] == k)
-        distances.row(mk) = E.middleRows(3 * mk, 3).colwise().norm();
+        distances.row(mk) = E.middleRows(3 * mk, 3).colwise().norm().cwiseProduct(observed.row(mk));
   }
   return distances;
 }
@@ -480,15 +587,23 @@ Eigen::MatrixXd held_out_marker_errors(const ProportionMatch& m, const Eigen::Ma
                                        const ShapeRelations& relations, int folds) {
   const Eigen::MatrixXd squared =
       held_out_marker_distances(m, B, options, relations, folds).array().square().matrix();
-  const int M = m.markers.size(), R = m.regions.size(), F = m.num_frames();
+  const Eigen::MatrixXd observed = observed_marker_mask(m);
+  const int R = m.regions.size(), F = m.num_frames();
   Eigen::MatrixXd out(F, R + 1);
   for (int r = 0; r < R; ++r) {
     const std::vector<int>& region = m.regions.markers[static_cast<size_t>(r)];
-    Eigen::VectorXd sum = Eigen::VectorXd::Zero(F);
-    for (int mk : region) sum += squared.row(mk).transpose();
-    out.col(r) = (sum / std::max<double>(1, static_cast<double>(region.size()))).cwiseSqrt();
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(F), count = Eigen::VectorXd::Zero(F);
+    for (int mk : region) {
+      sum += squared.row(mk).transpose();
+      count += observed.row(mk).transpose();
+    }
+    out.col(r) = sum.cwiseQuotient(count.cwiseMax(1.0)).cwiseSqrt();
   }
-  out.col(R) = (squared.colwise().sum().transpose() / std::max(1, M)).cwiseSqrt();
+  out.col(R) = squared.colwise()
+                   .sum()
+                   .transpose()
+                   .cwiseQuotient(observed.colwise().sum().transpose().cwiseMax(1.0))
+                   .cwiseSqrt();
   return out;
 }
 
@@ -652,8 +767,9 @@ std::vector<FrameReport> frame_reports(const ProportionMatch& m,
   for (int f = 0; f < F; ++f) {
     FrameReport& fr = frames[static_cast<size_t>(f)];
     fr.frame_number = m.frame_numbers()[static_cast<size_t>(f)];
-    fr.marker_base = marker_error_stats(R_base.col(f));
-    fr.marker_final = marker_error_stats(R_final.col(f));
+    const std::vector<int> observed = observed_markers(m, f);
+    fr.marker_base = marker_error_stats(R_base.col(f), observed);
+    fr.marker_final = marker_error_stats(R_final.col(f), observed);
     fr.problematic_regions = flagged[static_cast<size_t>(f)];
     if (truth) {
       const Positions& true_frame = truth->frames[static_cast<size_t>(f)];

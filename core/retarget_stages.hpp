@@ -40,6 +40,10 @@ struct SourceMarkers {
   std::vector<Positions> frames;  // #F, each #M×3
   Positions neutral;              // #M×3
   Positions neutral_mesh;         // full-mesh sources: #Vs×3 neutral positions (else empty)
+  // Marker captures with gaps longer than the reader's max_gap: #F, per frame the markers
+  // (indices into the marker set, increasing) without data there, which every solve leaves out
+  // of that frame. Empty when every marker has data in every frame.
+  std::vector<std::vector<int>> dropped;
 };
 
 // Throws InputError naming the marker (source vertex out of range, unknown source marker) or the
@@ -139,7 +143,8 @@ Eigen::MatrixXd held_out_marker_errors(const ProportionMatch& match, const Eigen
                                        const WeightSolveOptions& options,
                                        const ShapeRelations& relations, int folds = 5);
 // The same validation per marker: #M×#F, the error at each marker in each frame from the solve
-// that held it out (held_out_marker_errors' figures are these, as RMS per region and overall).
+// that held it out (held_out_marker_errors' figures are these, as RMS per region and overall);
+// 0 where the marker is dropped (it has no data there).
 Eigen::MatrixXd held_out_marker_distances(const ProportionMatch& match, const Eigen::MatrixXd& B,
                                           const WeightSolveOptions& options,
                                           const ShapeRelations& relations, int folds = 5);

@@ -2,6 +2,7 @@
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -73,7 +74,8 @@ RigidTransform fit_rigid(const Positions& from, const Positions& to,
 std::vector<Positions> remove_rigid_motion(const std::vector<Positions>& frames,
                                            const Positions& reference,
                                            const std::vector<int>& stable,
-                                           const RigidFitOptions& options) {
+                                           const RigidFitOptions& options,
+                                           const std::vector<std::vector<int>>& left_out) {
   for (int row : stable) {
     if (row < 0 || row >= reference.rows()) {
       throw InputError("remove_rigid_motion: stable marker row " + std::to_string(row) +
@@ -81,10 +83,9 @@ std::vector<Positions> remove_rigid_motion(const std::vector<Positions>& frames,
                        " rows)");
     }
   }
-  Positions reference_stable(static_cast<Eigen::Index>(stable.size()), 3);
-  for (size_t i = 0; i < stable.size(); ++i)
-    reference_stable.row(static_cast<Eigen::Index>(i)) = reference.row(stable[i]);
-
+  if (!left_out.empty() && left_out.size() != frames.size())
+    throw InputError("remove_rigid_motion: rows left out for " + std::to_string(left_out.size()) +
+                     " frames, there are " + std::to_string(frames.size()));
   std::vector<Positions> out;
   out.reserve(frames.size());
   for (size_t f = 0; f < frames.size(); ++f) {
@@ -94,9 +95,17 @@ std::vector<Positions> remove_rigid_motion(const std::vector<Positions>& frames,
                        std::to_string(frame.rows()) + " rows but the reference has " +
                        std::to_string(reference.rows()));
     }
-    Positions frame_stable(reference_stable.rows(), 3);
-    for (size_t i = 0; i < stable.size(); ++i)
-      frame_stable.row(static_cast<Eigen::Index>(i)) = frame.row(stable[i]);
+    std::vector<int> rows;
+    for (int row : stable)
+      if (left_out.empty() ||
+          std::find(left_out[f].begin(), left_out[f].end(), row) == left_out[f].end())
+        rows.push_back(row);
+    Positions frame_stable(static_cast<Eigen::Index>(rows.size()), 3);
+    Positions reference_stable(static_cast<Eigen::Index>(rows.size()), 3);
+    for (size_t i = 0; i < rows.size(); ++i) {
+      frame_stable.row(static_cast<Eigen::Index>(i)) = frame.row(rows[i]);
+      reference_stable.row(static_cast<Eigen::Index>(i)) = reference.row(rows[i]);
+    }
     try {
       out.push_back(fit_rigid(frame_stable, reference_stable, options).apply(frame));
     } catch (const InputError& e) {

@@ -35,11 +35,14 @@ RigidTransform fit_rigid(const Positions& from, const Positions& to,
 
 // Removes rigid head motion: for each frame (#M×3 each), fits frame.rows(stable) onto
 // reference.rows(stable) (#M×3 reference) and applies that transform to the whole frame.
-// `stable` holds row indices (at least 3, not collinear). Throws InputError naming the frame
-// index on a bad frame, or on out-of-range indices / row counts that differ.
+// `stable` holds row indices (at least 3, not collinear). `left_out`, when not empty (#F), lists
+// per frame the rows without data there (occluded markers): they take no part in that frame's
+// fit. Throws InputError naming the frame index on a bad frame (fewer than 3 stable rows left,
+// collinear ones), or on out-of-range indices / row counts that differ.
 std::vector<Positions> remove_rigid_motion(const std::vector<Positions>& frames,
                                            const Positions& reference,
                                            const std::vector<int>& stable,
-                                           const RigidFitOptions& options = {});
+                                           const RigidFitOptions& options = {},
+                                           const std::vector<std::vector<int>>& left_out = {});
 
 }  // namespace fg

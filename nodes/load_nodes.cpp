@@ -117,7 +117,8 @@ class LoadAnimation final : public graph::Node {
                   .range(0, 1000000)
                   .describe("marker mocap: the longest gap (occluded marker, in frames) that is "
                             "filled, linearly between the recorded frames around it or held at "
-                            "the take's ends; a longer gap is an error"));
+                            "the take's ends; over a longer gap the marker drops out of those "
+                            "frames' solves"));
   }
   void compute(ComputeContext& ctx) const override {
     const std::string& path = ctx.param_as<std::string>("path");

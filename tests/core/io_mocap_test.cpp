@@ -24,7 +24,7 @@ TEST(MarkerTrc, ReadsTheStandardHeaderBlock) {
 }
 
 // An occluded marker (its fields empty in frame 3) is filled linearly between frames 2 and 4,
-// and the fill is recorded; with max_gap 0 the same gap is an error naming marker and frames.
+// and the fill is recorded; with max_gap 0 the same gap is filled but recorded as dropped.
 TEST(MarkerTrc, GapsAreFilledUpToMaxGap) {
   TempFolder dir;
   std::string text = testing::read_text(testing::fixture("markers.trc"));
@@ -40,8 +40,10 @@ TEST(MarkerTrc, GapsAreFilledUpToMaxGap) {
   EXPECT_EQ(a.gap_fills[0].first_frame, 3);
   EXPECT_EQ(a.gap_fills[0].last_frame, 3);
   EXPECT_EQ(a.gap_fills[0].method, "linear");
-  EXPECT_INPUT_ERROR(read_marker_trc(dir / "gap.trc", 0), "gap.trc", "marker 'RMouth'",
-                     "frames 3-3 (1 frames), longer than the largest gap filled (0 frames");
+  const Animation dropped = read_marker_trc(dir / "gap.trc", 0);
+  EXPECT_EQ(dropped.frames[2], a.frames[2]) << "the placeholder positions are the same fill";
+  ASSERT_EQ(dropped.gap_fills.size(), 1u);
+  EXPECT_EQ(dropped.gap_fills[0].method, "dropped");
 }
 
 // A gap at the end of the take is held at the last recorded position; trailing empty markers may
@@ -109,7 +111,8 @@ TEST(MarkerCsv, RoundTripsThroughWriteMarkerCsv) {
 }
 
 // A marker missing in frames 2-3 of 5 (one empty coordinate is enough) is interpolated between
-// frames 1 and 4; a gap of 3 frames with max_gap 2 is refused.
+// frames 1 and 4; with max_gap 1 that gap is dropped, the one at the end still held unless it
+// is longer too. A marker never recorded is refused.
 TEST(MarkerCsv, GapsAreFilledLinearlyInFrameNumber) {
   TempFolder dir;
   write_text(dir / "g.csv",
@@ -123,8 +126,11 @@ TEST(MarkerCsv, GapsAreFilledLinearlyInFrameNumber) {
   EXPECT_EQ(a.gap_fills[0].first_frame, 2);
   EXPECT_EQ(a.gap_fills[0].last_frame, 3);
   EXPECT_EQ(a.gap_fills[1].method, "hold");
-  EXPECT_INPUT_ERROR(read_marker_csv(dir / "g.csv", std::nullopt, 1), "g.csv", "marker 'A'",
-                     "frames 2-3 (2 frames)");
+  const Animation short_gaps = read_marker_csv(dir / "g.csv", std::nullopt, 1);
+  ASSERT_EQ(short_gaps.gap_fills.size(), 2u);
+  EXPECT_EQ(short_gaps.gap_fills[0].method, "dropped");
+  EXPECT_EQ(short_gaps.gap_fills[1].method, "hold");
+  EXPECT_EQ(read_marker_csv(dir / "g.csv", std::nullopt, 0).gap_fills[1].method, "dropped");
   write_text(dir / "never.csv", "time,A_x,A_y,A_z\n0,,,\n0.1,,,\n");
   EXPECT_INPUT_ERROR(read_marker_csv(dir / "never.csv"), "never.csv", "no recorded frame");
 }

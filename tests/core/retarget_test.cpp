@@ -9,8 +9,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include "core/error.hpp"
+#include "core/io_mocap.hpp"
 #include "core/rigid_fit.hpp"
 #include "retarget_expectations.hpp"
 #include "synthetic_retarget_case.hpp"
@@ -205,12 +208,13 @@ TEST_F(RetargetSynthetic, DifferentSourceTopologyUsesClosestPoints) {
   EXPECT_NEAR(sb, sa, 0.25 * sa);
 }
 
-// The same performance seen by a mocap system: markers only, with rigid head motion.
-TEST_F(RetargetSynthetic, MarkerOnlySourceRemovesHeadMotion) {
-  RetargetCase mocap = sample_->c;
+// The sample's performance seen by a mocap system: markers only, with rigid head motion; the
+// options give its neutral (the source neutral at the markers) and stable markers.
+RetargetCase marker_capture(const testing::SyntheticRetargetCase& sample, RetargetOptions& o) {
+  RetargetCase mocap = sample.c;
   mocap.source_neutral.reset();
   mocap.source.kind = Animation::Kind::MarkersOnly;
-  const std::vector<int> rows = sample_->c.markers.source_vertices();
+  const std::vector<int> rows = sample.c.markers.source_vertices();
   for (const Marker& m : mocap.markers.markers) mocap.source.marker_names.push_back(m.name);
   for (auto& m : mocap.markers.markers) {
     m.source_marker = m.name;
@@ -219,23 +223,28 @@ TEST_F(RetargetSynthetic, MarkerOnlySourceRemovesHeadMotion) {
   for (size_t f = 0; f < mocap.source.frames.size(); ++f) {
     Positions P(static_cast<Eigen::Index>(rows.size()), 3);
     for (size_t i = 0; i < rows.size(); ++i)
-      P.row(static_cast<Eigen::Index>(i)) = sample_->c.source.frames[f].row(rows[i]);
+      P.row(static_cast<Eigen::Index>(i)) = sample.c.source.frames[f].row(rows[i]);
     RigidTransform head;
     head.rotation = Eigen::AngleAxisd(0.2 * std::sin(0.3 * static_cast<double>(f)),
                                       Eigen::Vector3d(0.3, 1, 0.1).normalized())
                         .toRotationMatrix();
-    ASSERT_NEAR((head.rotation * head.rotation.transpose()).determinant(), 1.0, 1e-12);
     head.translation << 0.1 * static_cast<double>(f) / 40, -0.05,
         0.02 * std::cos(static_cast<double>(f));
     mocap.source.frames[f] = head.apply(P);
   }
-  RetargetOptions o = paper_options();
   Positions neutral(static_cast<Eigen::Index>(rows.size()), 3);
   for (size_t i = 0; i < rows.size(); ++i)
-    neutral.row(static_cast<Eigen::Index>(i)) = sample_->c.source_neutral->V.row(rows[i]);
+    neutral.row(static_cast<Eigen::Index>(i)) = sample.c.source_neutral->V.row(rows[i]);
   o.neutral_markers = neutral;
   // The grid's corners barely move in any expression.
   o.stable_markers = {"m0_0", "m24_0", "m0_24", "m24_24", "m12_0", "m0_12", "m24_12"};
+  return mocap;
+}
+
+// The same performance seen by a mocap system: markers only, with rigid head motion.
+TEST_F(RetargetSynthetic, MarkerOnlySourceRemovesHeadMotion) {
+  RetargetOptions o = paper_options();
+  const RetargetCase mocap = marker_capture(*sample_, o);
   const RetargetResult with_mesh = retarget(sample_->c, paper_options());
   const RetargetResult r = retarget(mocap, o);
   EXPECT_NEAR(summarize(r, ErrorKind::MarkerBase).mean,
@@ -254,6 +263,69 @@ TEST_F(RetargetSynthetic, MarkerOnlySourceRemovesHeadMotion) {
   o.residuals = ResidualMode::Markers;
   o.stable_markers = {"nose_tip"};
   EXPECT_INPUT_ERROR(retarget(mocap, o), "stable_markers", "nose_tip");
+}
+
+// Two markers (one of them stable) occluded for 40 frames, longer than the reader's max_gap:
+// read back from a CSV with empty fields, they drop out of those frames' solves, and the other
+// frames are solved exactly as with every marker.
+TEST_F(RetargetSynthetic, MarkersOccludedLongerThanMaxGapDropOutOfThoseFrames) {
+  RetargetOptions o;
+  o.strategy = SupplementalStrategy::None;
+  RetargetCase full = marker_capture(*sample_, o);
+  const int first = 20, last = 59;
+  const std::vector<std::string> hidden = {"m12_12", "m0_0"};
+  TempFolder dir;
+  write_marker_csv(dir / "full.csv", full.source);
+  std::ifstream in(dir / "full.csv");
+  std::string header, line;
+  std::getline(in, header);
+  const auto split = [](const std::string& row) {
+    std::vector<std::string> fields;
+    std::stringstream stream(row);
+    for (std::string field; std::getline(stream, field, ',');) fields.push_back(field);
+    return fields;
+  };
+  const std::vector<std::string> columns = split(header);
+  std::string text = header + "\n";
+  for (int f = 0; std::getline(in, line); ++f) {
+    std::vector<std::string> fields = split(line);
+    for (const std::string& name : hidden) {
+      const auto x = std::find(columns.begin(), columns.end(), name + "_x") - columns.begin();
+      ASSERT_LT(static_cast<size_t>(x) + 2, fields.size()) << name;
+      if (f >= first && f <= last)
+        for (int k = 0; k < 3; ++k) fields[static_cast<size_t>(x + k)].clear();
+    }
+    for (size_t i = 0; i < fields.size(); ++i) text += (i ? "," : "") + fields[i];
+    text += "\n";
+  }
+  write_text(dir / "gap.csv", text);
+  RetargetCase gapped = full;
+  gapped.source = read_marker_csv(dir / "gap.csv", full.source.fps);
+  ASSERT_EQ(gapped.source.gap_fills.size(), 2u);
+  EXPECT_EQ(gapped.source.gap_fills[0].method, "dropped");
+  full.source = read_marker_csv(dir / "full.csv", full.source.fps);
+
+  const RetargetResult a = retarget(full, o), b = retarget(gapped, o);
+  const Eigen::MatrixXd &Wa = a.weights.W, &Wb = b.weights.W;
+  for (int f = 0; f < Wa.rows(); ++f) {
+    if (f >= first && f <= last) continue;
+    EXPECT_LT((Wa.row(f) - Wb.row(f)).cwiseAbs().maxCoeff(), 1e-9) << "frame " << f;
+  }
+  // In the gap the face follows the other markers: the surface error against the truth stays
+  // near the full capture's, and the marker RMS is taken over the markers with data.
+  std::vector<int> gap;
+  for (int f = first; f <= last; ++f) gap.push_back(f);
+  const double with_all = summarize(a, ErrorKind::SurfaceFinal, gap).mean;
+  EXPECT_LT(summarize(b, ErrorKind::SurfaceFinal, gap).mean, 1.25 * with_all + 1e-9);
+  EXPECT_GT((Wa.middleRows(first, last - first + 1) - Wb.middleRows(first, last - first + 1))
+                .cwiseAbs()
+                .maxCoeff(),
+            0.0)
+      << "the dropped markers changed nothing: were they used as data?";
+
+  o.neutral_markers.reset();
+  o.neutral_frame = 30;
+  EXPECT_INPUT_ERROR(retarget(gapped, o), "neutral_frame 30", "m0_0", "no data");
 }
 
 TEST(RetargetOptionsParsing, NamesRoundTripAndBadNamesAreRejected) {

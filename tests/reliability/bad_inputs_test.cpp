@@ -418,7 +418,9 @@ const std::vector<BadInput>& catalogue() {
                        [file] { read_mocap(file); });
        },
        0, "(no error)"},
-      {"marker-csv-long-gap", "a marker occluded for 12 frames, longer than max_gap (10)",
+      {"marker-csv-long-gap",
+       "a marker occluded for 12 frames, longer than max_gap (10): no error, the marker drops out "
+       "of those frames' solves (listed as dropped in report.json's marker_gap_fills)",
        [](const fs::path& dir) {
          std::string text = "frame,time,A_x,A_y,A_z\n";
          for (int f = 1; f <= 20; ++f) {
@@ -431,9 +433,7 @@ const std::vector<BadInput>& catalogue() {
          return reader("read_marker_csv(<tmp>/marker-csv-long-gap/markers.csv)",
                        [file] { read_mocap(file); });
        },
-       0,
-       "<tmp>/marker-csv-long-gap/markers.csv: marker 'A' is missing in frames 4-15 (12 frames), "
-       "longer than the largest gap filled (10 frames, parameter 'max_gap')"},
+       0, "(no error)"},
       {"marker-never-recorded", "a marker CSV column that is empty in every frame",
        [](const fs::path& dir) {
          write_text(dir / "markers.csv",
