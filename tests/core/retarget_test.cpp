@@ -265,16 +265,16 @@ TEST_F(RetargetSynthetic, MarkerOnlySourceRemovesHeadMotion) {
   EXPECT_INPUT_ERROR(retarget(mocap, o), "stable_markers", "nose_tip");
 }
 
-// Two markers (one of them stable) occluded for 40 frames, longer than the reader's max_gap:
+// Two markers (one of them stable) occluded for 20 frames, longer than the reader's max_gap:
 // read back from a CSV with empty fields, they drop out of those frames' solves, and the other
 // frames are solved exactly as with every marker.
 TEST_F(RetargetSynthetic, MarkersOccludedLongerThanMaxGapDropOutOfThoseFrames) {
   RetargetOptions o;
   o.strategy = SupplementalStrategy::None;
   RetargetCase full = marker_capture(*sample_, o);
-  const int first = 20, last = 59;
+  const int first = 10, last = 29;
   const std::vector<std::string> hidden = {"m12_12", "m0_0"};
-  TempFolder dir;
+  testing::TempFolder dir;
   write_marker_csv(dir / "full.csv", full.source);
   std::ifstream in(dir / "full.csv");
   std::string header, line;
@@ -298,7 +298,7 @@ TEST_F(RetargetSynthetic, MarkersOccludedLongerThanMaxGapDropOutOfThoseFrames) {
     for (size_t i = 0; i < fields.size(); ++i) text += (i ? "," : "") + fields[i];
     text += "\n";
   }
-  write_text(dir / "gap.csv", text);
+  testing::write_text(dir / "gap.csv", text);
   RetargetCase gapped = full;
   gapped.source = read_marker_csv(dir / "gap.csv", full.source.fps);
   ASSERT_EQ(gapped.source.gap_fills.size(), 2u);
@@ -311,21 +311,29 @@ TEST_F(RetargetSynthetic, MarkersOccludedLongerThanMaxGapDropOutOfThoseFrames) {
     if (f >= first && f <= last) continue;
     EXPECT_LT((Wa.row(f) - Wb.row(f)).cwiseAbs().maxCoeff(), 1e-9) << "frame " << f;
   }
-  // In the gap the face follows the other markers: the surface error against the truth stays
-  // near the full capture's, and the marker RMS is taken over the markers with data.
-  std::vector<int> gap;
-  for (int f = first; f <= last; ++f) gap.push_back(f);
-  const double with_all = summarize(a, ErrorKind::SurfaceFinal, gap).mean;
-  EXPECT_LT(summarize(b, ErrorKind::SurfaceFinal, gap).mean, 1.25 * with_all + 1e-9);
-  EXPECT_GT((Wa.middleRows(first, last - first + 1) - Wb.middleRows(first, last - first + 1))
-                .cwiseAbs()
-                .maxCoeff(),
-            0.0)
-      << "the dropped markers changed nothing: were they used as data?";
+  // In the gap the face follows the other markers: it stays nearer the full capture's than when
+  // the reader's placeholder positions are taken as data.
+  RetargetCase placeholders = gapped;
+  for (MarkerGapFill& fill : placeholders.source.gap_fills) fill.method = "linear";
+  const RetargetResult c = retarget(placeholders, o);
+  const auto gap_difference = [&](const RetargetResult& r) {
+    double sum = 0;
+    for (int f = first; f <= last; ++f)
+      sum += (r.target.evaluate(r.weights.W.row(f).transpose()) -
+              a.target.evaluate(Wa.row(f).transpose()))
+                 .squaredNorm();
+    return std::sqrt(sum);
+  };
+  EXPECT_GT(gap_difference(b), 0.0) << "the dropped markers changed nothing";
+  EXPECT_LT(gap_difference(b), 0.5 * gap_difference(c));
+  // The marker RMS of a gap frame is over the markers with data.
+  const std::vector<int> frames_in_gap = {first};
+  EXPECT_NE(summarize(b, ErrorKind::MarkerBase, frames_in_gap).mean,
+            summarize(c, ErrorKind::MarkerBase, frames_in_gap).mean);
 
   o.neutral_markers.reset();
-  o.neutral_frame = 30;
-  EXPECT_INPUT_ERROR(retarget(gapped, o), "neutral_frame 30", "m0_0", "no data");
+  o.neutral_frame = 20;
+  EXPECT_INPUT_ERROR(retarget(gapped, o), "neutral_frame 20", "m0_0", "no data");
 }
 
 TEST(RetargetOptionsParsing, NamesRoundTripAndBadNamesAreRejected) {
