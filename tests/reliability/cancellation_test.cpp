@@ -1,9 +1,12 @@
 // Cancellation under load: the sample's supplemental graph (the whole paper on a 12-frame sample)
 // is cancelled at random points 100 times — after a random delay, or at a random node state change
 // reported from a worker thread — and after each, the next uninterrupted evaluation on the same
-// cache must give bit-identical output values and exported bytes to a reference run on a fresh
-// cache. A cancelled node must never leave a partial value in the cache.
+// cache must give bit-identical output values and exported bytes (report.json up to its wall-clock
+// cook times) to a reference run on a fresh cache. A cancelled node must never leave a partial
+// value in the cache.
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 
 #include <atomic>
 #include <chrono>
@@ -110,6 +113,15 @@ class CancellationTest : public ::testing::Test {
   std::vector<graph::Plug> plugs_;
 };
 
+// An export's content as two equal runs agree on it: report.json without its wall-clock cook
+// times (timings_ms), everything else byte for byte.
+std::string comparable(const std::string& name, const std::string& bytes) {
+  if (fs::path(name).filename() != "report.json") return bytes;
+  nlohmann::json report = nlohmann::json::parse(bytes);
+  report.erase("timings_ms");
+  return report.dump();
+}
+
 TEST_F(CancellationTest, NextEvaluationAfterAnyCancelEqualsAnUninterruptedOne) {
   // The reference: one uninterrupted evaluation on its own cache.
   Outcome reference;
@@ -170,7 +182,8 @@ TEST_F(CancellationTest, NextEvaluationAfterAnyCancelEqualsAnUninterruptedOne) {
     for (const auto& [name, bytes] : reference.files) {
       const auto it = next.files.find(name);
       ASSERT_NE(it, next.files.end()) << name;
-      ASSERT_TRUE(it->second == bytes) << name << " differs from the uninterrupted run's";
+      ASSERT_TRUE(comparable(name, it->second) == comparable(name, bytes))
+          << name << " differs from the uninterrupted run's";
     }
   }
   graph_->remove_observer(&canceller);
