@@ -99,8 +99,9 @@ struct Reader {
 
   void only_keys(const json& object, std::initializer_list<const char*> keys,
                  const std::string& where) const {
-    for (const auto& [key, value] : object.items()) {
-      (void)value;
+    for (const auto& item : object.items()) {
+      // A named local, not a structured binding: clang 14's lambdas cannot capture bindings.
+      const std::string& key = item.key();
       if (std::none_of(keys.begin(), keys.end(), [&](const char* k) { return key == k; })) {
         std::string known;
         for (const char* k : keys) {
