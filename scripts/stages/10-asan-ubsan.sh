@@ -17,8 +17,9 @@ cmake --build "$asan" --target facegraph "${folders[@]/#/tests_}" --parallel "$j
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:${UBSAN_OPTIONS:-}"
 export ASAN_SYMBOLIZER_PATH="${ASAN_SYMBOLIZER_PATH:-$(command -v llvm-symbolizer-14 || true)}"
-# 20 of the Release run's 100 random cancellations: each round is 5x slower under ASan.
-export FACEGRAPH_CANCEL_ROUNDS="${FACEGRAPH_CANCEL_ROUNDS:-20}"
+# 8 of the Release run's 100 random cancellations: a round of the supplemental preset (dense
+# per_frame since issue 13) takes about 18 s under ASan (20 rounds: 366 s, the stage's longest test).
+export FACEGRAPH_CANCEL_ROUNDS="${FACEGRAPH_CANCEL_ROUNDS:-8}"
 # Only the tests of the folders built above (other folders' test programs are not built here and
 # would show up as *_NOT_BUILT).
 ctest --test-dir "$asan" --output-on-failure --parallel "$jobs" -LE 'data|fuzz' -E '_NOT_BUILT$'
