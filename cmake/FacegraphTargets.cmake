@@ -34,7 +34,10 @@ set(FACEGRAPH_TEST_HEADERS <gtest/gtest.h> <Eigen/Core> <nlohmann/json.hpp> <chr
     <random> <thread> ${FACEGRAPH_STD_HEADERS})
 
 function(facegraph_test_target_defaults name)
-  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gmock facegraph_warnings)
+  # Eigen and JSON for every test: the precompiled set includes them, and a compiler that
+  # rejects the precompiled file falls back to reading the headers themselves.
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gmock Eigen3::Eigen
+                        nlohmann_json::nlohmann_json facegraph_warnings)
   target_compile_definitions(${name} PRIVATE
     FACEGRAPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FACEGRAPH_BINARY_DIR="${PROJECT_BINARY_DIR}"
@@ -42,12 +45,12 @@ function(facegraph_test_target_defaults name)
   target_compile_options(${name} PRIVATE ${FACEGRAPH_TEST_OPTIMIZE})
 endfunction()
 
-if(FACEGRAPH_BUILD_TESTS)
+# Called by tests/CMakeLists.txt, once FACEGRAPH_DATA_DIR (one of the shared macros) is set.
+function(facegraph_add_test_headers_owner)
   add_executable(facegraph_test_headers "${PROJECT_SOURCE_DIR}/tests/test_headers.cpp")
   facegraph_test_target_defaults(facegraph_test_headers)
-  target_link_libraries(facegraph_test_headers PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
   facegraph_precompile_headers(facegraph_test_headers ${FACEGRAPH_TEST_HEADERS})
-endif()
+endfunction()
 
 # facegraph_add_test(NAME SOURCES src... LIBS lib... [LABELS label...] [NO_PRECOMPILED_HEADERS])
 # One executable per test file; every GoogleTest case becomes a CTest test.

@@ -2,6 +2,8 @@
 # <folder>_<name>_test linked against that folder's library. A test file that needs labels other
 # than "fast" sets <folder>_<name>_test_LABELS in the folder's labels.cmake.
 
+facegraph_add_test_headers_owner()
+
 function(facegraph_add_test_folder folder)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   file(GLOB _tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp")
