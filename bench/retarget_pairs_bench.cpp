@@ -39,6 +39,7 @@ RetargetOptions base_options() {
   RetargetOptions o;
   o.strategy = fg::SupplementalStrategy::None;
   o.residuals = fg::ResidualMode::Markers;
+  o.mirror_shapes = false;
   return o;
 }
 
@@ -62,11 +63,18 @@ const std::vector<Variant>& variants() {
          o.max_new_shapes = 16;
        },
        true},
+      {"mesh  no mirror", false, [](RetargetOptions& o) { o.mirror_shapes = false; }, true},
       {"mocap base", true, [](RetargetOptions& o) { o = base_options(); }},
       {"mocap paper", true, [](RetargetOptions& o) { o = fg::paper_options(); }},
       {"mocap default", true, [](RetargetOptions&) {}},
       {"mocap greedy", true,
        [](RetargetOptions& o) { o.strategy = SupplementalStrategy::Greedy; }},
+      {"mocap greedy no mirror", true,
+       [](RetargetOptions& o) {
+         o.strategy = SupplementalStrategy::Greedy;
+         o.mirror_shapes = false;
+       },
+       true},
       {"mocap smooth 4 Hz", true, [](RetargetOptions& o) { o.smoothing_hz = 4; }, true},
       {"mocap smooth 6 Hz", true, [](RetargetOptions& o) { o.smoothing_hz = 6; }, true},
       {"mocap smooth 8 Hz", true, [](RetargetOptions& o) { o.smoothing_hz = 8; }, true},
@@ -107,6 +115,7 @@ struct Row {
   double ms = 0;
   int worse = 0;
   size_t added = 0;
+  std::string mirrors;  // the mirror images kept, by name (and their error against the truth)
 };
 
 Row run(const fg::RetargetCase& c, RetargetOptions o, const fg::testing::IctPair& p, bool mocap,
@@ -122,6 +131,18 @@ Row run(const fg::RetargetCase& c, RetargetOptions o, const fg::testing::IctPair
                .count();
   row.rms = mean_surface(r);
   row.added = r.added.size();
+  for (const fg::AddedShape& a : r.added)
+    if (!a.mirror_of.empty()) {
+      row.mirrors += " " + a.name;
+      const int truth = p.oracle_target.find_shape(a.name);
+      const int mine = r.target.find_shape(a.name);
+      if (truth >= 0) {  // its distance to the true missing shape, relative to that shape
+        const auto& t = p.oracle_target.deltas[truth];
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "(%.3f)", (r.target.deltas[mine] - t).norm() / t.norm());
+        row.mirrors += buf;
+      }
+    }
   std::vector<double> held_out, truth;
   for (const fg::FrameReport& fr : r.frames) {
     held_out.push_back(fr.held_out_final);
@@ -184,9 +205,13 @@ int main(int argc, char** argv) {
                   v.label.c_str(), row.rms, row.rms / mean_surface(base), row.rms / oracle_rms,
                   row.worse, row.added, row.rho, row.ms, row.held_out_final,
                   row.held_out_final / row.held_out_base);
+      if (!row.mirrors.empty()) std::printf("%-8s   mirror images:%s\n", "", row.mirrors.c_str());
     }
-    std::printf("%-8s %-24s %9.5f %7.3f %7.3f\n", "", "oracle", oracle_rms,
-                oracle_rms / mean_surface(mesh_base), 1.0);
+    int oracle_worse = 0;
+    for (size_t f = 0; f < oracle.frames.size(); ++f)
+      oracle_worse += oracle.frames[f].surface_final->rms > 1.05 * mesh_base.frames[f].surface_final->rms;
+    std::printf("%-8s %-24s %9.5f %7.3f %7.3f %6d\n", "", "oracle", oracle_rms,
+                oracle_rms / mean_surface(mesh_base), 1.0, oracle_worse);
     std::fflush(stdout);
   }
   return 0;

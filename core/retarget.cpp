@@ -59,6 +59,7 @@ RetargetOptions paper_options() {
   o.strategy = SupplementalStrategy::PerFrame;
   o.min_residual_fraction = 0;
   o.min_excursion_fraction = 0;
+  o.mirror_shapes = false;
   return o;
 }
 

@@ -48,18 +48,19 @@ enum class MarkerField {
 
 // Which (frame, region) pairs get a new shape.
 enum class SupplementalStrategy {
-  None,       // base solve only
+  None,       // no sculpted shapes (the mirror images of mirror_shapes still come first)
   PerFrame,   // the paper: one shape per problematic frame and region
   Greedy,     // repeatedly the frame and region with the largest marker residual, re-solving
               // after each shape, until max_new_shapes or residual_threshold
   Clustered,  // per region: problematic frames (and frames above residual_threshold) grouped by
               // residual direction into at most max_new_shapes clusters, one shape per cluster
-  // Per_frame where the residual is known on the whole surface (dense residuals: within 1.07× the
+  // Per_frame where the residual is known on the whole surface (dense residuals: within 1.10× the
   // oracle on held-out ICT pairs like greedy, but no frame of the procedural sample made worse,
   // where greedy's largest residuals include expressions the target has in its own style), none
   // where it is known at the markers only: on held-out ICT identity pairs no marker-residual method
   // measured (the paper's shell, the target-delta field, per_frame or greedy) avoided making some
-  // faces worse than the base solve, so marker-only sources get no shapes unless asked for
+  // faces worse than the base solve, so marker-only sources get only the mirror images
+  // (RetargetOptions::mirror_shapes, which every strategy starts from) unless asked for more
   // (resolve_strategy; README, Accuracy).
   Auto,
 };
@@ -122,6 +123,10 @@ struct RetargetOptions {
   // effect no limit).
   double dense_marker_slack = 0.0;
   std::string shape_prefix = "supp";  // new shapes are named <prefix>_<region>_f<frame number>
+  // Before any other new shape: the mirror image of each of the rig's shapes whose counterpart
+  // the rig lacks (core/mesh_symmetry.hpp), named by the side convention (eyeBlink_L →
+  // eyeBlink_R), kept only where leave-markers-out validation says it lowers the error.
+  bool mirror_shapes = true;
 
   // Marker-only sources.
   int neutral_frame = 0;                     // frame index taken as the neutral capture ...
@@ -133,9 +138,12 @@ struct RetargetOptions {
 struct AddedShape {
   std::string name;
   std::string region;
-  int frame = -1;  // frame index the shape was made from
+  int frame = -1;  // frame index the shape was made from (-1: a mirror image)
   int frame_number = 0;
   double residual_rms = 0;  // marker RMS of that frame in that region when the shape was made
+  // A mirror image (RetargetOptions::mirror_shapes): the rig's shape it mirrors; frame -1,
+  // residual_rms 0, region the first it acts in.
+  std::string mirror_of;
 };
 
 struct FrameReport {

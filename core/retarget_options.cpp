@@ -45,7 +45,8 @@ std::vector<RetargetOption> make_table() {
       "a shape acts in every region holding at least this share of its peak marker energy"),
 
     option<&O::strategy>("strategy", Sculpt, {},
-      "auto: per_frame for dense residuals, none for marker residuals; none; per_frame: one shape per "
+      "auto: per_frame for dense residuals, none for marker residuals; none: no sculpted shapes "
+      "(mirror images still, see mirror_shapes); per_frame: one shape per "
       "problematic frame and region (the paper); greedy: the worst (frame, region) repeatedly, "
       "re-solving; clustered: problematic residuals grouped by direction"),
     option<&O::residuals>("residuals", Sculpt, {},
@@ -54,6 +55,9 @@ std::vector<RetargetOption> make_table() {
     option<&O::marker_field>("marker_field", Sculpt, {},
       "marker residuals: target_deltas: the field of the best non-negative mix of the region's "
       "own shapes; shell: spread by the linear shell (the paper)"),
+    option<&O::mirror_shapes>("mirror_shapes", Sculpt, {},
+      "first, the mirror image of each rig shape whose counterpart the rig lacks (eyeBlink_L → "
+      "eyeBlink_R), kept where leave-markers-out validation says it lowers the error"),
     option<&O::max_new_shapes>("max_new_shapes", Sculpt, {0, 10000},
       "greedy: shapes in all; clustered: per region; per_frame: ignored"),
     option<&O::residual_threshold>("residual_threshold", Sculpt, {0, 1e9},

@@ -91,11 +91,16 @@ std::string retarget_report_json(const RetargetResult& r, const RetargetOptions&
   j["regions"] = regions;
 
   json added = json::array();
-  for (const AddedShape& a : r.added)
+  for (const AddedShape& a : r.added) {
+    if (!a.mirror_of.empty()) {
+      added.push_back({{"name", a.name}, {"region", a.region}, {"mirror_of", a.mirror_of}});
+      continue;
+    }
     added.push_back({{"name", a.name},
                      {"region", a.region},
                      {"frame", a.frame_number},
                      {"residual_rms", a.residual_rms}});
+  }
   j["added_shapes"] = added;
 
   json frames = json::array();

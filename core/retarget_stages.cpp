@@ -10,6 +10,7 @@
 
 #include "core/bounded_lsq.hpp"
 #include "core/error.hpp"
+#include "core/mesh_symmetry.hpp"
 #include "core/mesh_topology.hpp"
 #include "core/retarget_options.hpp"
 #include "core/rigid_fit.hpp"
@@ -185,12 +186,7 @@ struct Sculpting {
     std::string name = base_name;
     for (int n = 2; out.target.find_shape(name) >= 0; ++n)
       name = base_name + "_" + std::to_string(n);
-    out.target.add_shape_delta(name, delta, "supplemental shape");
-    out.deformed.add_shape_delta(name, twin, "supplemental shape");
-    // By marker energy, as every later solve (NNLS Solve) assigns it: a shell shape stays in its
-    // region, a mix of the rig's shapes may reach the next one.
-    out.shape_regions.push_back(
-        shape_regions_of(twin, m.marker_vertices, m.regions, o.shared_region_fraction));
+    append_to_rigs(name, delta, twin);
 
     AddedShape added;
     added.name = name;
@@ -200,6 +196,86 @@ struct Sculpting {
     added.residual_rms =
         marker_error_stats(R.col(f), m.regions.markers[static_cast<size_t>(r)]).rms;
     out.added.push_back(added);
+  }
+
+  void append_to_rigs(const std::string& name, const Positions& delta, const Positions& twin) {
+    out.target.add_shape_delta(name, delta, "supplemental shape");
+    out.deformed.add_shape_delta(name, twin, "supplemental shape");
+    // By marker energy, as every later solve (NNLS Solve) assigns it: a shell shape stays in its
+    // region, a mix of the rig's shapes may reach the next one.
+    out.shape_regions.push_back(
+        shape_regions_of(twin, m.marker_vertices, m.regions, o.shared_region_fraction));
+  }
+
+  // The mirror images of the rig's shapes that it lacks (missing_mirror_shapes), each kept only
+  // if the leave-markers-out error of the whole shot (held_out_marker_distances, summed over
+  // markers and frames) falls with it. An image was made from none of the markers, so the held-out
+  // markers judge it fairly: its one new weight per frame is all it fits. Candidates are tried
+  // best first (each scored alone), and each one kept must lower the error of the rig with the
+  // ones kept before it. Returns whether any was kept.
+  bool add_mirror_shapes() {
+    const int base_shapes = out.target.num_shapes();
+    const MeshSymmetry symmetry = find_mesh_symmetry(out.target.neutral);
+    std::vector<MirrorCandidate> candidates = missing_mirror_shapes(out.target, symmetry);
+    if (candidates.empty()) return false;
+    const WeightSolveOptions so = weight_solve_options(o, m);
+    struct Scored {
+      size_t candidate;
+      Positions twin;
+      Eigen::VectorXd column;  // #3M masked marker column
+      double error;
+    };
+    Eigen::MatrixXd B = marker_basis(out.deformed, m.marker_vertices, m.regions, out.shape_regions);
+    std::vector<std::string> names = out.deformed.shape_names;
+    auto held_out_error = [&](const Eigen::MatrixXd& basis, const std::vector<std::string>& n) {
+      return held_out_marker_distances(m, basis, so,
+                                       resolve_shape_relations(out.deformed.description, n))
+          .squaredNorm();
+    };
+    auto with_column = [](const Eigen::MatrixXd& basis, const Eigen::VectorXd& column) {
+      Eigen::MatrixXd wider(basis.rows(), basis.cols() + 1);
+      wider << basis, column;
+      return wider;
+    };
+    double current = held_out_error(B, names);
+    std::vector<Scored> scored;
+    for (size_t i = 0; i < candidates.size(); ++i) {
+      Positions twin =
+          warp_delta(m.warp, out.target.neutral.V, out.deformed.neutral.V, candidates[i].delta);
+      const std::vector<int> regions =
+          shape_regions_of(twin, m.marker_vertices, m.regions, o.shared_region_fraction);
+      Eigen::VectorXd column = Eigen::VectorXd::Zero(B.rows());
+      for (int r : regions)
+        for (int mk : m.regions.markers[static_cast<size_t>(r)])
+          column.segment<3>(3 * mk) =
+              twin.row(m.marker_vertices[static_cast<size_t>(mk)]).transpose();
+      if (!(column.squaredNorm() > 0)) continue;  // moves no marker: nothing could judge it
+      std::vector<std::string> trial_names = names;
+      trial_names.push_back(candidates[i].name);
+      const double error = held_out_error(with_column(B, column), trial_names);
+      if (error < current) scored.push_back({i, std::move(twin), std::move(column), error});
+    }
+    std::sort(scored.begin(), scored.end(),
+              [](const Scored& a, const Scored& b) { return a.error < b.error; });
+    for (Scored& c : scored) {
+      const MirrorCandidate& candidate = candidates[c.candidate];
+      std::vector<std::string> trial_names = names;
+      trial_names.push_back(candidate.name);
+      Eigen::MatrixXd trial = with_column(B, c.column);
+      const double error = held_out_error(trial, trial_names);
+      if (!(error < current)) continue;
+      current = error;
+      B = std::move(trial);
+      names = std::move(trial_names);
+      append_to_rigs(candidate.name, candidate.delta, c.twin);
+      AddedShape added;
+      added.name = candidate.name;
+      added.mirror_of = out.target.shape_names[static_cast<size_t>(candidate.source_shape)];
+      const std::vector<int>& regions = out.shape_regions.back();
+      if (!regions.empty()) added.region = m.regions.names[static_cast<size_t>(regions.front())];
+      out.added.push_back(added);
+    }
+    return out.target.num_shapes() > base_shapes;
   }
 
   // The solve after the base one: the dense fit when asked for (from the normal equations kept up
@@ -671,7 +747,10 @@ Supplement add_supplemental_shapes(const ProportionMatch& m, const Rig& target, 
   Supplement out{target, deformed, std::move(shape_regions), {}};
   Sculpting s{m, o, dense, out, std::vector<std::optional<RegionSculptor>>(static_cast<size_t>(R)),
               {}};
-  const Eigen::MatrixXd R_base = marker_residuals(m, deformed, W_base);
+  // Mirror images first: every strategy then starts from the solve on the rig with them.
+  Eigen::MatrixXd W_start = W_base;
+  if (o.mirror_shapes && s.add_mirror_shapes()) W_start = s.solve();
+  const Eigen::MatrixXd R_start = marker_residuals(m, out.deformed, W_start);
   auto region_rms = [&](const Eigen::MatrixXd& Rm, int f, int r) {
     return marker_error_stats(Rm.col(f), m.regions.markers[static_cast<size_t>(r)]).rms;
   };
@@ -684,7 +763,7 @@ Supplement add_supplemental_shapes(const ProportionMatch& m, const Rig& target, 
   // (min_excursion_fraction).
   auto flagged_needs_shape = [&](const ProblematicFrame& p, int r) {
     return relative_excursion(spaces[static_cast<size_t>(r)], p) > o.min_excursion_fraction &&
-           needs_shape(R_base, p.frame, r);
+           needs_shape(R_start, p.frame, r);
   };
   switch (o.strategy) {
     case SupplementalStrategy::Auto:  // resolved above
@@ -693,7 +772,7 @@ Supplement add_supplemental_shapes(const ProportionMatch& m, const Rig& target, 
     case SupplementalStrategy::PerFrame:
       for (int r = 0; r < R; ++r)
         for (const ProblematicFrame& p : spaces[static_cast<size_t>(r)].problematic)
-          if (flagged_needs_shape(p, r)) s.add_shape(W_base, R_base, p.frame, r);
+          if (flagged_needs_shape(p, r)) s.add_shape(W_start, R_start, p.frame, r);
       break;
     case SupplementalStrategy::Clustered:
       for (int r = 0; r < R; ++r) {
@@ -702,7 +781,7 @@ Supplement add_supplemental_shapes(const ProportionMatch& m, const Rig& target, 
           if (flagged_needs_shape(p, r)) candidates.insert(p.frame);
         if (o.residual_threshold > 0)
           for (int f = 0; f < F; ++f)
-            if (needs_shape(R_base, f, r)) candidates.insert(f);
+            if (needs_shape(R_start, f, r)) candidates.insert(f);
         const std::vector<int> rows = m.regions.rows(r);
         const std::vector<int> frames(candidates.begin(), candidates.end());
         Eigen::MatrixXd Rr(static_cast<Eigen::Index>(rows.size()),
@@ -710,14 +789,14 @@ Supplement add_supplemental_shapes(const ProportionMatch& m, const Rig& target, 
         for (size_t j = 0; j < frames.size(); ++j)
           for (size_t i = 0; i < rows.size(); ++i)
             Rr(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
-                R_base(rows[i], frames[j]);
+                R_start(rows[i], frames[j]);
         for (int pick : cluster_representatives(Rr, o.max_new_shapes))
-          s.add_shape(W_base, R_base, frames[static_cast<size_t>(pick)], r);
+          s.add_shape(W_start, R_start, frames[static_cast<size_t>(pick)], r);
       }
       break;
     case SupplementalStrategy::Greedy: {
-      Eigen::MatrixXd W = W_base;
-      Eigen::MatrixXd Rm = R_base;
+      Eigen::MatrixXd W = W_start;
+      Eigen::MatrixXd Rm = R_start;
       std::set<std::pair<int, int>> used;
       for (int n = 0; n < o.max_new_shapes; ++n) {
         double worst = -1;

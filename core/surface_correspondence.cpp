@@ -6,6 +6,9 @@
 #include <limits>
 #include <vector>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "core/error.hpp"
 
 namespace fg {
@@ -47,6 +50,8 @@ Vec3 closest_barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3
 }
 
 // Triangles bucketed in a uniform grid of cubic cells over the surface's bounding box.
+}  // namespace
+
 class TriangleGrid {
  public:
   TriangleGrid(const Positions& V, const Triangles& T) : V_(V), T_(T) {
@@ -73,30 +78,48 @@ class TriangleGrid {
   }
 
   // Closest triangle and barycentric coordinates of p; searches shells of cells outwards until no
-  // unvisited cell can hold a closer point.
+  // unsearched cell can hold a closer point.
   void query(const Vec3& p, int& best_t, Vec3& best_bary, double& best_d2) const {
     best_t = -1;
     best_d2 = std::numeric_limits<double>::infinity();
     const auto c = cell_of(p);
-    const int max_ring = std::max({dims_[0], dims_[1], dims_[2]});
-    for (int ring = 0; ring <= max_ring; ++ring) {
-      for (int i = c[0] - ring; i <= c[0] + ring; ++i)
-        for (int j = c[1] - ring; j <= c[1] + ring; ++j)
-          for (int k = c[2] - ring; k <= c[2] + ring; ++k) {
-            const bool on_shell = std::abs(i - c[0]) == ring || std::abs(j - c[1]) == ring ||
-                                  std::abs(k - c[2]) == ring;
-            if (!on_shell || i < 0 || j < 0 || k < 0 || i >= dims_[0] || j >= dims_[1] ||
-                k >= dims_[2])
-              continue;
-            for (int t : cells_[index(i, j, k)]) test(p, t, best_t, best_bary, best_d2);
+    auto visit = [&](int i, int j, int k) {
+      for (int t : cells_[index(i, j, k)]) test(p, t, best_t, best_bary, best_d2);
+    };
+    for (int ring = 0;; ++ring) {
+      // Only the shell's cells inside the grid: O(ring²) of them, not the (2·ring + 1)³ cube.
+      const int i0 = std::max(0, c[0] - ring), i1 = std::min(dims_[0] - 1, c[0] + ring);
+      const int j0 = std::max(0, c[1] - ring), j1 = std::min(dims_[1] - 1, c[1] + ring);
+      const int k0 = std::max(0, c[2] - ring), k1 = std::min(dims_[2] - 1, c[2] + ring);
+      for (int i = i0; i <= i1; ++i)
+        for (int j = j0; j <= j1; ++j) {
+          if (std::abs(i - c[0]) == ring || std::abs(j - c[1]) == ring) {
+            for (int k = k0; k <= k1; ++k) visit(i, j, k);
+          } else {
+            if (c[2] - ring >= 0) visit(i, j, c[2] - ring);
+            if (ring > 0 && c[2] + ring < dims_[2]) visit(i, j, c[2] + ring);
           }
-      // Every point not yet searched lies at least `ring` cells (minus p's offset) away.
-      const double safe = ring * cell_;
-      if (best_t >= 0 && best_d2 <= safe * safe) break;
+        }
+      const double unsearched = unsearched_distance(p, c, ring);
+      if (unsearched == std::numeric_limits<double>::infinity()) break;  // every cell searched
+      if (best_t >= 0 && best_d2 <= unsearched * unsearched) break;
     }
   }
 
+  auto triangle(int t) const { return T_.row(t); }
+
  private:
+  // The distance from p to the nearest cell outside the box of cells within `ring` of c (the
+  // part searched so far); +inf when that box is the whole grid. Exact for points outside the
+  // grid too, which a reflection or a far query can be.
+  double unsearched_distance(const Vec3& p, const std::array<int, 3>& c, int ring) const {
+    double d = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      if (c[a] - ring > 0) d = std::min(d, p[a] - (lo_[a] + (c[a] - ring) * cell_));
+      if (c[a] + ring < dims_[a] - 1) d = std::min(d, lo_[a] + (c[a] + ring + 1) * cell_ - p[a]);
+    }
+    return std::max(d, 0.0);
+  }
   std::array<int, 3> cell_of(const Vec3& p) const {
     std::array<int, 3> c{};
     for (int a = 0; a < 3; ++a)
@@ -117,15 +140,13 @@ class TriangleGrid {
     }
   }
 
-  const Positions& V_;
-  const Triangles& T_;
+  Positions V_;  // copies: a ClosestPointLocator keeps its grid after the mesh is gone
+  Triangles T_;
   Vec3 lo_;
   double cell_ = 1;
   std::array<int, 3> dims_{1, 1, 1};
   std::vector<std::vector<int>> cells_;
 };
-
-}  // namespace
 
 Positions SurfaceCorrespondence::interpolate(const Positions& source_values) const {
   Positions out(size(), 3);
@@ -149,25 +170,40 @@ SurfaceCorrespondence identity_correspondence(int num_vertices) {
   return c;
 }
 
-SurfaceCorrespondence closest_point_correspondence(const Positions& query, const Mesh& surface) {
-  const Triangles T = surface.triangulate();
+ClosestPointLocator::ClosestPointLocator(const Mesh& surface) {
+  Triangles T = surface.triangulate();
   if (T.rows() == 0)
     throw InputError("closest_point_correspondence: the source surface has no triangles");
-  const TriangleGrid grid(surface.V, T);
+  grid_ = std::make_unique<const TriangleGrid>(surface.V, T);
+}
+
+ClosestPointLocator::~ClosestPointLocator() = default;
+ClosestPointLocator::ClosestPointLocator(ClosestPointLocator&&) noexcept = default;
+ClosestPointLocator& ClosestPointLocator::operator=(ClosestPointLocator&&) noexcept = default;
+
+SurfaceCorrespondence ClosestPointLocator::find(const Positions& query) const {
   SurfaceCorrespondence c;
   c.corners.resize(query.rows(), 3);
   c.barycentric.resize(query.rows(), 3);
   c.distance.resize(query.rows());
-  for (int q = 0; q < query.rows(); ++q) {
-    int t = -1;
-    Vec3 bary = Vec3::Zero();
-    double d2 = 0;
-    grid.query(query.row(q).transpose(), t, bary, d2);
-    c.corners.row(q) = T.row(t);
-    c.barycentric.row(q) = bary.transpose();
-    c.distance[q] = std::sqrt(d2);
-  }
+  // Queries are independent: blocks of them in parallel (each writes its own rows only).
+  tbb::parallel_for(tbb::blocked_range<int>(0, static_cast<int>(query.rows()), 256),
+                    [&](const tbb::blocked_range<int>& range) {
+                      for (int q = range.begin(); q < range.end(); ++q) {
+                        int t = -1;
+                        Vec3 bary = Vec3::Zero();
+                        double d2 = 0;
+                        grid_->query(query.row(q).transpose(), t, bary, d2);
+                        c.corners.row(q) = grid_->triangle(t);
+                        c.barycentric.row(q) = bary.transpose();
+                        c.distance[q] = std::sqrt(d2);
+                      }
+                    });
   return c;
+}
+
+SurfaceCorrespondence closest_point_correspondence(const Positions& query, const Mesh& surface) {
+  return ClosestPointLocator(surface).find(query);
 }
 
 SurfaceCorrespondence correspond_surfaces(const Positions& warped_target_neutral,

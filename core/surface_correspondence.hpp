@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 
 #include "core/mesh.hpp"
 
@@ -27,6 +28,24 @@ SurfaceCorrespondence identity_correspondence(int num_vertices);
 // the triangles keeps this near-linear; exact (not an approximation through nearest vertices).
 // Throws InputError if the surface has no triangles.
 SurfaceCorrespondence closest_point_correspondence(const Positions& query, const Mesh& surface);
+
+// The search of closest_point_correspondence built once for a surface, for many queries (the
+// mirror plane's fit asks the same face a dozen times). Throws InputError if the surface has no
+// triangles.
+class TriangleGrid;
+class ClosestPointLocator {
+ public:
+  explicit ClosestPointLocator(const Mesh& surface);
+  ~ClosestPointLocator();
+  ClosestPointLocator(ClosestPointLocator&&) noexcept;
+  ClosestPointLocator& operator=(ClosestPointLocator&&) noexcept;
+
+  // For each query point (#Q×3), the closest point on the surface.
+  SurfaceCorrespondence find(const Positions& query) const;
+
+ private:
+  std::unique_ptr<const TriangleGrid> grid_;
+};
 
 // The identity when `source_neutral` and the target have the same vertex count and faces,
 // otherwise closest_point_correspondence(warped_target_neutral, source_neutral).

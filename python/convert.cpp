@@ -232,6 +232,7 @@ py::object value_to_python(const graph::Value& value) {
       d["region"] = a.region;
       d["frame_number"] = a.frame_number;
       d["residual_rms"] = a.residual_rms;
+      d["mirror_of"] = a.mirror_of;
       added.append(d);
     }
     return added;
