@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 
@@ -14,6 +16,7 @@
 
 #include "core/error.hpp"
 #include "core/io_mocap.hpp"
+#include "core/retarget_report.hpp"
 #include "core/rigid_fit.hpp"
 #include "retarget_expectations.hpp"
 #include "synthetic_retarget_case.hpp"
@@ -34,6 +37,38 @@ class RetargetSynthetic : public ::testing::Test {
   static testing::SyntheticRetargetCase* sample_;
 };
 testing::SyntheticRetargetCase* RetargetSynthetic::sample_ = nullptr;
+
+// A target lacking smile_R but having smile_L (the synthetic face is symmetric): the mirror image
+// of smile_L is kept under smile_R's name, is smile_R, and lowers the face's error; report.json
+// says what it mirrors. Without mirror_shapes nothing is added (strategy none).
+TEST_F(RetargetSynthetic, AMissingCounterpartComesBackAsTheMirrorImage) {
+  RetargetCase c = sample_->c;
+  Rig lacking;
+  lacking.neutral = c.target.neutral;
+  lacking.regions = c.target.regions;
+  for (int k = 0; k < c.target.num_shapes(); ++k)
+    if (c.target.shape_names[static_cast<size_t>(k)] != "smile_R")
+      lacking.add_shape_delta(c.target.shape_names[static_cast<size_t>(k)],
+                              c.target.deltas[static_cast<size_t>(k)], "test");
+  const Positions smile_r = c.target.deltas[static_cast<size_t>(c.target.find_shape("smile_R"))];
+  c.target = lacking;
+  RetargetOptions o;
+  o.strategy = SupplementalStrategy::None;
+  const RetargetResult r = retarget(c, o);
+  ASSERT_EQ(r.added.size(), 1u);
+  EXPECT_EQ(r.added[0].name, "smile_R");
+  EXPECT_EQ(r.added[0].mirror_of, "smile_L");
+  EXPECT_EQ(r.added[0].region, "lower");
+  const Positions& kept = r.target.deltas[static_cast<size_t>(r.target.find_shape("smile_R"))];
+  EXPECT_LT((kept - smile_r).norm(), 1e-3 * smile_r.norm());
+  EXPECT_LT(summarize(r, ErrorKind::SurfaceFinal).mean, 0.9 * summarize(r, ErrorKind::SurfaceBase).mean);
+  const auto report = nlohmann::json::parse(retarget_report_json(r, o));
+  EXPECT_EQ(report["added_shapes"][0]["mirror_of"], "smile_L");
+  EXPECT_FALSE(report["added_shapes"][0].contains("frame"));
+
+  o.mirror_shapes = false;
+  EXPECT_TRUE(retarget(c, o).added.empty());
+}
 
 TEST_F(RetargetSynthetic, PerFrameFlagsTheMissingPeaksAndHalvesTheirMarkerError) {
   const RetargetResult r = retarget(sample_->c, paper_options());
