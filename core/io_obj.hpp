@@ -1,4 +1,4 @@
-// Wavefront OBJ: read through tinyobjloader (double precision), write exactly.
+// Wavefront OBJ: read in one pass (numbers correctly rounded), write exactly.
 #pragma once
 
 #include <filesystem>

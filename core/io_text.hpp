@@ -16,6 +16,9 @@ std::string file_line(const std::filesystem::path& path, int line);
 // "inf" so that callers can report them as non-finite rather than as unparsable. Returns false
 // on anything else.
 bool parse_double(std::string_view token, double& value);
+// The number at the start of [first, last), as parse_double reads it; returns where it ends, or
+// null when there is none (a reader then checks what follows).
+const char* parse_double_prefix(const char* first, const char* last, double& value);
 
 // Parses the whole of `token` as an int. Returns false on anything else (overflow included).
 bool parse_int(std::string_view token, int& value);
