@@ -4,7 +4,6 @@
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
-find_package(tinyobjloader REQUIRED CONFIG)
 find_package(TinyGLTF REQUIRED CONFIG)
 find_package(assimp REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)

@@ -4,10 +4,7 @@ add_library(facegraph_core STATIC ${FACEGRAPH_CORE_SOURCES})
 target_include_directories(facegraph_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(facegraph_core
   PUBLIC Eigen3::Eigen
-  PRIVATE TBB::tbb tinyobjloader::tinyobjloader_double TinyGLTF::TinyGLTF assimp::assimp
+  PRIVATE TBB::tbb TinyGLTF::TinyGLTF assimp::assimp
           nlohmann_json::nlohmann_json OpenSubdiv::osdCPU facegraph_warnings)
 facegraph_precompile_headers(facegraph_core <Eigen/Core> <nlohmann/json.hpp> <limits>
                              ${FACEGRAPH_STD_HEADERS})
-# tiny_obj_loader.h must see the same real type as Debian's libtinyobjloader_double.so.
-set_source_files_properties(${FACEGRAPH_CORE_SOURCES} PROPERTIES
-  COMPILE_DEFINITIONS TINYOBJLOADER_USE_DOUBLE)

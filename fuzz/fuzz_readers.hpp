@@ -72,8 +72,8 @@ inline void read_case_json_input(const uint8_t* data, size_t size) {
   expect_input_error_or_success([&] { read_regions_json(path); });
 }
 
-// read_obj (our exact-number pass and the tinyobjloader wrapper that must agree with it). A mesh
-// that reads must write and read back unchanged.
+// read_obj (one pass: exact numbers, faces with their line numbers). A mesh that reads must write
+// and read back unchanged.
 inline void read_obj_input(const uint8_t* data, size_t size) {
   Mesh mesh;
   try {
