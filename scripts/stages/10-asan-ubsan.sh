@@ -17,9 +17,12 @@ cmake --build "$asan" --target facegraph "${folders[@]/#/tests_}" --parallel "$j
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:${UBSAN_OPTIONS:-}"
 export ASAN_SYMBOLIZER_PATH="${ASAN_SYMBOLIZER_PATH:-$(command -v llvm-symbolizer-14 || true)}"
-# 8 of the Release run's 100 random cancellations: a round of the supplemental preset (dense
-# per_frame since issue 13) takes about 18 s under ASan (20 rounds: 366 s, the stage's longest test).
-export FACEGRAPH_CANCEL_ROUNDS="${FACEGRAPH_CANCEL_ROUNDS:-8}"
+# The reliability tests' repeats are lowered here; the Release stage runs them in full. ASan makes
+# a round several times slower, and these tests were the stage's tail (8 cancellation rounds 80 s,
+# 30 kills 71 s): 5 random cancellations of the Release run's 100 (a round of the supplemental
+# preset takes about 10 s under ASan), 10 SIGKILLs of its 30.
+export FACEGRAPH_CANCEL_ROUNDS="${FACEGRAPH_CANCEL_ROUNDS:-5}"
+export FACEGRAPH_CRASH_KILLS="${FACEGRAPH_CRASH_KILLS:-10}"
 # Only the tests of the folders built above (other folders' test programs are not built here and
 # would show up as *_NOT_BUILT).
 ctest --test-dir "$asan" --output-on-failure --parallel "$jobs" -LE 'data|fuzz' -E '_NOT_BUILT$'

@@ -150,7 +150,11 @@ TEST_P(GraphThreadsTest, ConcurrentEditAndEvaluateAgree) {
   std::thread worker([&] {
     while (!stop) {
       const EvalResult r = evaluator.evaluate(graph.plug("W.out"));
-      EXPECT_TRUE(r.ok() || r.cancelled) << r.error;
+      // The rewire below is two edits: an evaluation that starts between them sees W.in unwired,
+      // and that error is the right answer for that state (seen under ASan, where runs are slow).
+      const bool between_rewire_edits =
+          r.error.find("W.in: input is not connected") != std::string::npos;
+      EXPECT_TRUE(r.ok() || r.cancelled || between_rewire_edits) << r.error;
       ++finished;
     }
   });

@@ -18,6 +18,7 @@
 #include "tests/core/temp_folder.hpp"
 #include "tests/nodes/sample_graph.hpp"
 #include "tests/reliability/program.hpp"
+#include "tests/reliability/repeat_count.hpp"
 
 namespace fg {
 namespace {
@@ -28,7 +29,8 @@ using testing::is_temporary_name;
 using testing::snapshot;
 
 const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new testing::SampleCaseCleanup);
-constexpr int kKills = 30;
+// 30 kills; FACEGRAPH_CRASH_KILLS lowers it for the sanitizer stage.
+const int kKills = testing::repeat_count("FACEGRAPH_CRASH_KILLS", 30);
 
 std::string export_graph() {
   const fs::path sample = testing::sample_root() / "out" / "sample";
