@@ -67,8 +67,7 @@ const std::vector<Variant>& variants() {
       {"mocap base", true, [](RetargetOptions& o) { o = base_options(); }},
       {"mocap paper", true, [](RetargetOptions& o) { o = fg::paper_options(); }},
       {"mocap default", true, [](RetargetOptions&) {}},
-      {"mocap greedy", true,
-       [](RetargetOptions& o) { o.strategy = SupplementalStrategy::Greedy; }},
+      {"mocap greedy", true, [](RetargetOptions& o) { o.strategy = SupplementalStrategy::Greedy; }},
       {"mocap greedy no mirror", true,
        [](RetargetOptions& o) {
          o.strategy = SupplementalStrategy::Greedy;
@@ -127,8 +126,8 @@ Row run(const fg::RetargetCase& c, RetargetOptions o, const fg::testing::IctPair
   const auto start = std::chrono::steady_clock::now();
   const RetargetResult r = fg::retarget(c, o);
   Row row;
-  row.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-               .count();
+  row.ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   row.rms = mean_surface(r);
   row.added = r.added.size();
   for (const fg::AddedShape& a : r.added)
@@ -183,8 +182,8 @@ int main(int argc, char** argv) {
               "/base", "/oracle", "worse", "new", "rho", "ms", "heldout", "/base");
   for (std::uint64_t seed : seeds) {
     const fg::testing::IctPair p = fg::testing::make_ict_pair(seed);
-    const fg::RetargetResult oracle = fg::retarget(fg::testing::ict_pair_oracle_case(p),
-                                                   base_options());
+    const fg::RetargetResult oracle =
+        fg::retarget(fg::testing::ict_pair_oracle_case(p), base_options());
     const double oracle_rms = mean_surface(oracle);
     RetargetOptions bo = base_options();
     const RetargetResult mesh_base = fg::retarget(p.mesh, bo);
@@ -209,7 +208,8 @@ int main(int argc, char** argv) {
     }
     int oracle_worse = 0;
     for (size_t f = 0; f < oracle.frames.size(); ++f)
-      oracle_worse += oracle.frames[f].surface_final->rms > 1.05 * mesh_base.frames[f].surface_final->rms;
+      oracle_worse +=
+          oracle.frames[f].surface_final->rms > 1.05 * mesh_base.frames[f].surface_final->rms;
     std::printf("%-8s %-24s %9.5f %7.3f %7.3f %6d\n", "", "oracle", oracle_rms,
                 oracle_rms / mean_surface(mesh_base), 1.0, oracle_worse);
     std::fflush(stdout);

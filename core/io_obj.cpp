@@ -11,7 +11,9 @@
 namespace fg {
 namespace {
 
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+bool is_blank(char c) {
+  return c == ' ' || c == '\t' || c == '\r';
+}
 
 // One pass over the text: positions parsed correctly rounded with from_chars (so max_digits10
 // text round-trips), faces as written (a corner's vertex index is the number before its first
@@ -78,8 +80,7 @@ ObjScan scan_obj_text(std::string_view text, const std::filesystem::path& path) 
         while (digits_end < end && *digits_end != '/' && !is_blank(*digits_end) &&
                *digits_end != '\n')
           ++digits_end;
-        if (!parse_int(std::string_view(p, static_cast<size_t>(digits_end - p)), raw) ||
-            raw == 0) {
+        if (!parse_int(std::string_view(p, static_cast<size_t>(digits_end - p)), raw) || raw == 0) {
           throw InputError(file_line(path, line_number) +
                            ": unparsable face (a vertex index is 0 or not a number)");
         }

@@ -62,7 +62,8 @@ const char* parse_decimal_fast(const char* p, const char* last, double& value) {
 
 bool parse_double(std::string_view token, double& value) {
   if (token.empty()) return false;
-  return parse_double_prefix(token.data(), token.data() + token.size(), value) == token.data() + token.size();
+  return parse_double_prefix(token.data(), token.data() + token.size(), value) ==
+         token.data() + token.size();
 }
 
 const char* parse_double_prefix(const char* first, const char* last, double& value) {

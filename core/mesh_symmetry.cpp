@@ -42,8 +42,8 @@ double median(std::vector<double> values) {
 Plane refit(const Positions& P, const Positions& V, const SurfaceCorrespondence& c,
             const Plane& previous) {
   const Positions S = c.interpolate(V);
-  const double trim = 3.0 * median(std::vector<double>(c.distance.data(),
-                                                       c.distance.data() + c.distance.size()));
+  const double trim =
+      3.0 * median(std::vector<double>(c.distance.data(), c.distance.data() + c.distance.size()));
   Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
   std::vector<Eigen::Index> kept;
   for (Eigen::Index i = 0; i < P.rows(); ++i) {
@@ -112,8 +112,7 @@ MeshSymmetry find_mesh_symmetry(const Mesh& neutral, int iterations) {
       best = plane;
     }
   }
-  SurfaceCorrespondence best_match =
-      surface.find(reflect_points(sample, best));
+  SurfaceCorrespondence best_match = surface.find(reflect_points(sample, best));
   double best_rms = rms(best_match.distance);
   for (int it = 0; it < iterations; ++it) {
     const Plane next = refit(sample, V, best_match, best);
@@ -147,10 +146,18 @@ Positions mirror_field(const MeshSymmetry& symmetry, const Positions& field) {
 
 namespace {
 
-bool is_separator(char c) { return c == '_' || c == '.' || c == '-' || c == ' ' || c == ':'; }
-bool is_upper(char c) { return std::isupper(static_cast<unsigned char>(c)) != 0; }
-bool is_lower(char c) { return std::islower(static_cast<unsigned char>(c)) != 0; }
-bool is_digit(char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; }
+bool is_separator(char c) {
+  return c == '_' || c == '.' || c == '-' || c == ' ' || c == ':';
+}
+bool is_upper(char c) {
+  return std::isupper(static_cast<unsigned char>(c)) != 0;
+}
+bool is_lower(char c) {
+  return std::islower(static_cast<unsigned char>(c)) != 0;
+}
+bool is_digit(char c) {
+  return std::isdigit(static_cast<unsigned char>(c)) != 0;
+}
 
 std::string lowered(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -180,8 +187,8 @@ std::string mirrored_shape_name(const std::string& name) {
     }
   };
   // Whole words: Left / Right at a separator, a camel-case hump or an end.
-  for (const auto& [word, other] : std::array<std::pair<const char*, const char*>, 2>{
-           {{"left", "right"}, {"right", "left"}}}) {
+  for (const auto& [word, other] :
+       std::array<std::pair<const char*, const char*>, 2>{{{"left", "right"}, {"right", "left"}}}) {
     const size_t len = std::char_traits<char>::length(word);
     for (size_t pos = lower.find(word); pos != std::string::npos; pos = lower.find(word, pos + 1)) {
       const size_t end = pos + len;
@@ -200,10 +207,12 @@ std::string mirrored_shape_name(const std::string& name) {
     if (flat != 'l' && flat != 'r') continue;
     const bool before = pos == 0 || is_separator(name[pos - 1]);
     const bool after = pos + 1 == name.size() || is_separator(name[pos + 1]);
-    const bool camel_end = pos + 1 == name.size() && pos > 0 && is_upper(c) && is_lower(name[pos - 1]);
+    const bool camel_end =
+        pos + 1 == name.size() && pos > 0 && is_upper(c) && is_lower(name[pos - 1]);
     if ((before && after && name.size() > 1) || camel_end) {
       const char swapped = flat == 'l' ? 'r' : 'l';
-      consider(pos, 1, std::string(1, is_upper(c) ? static_cast<char>(std::toupper(swapped)) : swapped));
+      consider(pos, 1,
+               std::string(1, is_upper(c) ? static_cast<char>(std::toupper(swapped)) : swapped));
     }
   }
   if (best_pos == std::string::npos) return {};

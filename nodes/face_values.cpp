@@ -171,8 +171,12 @@ std::size_t ValueTraits<fg::nodes::ExpressionSpaces>::byte_size(
 void ValueTraits<fg::nodes::SupplementInfo>::hash(Hasher& h, const fg::nodes::SupplementInfo& s) {
   h.u64(s.added.size());
   for (const fg::AddedShape& a : s.added)
-    h.string(a.name).string(a.region).i64(a.frame).i64(a.frame_number).f64(a.residual_rms).string(
-        a.mirror_of);
+    h.string(a.name)
+        .string(a.region)
+        .i64(a.frame)
+        .i64(a.frame_number)
+        .f64(a.residual_rms)
+        .string(a.mirror_of);
   // The options a downstream solve follows (NNLS Solve fit = auto) and the report prints.
   fg::nodes::hash_options(h, fg::retarget_option_table(), s.options);
 }

@@ -40,9 +40,15 @@ TEST(ParseDouble, EqualsFromCharsBitForBit) {
     const double x = unit(rng) * std::pow(10.0, scale(rng));
     const int p = precision(rng);
     switch (i % 4) {
-      case 0: std::snprintf(buf, sizeof buf, "%.*g", p, x); break;
-      case 1: std::snprintf(buf, sizeof buf, "%.*f", p % 10, x); break;
-      case 2: std::snprintf(buf, sizeof buf, "%.*e", p, x); break;
+      case 0:
+        std::snprintf(buf, sizeof buf, "%.*g", p, x);
+        break;
+      case 1:
+        std::snprintf(buf, sizeof buf, "%.*f", p % 10, x);
+        break;
+      case 2:
+        std::snprintf(buf, sizeof buf, "%.*e", p, x);
+        break;
       default: {
         const auto [end, ec] = std::to_chars(buf, buf + sizeof buf - 1, x);
         (void)ec;
@@ -54,12 +60,45 @@ TEST(ParseDouble, EqualsFromCharsBitForBit) {
 }
 
 TEST(ParseDouble, EdgeSpellings) {
-  for (const char* token :
-       {"0", "-0", "-0.0", "+1.5", "1.", ".5", "-.5", "1e22", "1e23", "1e-22", "1e-23",
-        "9007199254740992", "9007199254740993", "123456789012345678901234567890", "0.1",
-        "1.0000000000000000000001", "4.9406564584124654e-324", "1e-400", "1e400", "inf",
-        "-inf", "nan", "", "-", "+", ".", "1e", "1e+", "e5", "1.5x", "0x1p3", "1,5", " 1",
-        "1 ", "00012.5000", "1E5", "1e+05", "-1e-05", "1e0000000000000000000001"})
+  for (const char* token : {"0",
+                            "-0",
+                            "-0.0",
+                            "+1.5",
+                            "1.",
+                            ".5",
+                            "-.5",
+                            "1e22",
+                            "1e23",
+                            "1e-22",
+                            "1e-23",
+                            "9007199254740992",
+                            "9007199254740993",
+                            "123456789012345678901234567890",
+                            "0.1",
+                            "1.0000000000000000000001",
+                            "4.9406564584124654e-324",
+                            "1e-400",
+                            "1e400",
+                            "inf",
+                            "-inf",
+                            "nan",
+                            "",
+                            "-",
+                            "+",
+                            ".",
+                            "1e",
+                            "1e+",
+                            "e5",
+                            "1.5x",
+                            "0x1p3",
+                            "1,5",
+                            " 1",
+                            "1 ",
+                            "00012.5000",
+                            "1E5",
+                            "1e+05",
+                            "-1e-05",
+                            "1e0000000000000000000001"})
     expect_same_as_from_chars(token);
 }
 

@@ -21,7 +21,9 @@ fg::Mesh symmetric_sheet() {
   return mesh;
 }
 
-int vertex(int i, int j) { return j * 21 + i; }
+int vertex(int i, int j) {
+  return j * 21 + i;
+}
 
 // A smooth bump of displacement `d` centred at vertex (i, j).
 fg::Positions bump(const fg::Mesh& mesh, int i, int j, const Eigen::RowVector3d& d) {
@@ -71,14 +73,22 @@ TEST(MeshSymmetry, AMeshWithoutFacesIsAnError) {
 
 TEST(MeshSymmetry, MirroredNamesFollowTheSideConventions) {
   const std::pair<const char*, const char*> cases[] = {
-      {"eyeBlink_L", "eyeBlink_R"},     {"eyeBlink_R", "eyeBlink_L"},
-      {"browDownLeft", "browDownRight"}, {"jawLeft", "jawRight"},
-      {"mouthRight", "mouthLeft"},       {"L_cheek", "R_cheek"},
-      {"left_brow", "right_brow"},       {"LEFT_EYE", "RIGHT_EYE"},
-      {"brow.L", "brow.R"},              {"eyeBlinkL", "eyeBlinkR"},
-      {"Lip_L", "Lip_R"},                {"smile_l", "smile_r"},
-      {"jawOpen", ""},                   {"cleft", ""},
-      {"mouthRollLower", ""},            {"r", ""},
+      {"eyeBlink_L", "eyeBlink_R"},
+      {"eyeBlink_R", "eyeBlink_L"},
+      {"browDownLeft", "browDownRight"},
+      {"jawLeft", "jawRight"},
+      {"mouthRight", "mouthLeft"},
+      {"L_cheek", "R_cheek"},
+      {"left_brow", "right_brow"},
+      {"LEFT_EYE", "RIGHT_EYE"},
+      {"brow.L", "brow.R"},
+      {"eyeBlinkL", "eyeBlinkR"},
+      {"Lip_L", "Lip_R"},
+      {"smile_l", "smile_r"},
+      {"jawOpen", ""},
+      {"cleft", ""},
+      {"mouthRollLower", ""},
+      {"r", ""},
       {"leftEyeWide", "rightEyeWide"},
   };
   for (const auto& [name, mirrored] : cases)

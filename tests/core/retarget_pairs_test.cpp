@@ -88,8 +88,11 @@ TEST_P(RetargetPairs, KeptMirrorImagesAreShapesTheTargetLacks) {
     const int truth = p.oracle_target.find_shape(a.name);
     ASSERT_GE(truth, 0) << a.name;
     const Positions& t = p.oracle_target.deltas[static_cast<size_t>(truth)];
-    EXPECT_LT((result.target.deltas[static_cast<size_t>(result.target.find_shape(a.name))] - t)
-                      .norm() / t.norm(), 0.05) << a.name;
+    EXPECT_LT(
+        (result.target.deltas[static_cast<size_t>(result.target.find_shape(a.name))] - t).norm() /
+            t.norm(),
+        0.05)
+        << a.name;
   }
   EXPECT_GT(mirrors, 0);
 }

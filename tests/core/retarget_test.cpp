@@ -61,7 +61,8 @@ TEST_F(RetargetSynthetic, AMissingCounterpartComesBackAsTheMirrorImage) {
   EXPECT_EQ(r.added[0].region, "lower");
   const Positions& kept = r.target.deltas[static_cast<size_t>(r.target.find_shape("smile_R"))];
   EXPECT_LT((kept - smile_r).norm(), 1e-3 * smile_r.norm());
-  EXPECT_LT(summarize(r, ErrorKind::SurfaceFinal).mean, 0.9 * summarize(r, ErrorKind::SurfaceBase).mean);
+  EXPECT_LT(summarize(r, ErrorKind::SurfaceFinal).mean,
+            0.9 * summarize(r, ErrorKind::SurfaceBase).mean);
   const auto report = nlohmann::json::parse(retarget_report_json(r, o));
   EXPECT_EQ(report["added_shapes"][0]["mirror_of"], "smile_L");
   EXPECT_FALSE(report["added_shapes"][0].contains("frame"));

@@ -20,8 +20,8 @@
 #include "graph/evaluator.hpp"
 #include "graph/executor.hpp"
 #include "tests/core/temp_folder.hpp"
-#include "tests/reliability/repeat_count.hpp"
 #include "tests/nodes/sample_graph.hpp"
+#include "tests/reliability/repeat_count.hpp"
 
 namespace fg {
 namespace {
@@ -46,7 +46,9 @@ class SmallSampleCleanup : public ::testing::Environment {
 const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new SmallSampleCleanup);
 // 100 rounds; FACEGRAPH_CANCEL_ROUNDS lowers it for the sanitizer stage (ASan makes a round 5x
 // slower).
-int cancellation_rounds() { return testing::repeat_count("FACEGRAPH_CANCEL_ROUNDS", 100); }
+int cancellation_rounds() {
+  return testing::repeat_count("FACEGRAPH_CANCEL_ROUNDS", 100);
+}
 const std::vector<std::string> kValues = {"BaseSolve.weights", "Sculpt.target",
                                           "FinalSolve.weights", "Report.report"};
 const std::vector<std::string> kExports = {"ExportRig", "ExportShapes", "ExportWeights",
