@@ -182,6 +182,12 @@ void check_input_file(const std::filesystem::path& path) {
 }
 
 std::string read_file(const std::filesystem::path& path) {
+  std::string content;
+  read_file_into(path, content);
+  return content;
+}
+
+void read_file_into(const std::filesystem::path& path, std::string& content) {
   // O_NONBLOCK: opening a FIFO must not wait for a writer; the checks run on the opened file.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) throw_missing(path, errno);
@@ -192,7 +198,7 @@ std::string read_file(const std::filesystem::path& path) {
   struct stat st {};
   if (::fstat(fd, &st) != 0) throw_missing(path, errno);
   check_input_stat(path, st);
-  std::string content(static_cast<size_t>(st.st_size), '\0');
+  content.resize(static_cast<size_t>(st.st_size));
   size_t done = 0;
   while (done < content.size()) {
     const ssize_t got = ::read(fd, content.data() + done, content.size() - done);
@@ -202,7 +208,6 @@ std::string read_file(const std::filesystem::path& path) {
     done += static_cast<size_t>(got);
   }
   content.resize(done);
-  return content;
 }
 
 }  // namespace fg

@@ -49,5 +49,8 @@ void check_input_file(const std::filesystem::path& path);
 // Reads a whole file after check_input_file's checks (made on the opened file, so it cannot be
 // swapped in between); throws InputError naming `path` if it is missing, unreadable or refused.
 std::string read_file(const std::filesystem::path& path);
+// The same into `content`, reusing its capacity: a reader of many files keeps one buffer, where a
+// fresh one costs a page fault per 4 KB (about 2 ms per MB on the 2-core VMs; more than parsing).
+void read_file_into(const std::filesystem::path& path, std::string& content);
 
 }  // namespace fg

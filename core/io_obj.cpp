@@ -28,8 +28,13 @@ struct ObjScan {
   std::vector<int> face_lines;       // #F 1-based line numbers
 };
 
-ObjScan scan_obj_text(std::string_view text, const std::filesystem::path& path) {
-  ObjScan scan;
+// Fills `scan` (cleared first; its capacity is kept, see read_obj).
+void scan_obj_text(std::string_view text, const std::filesystem::path& path, ObjScan& scan) {
+  scan.coordinates.clear();
+  scan.face_sizes.clear();
+  scan.corners.clear();
+  scan.vertices_before.clear();
+  scan.face_lines.clear();
   scan.coordinates.reserve(text.size() / 12);
   int line_number = 0;
   const char* p = text.data();
@@ -100,14 +105,32 @@ ObjScan scan_obj_text(std::string_view text, const std::filesystem::path& path) 
     const void* newline = std::memchr(p, '\n', static_cast<size_t>(end - p));
     p = newline ? static_cast<const char*>(newline) + 1 : end;
   }
-  return scan;
 }
 
 }  // namespace
 
+// The text and the scan of the last file this thread read, kept for the next one: the memory a
+// read takes is then only the mesh's own, where fresh buffers every time cost more in page faults
+// than the parsing itself (an ICT frame: 4.7 ms against 0.75 ms). Buffers past kKeptBytes are
+// released after use, so one giant file does not pin its memory.
+constexpr size_t kKeptBytes = size_t{64} << 20;
+struct ObjScratch {
+  std::string text;
+  ObjScan scan;
+  void release_if_large() {
+    if (text.capacity() > kKeptBytes) *this = ObjScratch{};
+  }
+};
+
 Mesh read_obj(const std::filesystem::path& path) {
-  const std::string text = read_file(path);
-  ObjScan scan = scan_obj_text(text, path);
+  thread_local ObjScratch scratch;
+  struct Release {
+    ~Release() { scratch.release_if_large(); }
+  } release;
+  read_file_into(path, scratch.text);
+  const std::string& text = scratch.text;
+  ObjScan& scan = scratch.scan;
+  scan_obj_text(text, path, scan);
   const auto vertex_count = static_cast<int>(scan.coordinates.size() / 3);
   if (vertex_count == 0) {
     // A binary file (a .glb or .fbx under the wrong name) has no 'v' lines either: say so.
@@ -131,8 +154,8 @@ Mesh read_obj(const std::filesystem::path& path) {
 
   Mesh mesh;
   mesh.V = Eigen::Map<const Positions>(scan.coordinates.data(), vertex_count, 3);
-  mesh.face_sizes = std::move(scan.face_sizes);
-  mesh.face_vertices = std::move(scan.corners);
+  mesh.face_sizes = scan.face_sizes;
+  mesh.face_vertices = scan.corners;
   return mesh;
 }
 
