@@ -10,6 +10,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/io_gltf.hpp"
+#include "core/io_text.hpp"
 
 namespace fg {
 namespace {
@@ -255,9 +256,14 @@ Rig rig_from_model(const tinygltf::Model& model, int mesh_index, const fs::path&
       throw InputError(where + ": " + std::to_string(corners.size()) +
                        " indices is not a whole number of triangles");
     for (size_t c = 0; c < corners.size(); ++c) {
-      if (corners[c] < 0 || corners[c] >= vertex_count)
-        throw InputError(where + ": index " + std::to_string(static_cast<long long>(corners[c])) +
-                         " out of range (" + std::to_string(vertex_count) + " vertices)");
+      // Indices are read as numbers of any component type: a float accessor can hold 1.5 or
+      // -5e20, which no integer cast may see (found by fuzz_gltf).
+      if (!(corners[c] >= 0 && corners[c] < vertex_count) || corners[c] != std::floor(corners[c])) {
+        std::string index;
+        append_double(index, corners[c]);
+        throw InputError(where + ": index " + index + " out of range (" +
+                         std::to_string(vertex_count) + " vertices)");
+      }
       if (c % 3 == 0) rig.neutral.face_sizes.push_back(3);
       rig.neutral.face_vertices.push_back(offset + static_cast<int>(corners[c]));
     }
