@@ -8,6 +8,7 @@
 
 #include <filesystem>
 
+#include "core/io_animation.hpp"
 #include "core/io_gltf.hpp"
 #include "core/io_obj.hpp"
 #include "core/io_rig.hpp"
@@ -71,6 +72,36 @@ void BM_ReadIctRigGlb(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(fg::read_gltf_rig(scratch("rig.glb")));
 }
 BENCHMARK(BM_ReadIctRigGlb)->Unit(benchmark::kMillisecond);
+
+// An OBJ sequence as a shot is read (issue 18's goal: ≥ 600 MB/s on 2 cores, page cache warm):
+// 120 frames of the ICT face, each the neutral plus one of its expressions (about 55 MB), on
+// `threads` TBB threads; bytes per second counts the files' bytes.
+void BM_ReadIctObjSequence(benchmark::State& state) {
+  if (!have_ict(state)) return;
+  const fs::path folder = scratch("sequence");
+  static bool written = false;
+  if (!written) {
+    const fg::Rig rig =
+        fg::read_rig_obj_folder(kIct / "generic_neutral_mesh.obj", kIct / "expressions");
+    fg::Animation shot;
+    shot.kind = fg::Animation::Kind::FullMesh;
+    for (int f = 0; f < 120; ++f) {
+      shot.frame_numbers.push_back(f + 1);
+      shot.frames.push_back(rig.shape_positions(f % rig.num_shapes()));
+    }
+    fs::remove_all(folder);
+    fg::write_obj_sequence(folder, rig.neutral, shot);
+    written = true;
+  }
+  std::int64_t bytes = 0;
+  for (const auto& entry : fs::directory_iterator(folder))
+    bytes += static_cast<std::int64_t>(entry.file_size());
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                              static_cast<size_t>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(fg::read_obj_sequence(folder));
+  state.SetBytesProcessed(state.iterations() * bytes);
+}
+BENCHMARK(BM_ReadIctObjSequence)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
