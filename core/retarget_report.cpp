@@ -168,6 +168,7 @@ std::string retarget_summary_table(const RetargetResult& r) {
   for (size_t i = 0; i < r.added.size() && i < 8; ++i) {
     out += i ? ", " : ": ";
     out += r.added[i].name;
+    if (!r.added[i].mirror_of.empty()) out += " (mirror of " + r.added[i].mirror_of + ")";
   }
   if (r.added.size() > 8) out += ", ...";
   out += "\n";

@@ -66,6 +66,7 @@ TEST_F(RetargetSynthetic, AMissingCounterpartComesBackAsTheMirrorImage) {
   const auto report = nlohmann::json::parse(retarget_report_json(r, o));
   EXPECT_EQ(report["added_shapes"][0]["mirror_of"], "smile_L");
   EXPECT_FALSE(report["added_shapes"][0].contains("frame"));
+  EXPECT_NE(retarget_summary_table(r).find("smile_R (mirror of smile_L)"), std::string::npos);
 
   o.mirror_shapes = false;
   EXPECT_TRUE(retarget(c, o).added.empty());
