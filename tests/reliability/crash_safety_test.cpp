@@ -9,6 +9,7 @@
 // processes' temporaries, core/atomic_file.cpp and core/output_set.cpp).
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/wait.h>
 
 #include <chrono>
 #include <random>
@@ -90,8 +91,13 @@ TEST(CrashSafety, SigkillDuringExportLeavesThePreviousOutputsIntact) {
     if (i % 2 == 0) {
       // Wait for the first temporary file (the export has begun), then a few milliseconds more.
       const Clock::time_point deadline = Clock::now() + std::chrono::seconds(30);
-      while (!any_temporary_file(out) && Clock::now() < deadline &&
-             ::waitpid(pid, nullptr, WNOHANG) == 0)
+      // WNOWAIT: a run that ends first stays a zombie, so the kill below still aims at our child.
+      auto running = [pid] {
+        siginfo_t info{};
+        return ::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+               info.si_pid == 0;
+      };
+      while (!any_temporary_file(out) && Clock::now() < deadline && running())
         std::this_thread::sleep_for(std::chrono::microseconds(200));
       std::this_thread::sleep_for(
           std::chrono::microseconds(std::uniform_int_distribution<int>(0, 20000)(random)));
