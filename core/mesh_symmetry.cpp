@@ -233,10 +233,11 @@ std::vector<MirrorCandidate> missing_mirror_shapes(const Rig& rig, const MeshSym
     for (int j = 0; j < rig.num_shapes() && !present; ++j)
       present = (image - rig.deltas[static_cast<size_t>(j)]).norm() <= same_fraction * size;
     if (present) continue;
-    std::string name = named.empty() ? rig.shape_names[static_cast<size_t>(k)] + "_mirror" : named;
-    for (int n = 2; rig.find_shape(name) >= 0; ++n)
-      name = (named.empty() ? rig.shape_names[static_cast<size_t>(k)] + "_mirror" : named) + "_" +
-             std::to_string(n);
+    // A side-named image's name is free (checked above); "<name>_mirror" may not be.
+    const std::string base =
+        named.empty() ? rig.shape_names[static_cast<size_t>(k)] + "_mirror" : named;
+    std::string name = base;
+    for (int n = 2; rig.find_shape(name) >= 0; ++n) name = base + "_" + std::to_string(n);
     out.push_back({k, std::move(name), std::move(image)});
   }
   return out;

@@ -186,7 +186,8 @@ struct Sculpting {
     std::string name = base_name;
     for (int n = 2; out.target.find_shape(name) >= 0; ++n)
       name = base_name + "_" + std::to_string(n);
-    append_to_rigs(name, delta, twin);
+    append_to_rigs(name, delta, twin,
+                   shape_regions_of(twin, m.marker_vertices, m.regions, o.shared_region_fraction));
 
     AddedShape added;
     added.name = name;
@@ -198,13 +199,14 @@ struct Sculpting {
     out.added.push_back(added);
   }
 
-  void append_to_rigs(const std::string& name, const Positions& delta, const Positions& twin) {
+  // `regions`: shape_regions_of the twin, by marker energy, as every later solve (NNLS Solve)
+  // assigns it: a shell shape stays in its region, a mix of the rig's shapes may reach the next
+  // one.
+  void append_to_rigs(const std::string& name, const Positions& delta, const Positions& twin,
+                      std::vector<int> regions) {
     out.target.add_shape_delta(name, delta, "supplemental shape");
     out.deformed.add_shape_delta(name, twin, "supplemental shape");
-    // By marker energy, as every later solve (NNLS Solve) assigns it: a shell shape stays in its
-    // region, a mix of the rig's shapes may reach the next one.
-    out.shape_regions.push_back(
-        shape_regions_of(twin, m.marker_vertices, m.regions, o.shared_region_fraction));
+    out.shape_regions.push_back(std::move(regions));
   }
 
   // The mirror images of the rig's shapes that it lacks (missing_mirror_shapes), each kept only
@@ -222,7 +224,8 @@ struct Sculpting {
     struct Scored {
       size_t candidate;
       Positions twin;
-      Eigen::VectorXd column;  // #3M masked marker column
+      std::vector<int> regions;  // shape_regions_of the twin
+      Eigen::VectorXd column;    // #3M masked marker column
       double error;
     };
     Eigen::MatrixXd B = marker_basis(out.deformed, m.marker_vertices, m.regions, out.shape_regions);
@@ -242,18 +245,15 @@ struct Sculpting {
     for (size_t i = 0; i < candidates.size(); ++i) {
       Positions twin =
           warp_delta(m.warp, out.target.neutral.V, out.deformed.neutral.V, candidates[i].delta);
-      const std::vector<int> regions =
+      std::vector<int> regions =
           shape_regions_of(twin, m.marker_vertices, m.regions, o.shared_region_fraction);
-      Eigen::VectorXd column = Eigen::VectorXd::Zero(B.rows());
-      for (int r : regions)
-        for (int mk : m.regions.markers[static_cast<size_t>(r)])
-          column.segment<3>(3 * mk) =
-              twin.row(m.marker_vertices[static_cast<size_t>(mk)]).transpose();
+      Eigen::VectorXd column = marker_basis_column(twin, m.marker_vertices, m.regions, &regions);
       if (!(column.squaredNorm() > 0)) continue;  // moves no marker: nothing could judge it
       std::vector<std::string> trial_names = names;
       trial_names.push_back(candidates[i].name);
       const double error = held_out_error(with_column(B, column), trial_names);
-      if (error < current) scored.push_back({i, std::move(twin), std::move(column), error});
+      if (error < current)
+        scored.push_back({i, std::move(twin), std::move(regions), std::move(column), error});
     }
     std::sort(scored.begin(), scored.end(),
               [](const Scored& a, const Scored& b) { return a.error < b.error; });
@@ -267,7 +267,7 @@ struct Sculpting {
       current = error;
       B = std::move(trial);
       names = std::move(trial_names);
-      append_to_rigs(candidate.name, candidate.delta, c.twin);
+      append_to_rigs(candidate.name, candidate.delta, c.twin, c.regions);
       AddedShape added;
       added.name = candidate.name;
       added.mirror_of = out.target.shape_names[static_cast<size_t>(candidate.source_shape)];

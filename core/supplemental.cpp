@@ -96,22 +96,28 @@ std::vector<std::vector<int>> assign_shapes_to_regions(const Rig& rig,
 Eigen::MatrixXd marker_basis(const Rig& rig, const std::vector<int>& marker_vertices,
                              const MarkerRegions& regions,
                              const std::vector<std::vector<int>>& shape_regions) {
-  const int M = static_cast<int>(marker_vertices.size());
-  Eigen::MatrixXd B(3 * M, rig.num_shapes());
-  for (int k = 0; k < rig.num_shapes(); ++k) {
-    const Positions& delta = rig.deltas[static_cast<size_t>(k)];
-    for (int m = 0; m < M; ++m) {
-      bool inside = shape_regions.empty();
-      if (!inside) {
-        const auto& mine = shape_regions[static_cast<size_t>(k)];
-        inside = std::find(mine.begin(), mine.end(),
-                           regions.marker_region[static_cast<size_t>(m)]) != mine.end();
-      }
-      for (int a = 0; a < 3; ++a)
-        B(3 * m + a, k) = inside ? delta(marker_vertices[static_cast<size_t>(m)], a) : 0.0;
-    }
-  }
+  Eigen::MatrixXd B(3 * static_cast<Eigen::Index>(marker_vertices.size()), rig.num_shapes());
+  for (int k = 0; k < rig.num_shapes(); ++k)
+    B.col(k) = marker_basis_column(
+        rig.deltas[static_cast<size_t>(k)], marker_vertices, regions,
+        shape_regions.empty() ? nullptr : &shape_regions[static_cast<size_t>(k)]);
   return B;
+}
+
+Eigen::VectorXd marker_basis_column(const Positions& delta, const std::vector<int>& marker_vertices,
+                                    const MarkerRegions& regions,
+                                    const std::vector<int>* regions_of_shape) {
+  const int M = static_cast<int>(marker_vertices.size());
+  Eigen::VectorXd column(3 * M);
+  for (int m = 0; m < M; ++m) {
+    const bool inside =
+        !regions_of_shape ||
+        std::find(regions_of_shape->begin(), regions_of_shape->end(),
+                  regions.marker_region[static_cast<size_t>(m)]) != regions_of_shape->end();
+    for (int a = 0; a < 3; ++a)
+      column(3 * m + a) = inside ? delta(marker_vertices[static_cast<size_t>(m)], a) : 0.0;
+  }
+  return column;
 }
 
 Eigen::MatrixXd marker_delta_columns(const std::vector<Positions>& frame_markers,
@@ -310,9 +316,11 @@ Positions target_delta_field(const Rig& target, const Rig& deformed, const std::
     if (B.col(j).squaredNorm() > 0) live.push_back(j);
   if (live.empty()) return field;
   Eigen::MatrixXd B_live(rows, static_cast<Eigen::Index>(live.size()));
-  for (size_t j = 0; j < live.size(); ++j) B_live.col(static_cast<Eigen::Index>(j)) = B.col(live[j]);
+  for (size_t j = 0; j < live.size(); ++j)
+    B_live.col(static_cast<Eigen::Index>(j)) = B.col(live[j]);
   Eigen::VectorXd d(rows);
-  for (Eigen::Index i = 0; i < residual.rows(); ++i) d.segment<3>(3 * i) = residual.row(i).transpose();
+  for (Eigen::Index i = 0; i < residual.rows(); ++i)
+    d.segment<3>(3 * i) = residual.row(i).transpose();
   BoundedLsqOptions options;
   // Unbounded above in effect: the combination may ask for more of an expression than weight 1.
   options.upper = 1e6;

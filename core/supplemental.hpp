@@ -57,6 +57,11 @@ std::vector<std::vector<int>> assign_shapes_to_regions(const Rig& rig,
 Eigen::MatrixXd marker_basis(const Rig& rig, const std::vector<int>& marker_vertices,
                              const MarkerRegions& regions,
                              const std::vector<std::vector<int>>& shape_regions = {});
+// One column of it (#3M) for a shape's delta (#V×3): masked to `regions_of_shape` (the shape's
+// region list), or unmasked when that is null.
+Eigen::VectorXd marker_basis_column(const Positions& delta, const std::vector<int>& marker_vertices,
+                                    const MarkerRegions& regions,
+                                    const std::vector<int>* regions_of_shape);
 
 // D  #3M×#F: column f = frame_markers[f] − neutral_markers (each #M×3), the d vectors.
 Eigen::MatrixXd marker_delta_columns(const std::vector<Positions>& frame_markers,
