@@ -153,6 +153,7 @@ json manifest_json(const OutputManifest& m) {
             {"pid", m.pid},           {"command", m.command}, {"preset", m.preset},
             {"finished", m.finished}, {"entries", m.entries}, {"files", files}};
   if (!m.replacing.empty()) j["replacing"] = m.replacing;
+  if (!m.staging.empty()) j["staging"] = m.staging;
   return j;
 }
 
@@ -173,6 +174,87 @@ std::vector<std::string> normalised_entries(const fs::path& out,
   for (const std::string& n : names)
     if (outer.empty() || n.rfind(outer.back() + "/", 0) != 0) outer.push_back(n);
   return outer;
+}
+
+void write_manifest(const fs::path& out, const OutputManifest& manifest) {
+  write_file_atomically(
+      out / kRunManifestName,
+      manifest_json(manifest).dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+}
+
+// The moves of a commit whose manifest (state "committing") is written: each staged entry
+// replaces its old self, then the replaced run's entries that this one does not write again are
+// removed. An entry no longer staged was moved in already, so a commit cut short by SIGKILL is
+// finished by running this again.
+void move_entries_in(const fs::path& out, const fs::path& staging, const OutputManifest& manifest) {
+  // A file replaces its old self in one rename; a folder (or a change of kind) needs two, the
+  // old one going into the staging folder, which is removed afterwards.
+  const fs::path replaced = staging / ".replaced";
+  int n = 0;
+  for (const std::string& e : manifest.entries) {
+    const fs::path target = out / e, staged = staging / e;
+    std::error_code ec;
+    if (!fs::exists(fs::symlink_status(staged, ec))) continue;  // moved in already
+    if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
+    const bool two_steps = fs::is_directory(target) || fs::is_directory(staged);
+    if (two_steps && fs::exists(target)) {
+      fs::create_directories(replaced, ec);
+      while (fs::exists(replaced / std::to_string(n))) ++n;
+      fs::rename(target, replaced / std::to_string(n++), ec);
+      if (ec)
+        throw InputError(target.string() + ": cannot move the old output aside: " + ec.message());
+    }
+    fs::rename(staged, target, ec);
+    if (ec) throw InputError(target.string() + ": cannot move the output in: " + ec.message());
+  }
+  // The previous run's outputs that this one does not write again would otherwise pass for its.
+  const std::set<std::string> now(manifest.entries.begin(), manifest.entries.end());
+  for (const std::string& old : manifest.replacing) {
+    if (now.count(old) || !stays_inside(old) || is_bookkeeping(fs::path(old).begin()->string()))
+      continue;
+    bool nested = false;  // inside a new entry, or holding one
+    for (const std::string& e : manifest.entries)
+      nested = nested || old.rfind(e + "/", 0) == 0 || e.rfind(old + "/", 0) == 0;
+    if (nested) continue;
+    std::error_code ignored;
+    fs::remove_all(out / old, ignored);
+  }
+}
+
+void mark_complete(const fs::path& out, OutputManifest& manifest) {
+  fsync_folder(out);
+  manifest.state = "complete";
+  manifest.replacing.clear();
+  manifest.staging.clear();
+  manifest.files = files_of(out, manifest.entries);
+  write_manifest(out, manifest);
+}
+
+// Finishes the commit of a process of this host that died while moving its files in, if the
+// manifest says so and its staging folder is still there. A manifest this cannot read is left to
+// the commit, which reports it.
+void finish_interrupted_commit(const fs::path& out) {
+  const fs::path manifest_file = out / kRunManifestName;
+  if (!fs::exists(manifest_file)) return;
+  const FolderLock lock(out);
+  std::optional<OutputManifest> manifest;
+  try {
+    manifest = read_output_manifest(out);
+  } catch (const InputError&) {
+    return;
+  }
+  if (!manifest || manifest->state != "committing" || manifest->staging.empty()) return;
+  const fs::path staging = out / manifest->staging;
+  const std::string prefix = kStagingPrefix;
+  if (manifest->staging.rfind(prefix, 0) != 0 || manifest->staging.find('/') != std::string::npos ||
+      !names_dead_local_process(manifest->staging.substr(prefix.size())) ||
+      !fs::is_directory(staging))
+    return;
+  for (const std::string& e : manifest->entries)
+    if (!stays_inside(e) || is_bookkeeping(fs::path(e).begin()->string())) return;
+  const HeldSignals held;
+  move_entries_in(out, staging, *manifest);
+  mark_complete(out, *manifest);
 }
 
 }  // namespace
@@ -228,6 +310,7 @@ std::optional<OutputManifest> read_output_manifest(const fs::path& out) {
       m.files.push_back({f.at("path").get<std::string>(), f.at("bytes").get<std::uintmax_t>(),
                          f.at("mtime_ns").get<std::int64_t>()});
     if (j.contains("replacing")) m.replacing = j["replacing"].get<std::vector<std::string>>();
+    m.staging = j.value("staging", "");
     return m;
   } catch (const json::exception& e) {
     throw InputError(file.string() + ": not a facegraph run manifest (" + e.what() +
@@ -241,6 +324,7 @@ OutputSet::OutputSet(fs::path out) : out_(std::move(out)), run_id_(new_run_id())
   if (ec || !fs::is_directory(out_))
     throw InputError(out_.string() + ": cannot create the output folder" +
                      (ec ? ": " + ec.message() : std::string(" (a file is in the way)")));
+  finish_interrupted_commit(out_);
   const std::string prefix = kStagingPrefix;
   for (fs::directory_iterator it(out_, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
@@ -297,49 +381,12 @@ void OutputSet::commit(const std::vector<fs::path>& entry_paths,
   manifest.entries = entries;
   manifest.state = "committing";
   manifest.replacing.assign(owned.begin(), owned.end());
+  manifest.staging = staging_.filename().string();
   manifest.finished = utc_now("%Y-%m-%dT%H:%M:%SZ");
-  const fs::path manifest_file = out_ / kRunManifestName;
-  write_file_atomically(
-      manifest_file,
-      manifest_json(manifest).dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+  write_manifest(out_, manifest);
 
-  // A file replaces its old self in one rename; a folder (or a change of kind) needs two, the
-  // old one going into the staging folder, which is removed afterwards.
-  const fs::path replaced = staging_ / ".replaced";
-  int n = 0;
-  for (const std::string& e : entries) {
-    const fs::path target = out_ / e, staged = staging_ / e;
-    std::error_code ec;
-    if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-    const bool two_steps = fs::is_directory(target) || fs::is_directory(staged);
-    if (two_steps && fs::exists(target)) {
-      fs::create_directories(replaced, ec);
-      fs::rename(target, replaced / std::to_string(n++), ec);
-      if (ec)
-        throw InputError(target.string() + ": cannot move the old output aside: " + ec.message());
-    }
-    fs::rename(staged, target, ec);
-    if (ec) throw InputError(target.string() + ": cannot move the output in: " + ec.message());
-  }
-  // The previous run's outputs that this one does not write again would otherwise pass for its.
-  const std::set<std::string> now(entries.begin(), entries.end());
-  for (const std::string& old : owned) {
-    if (now.count(old) || !stays_inside(old) || is_bookkeeping(fs::path(old).begin()->string()))
-      continue;
-    bool nested = false;  // inside a new entry, or holding one
-    for (const std::string& e : entries)
-      nested = nested || old.rfind(e + "/", 0) == 0 || e.rfind(old + "/", 0) == 0;
-    if (nested) continue;
-    std::error_code ignored;
-    fs::remove_all(out_ / old, ignored);
-  }
-  fsync_folder(out_);
-  manifest.state = "complete";
-  manifest.replacing.clear();
-  manifest.files = files_of(out_, entries);
-  write_file_atomically(
-      manifest_file,
-      manifest_json(manifest).dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+  move_entries_in(out_, staging_, manifest);
+  mark_complete(out_, manifest);
 }
 
 }  // namespace fg

@@ -29,6 +29,7 @@ struct OutputManifest {
   std::vector<std::string> entries;       // what the run wrote: files and folders, relative
   std::vector<OutputManifestFile> files;  // every file of those entries
   std::vector<std::string> replacing;     // "committing" only: the entries being replaced
+  std::string staging;  // "committing" only: the run's staging folder (a name inside out)
 };
 
 // The manifest of `out`, or nothing if it has none; throws InputError if it is malformed.
@@ -52,8 +53,10 @@ struct OutputCommitOptions {
 
 class OutputSet {
  public:
-  // Creates `out` and the staging folder `out/.facegraph-stage-<host>-<pid>-<n>`, and removes
-  // staging folders there of this host's processes that no longer run (killed runs). Throws
+  // Creates `out` and the staging folder `out/.facegraph-stage-<host>-<pid>-<n>`. A commit that a
+  // process of this host died in (SIGKILL while moving files in: the manifest says "committing")
+  // is finished first, from its staging folder, so that the folder holds that run's whole set;
+  // then the staging folders of this host's processes that no longer run are removed. Throws
   // InputError naming `out` if it cannot be created.
   explicit OutputSet(std::filesystem::path out);
   ~OutputSet();  // removes the staging folder (what is left in it)

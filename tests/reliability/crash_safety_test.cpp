@@ -4,8 +4,9 @@
 // mid-export), half after a random delay within an uninterrupted run's duration. After every
 // kill each file under a final name in OUT is byte-identical to the previous good output (the
 // inputs do not change, so a complete new file is identical too), none is missing, the manifest
-// facegraph-run.json (whose run id changes) is complete, and the only other files are the killed
-// run's staging folder and temporaries. The next complete run removes those (this host's dead
+// facegraph-run.json (whose run id changes) is complete, or "committing" if the kill hit the moves
+// (the next OutputSet there finishes that commit), and the only other files are the killed run's
+// staging folder and temporaries. The next complete run removes those (this host's dead
 // processes' temporaries, core/atomic_file.cpp and core/output_set.cpp).
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -84,7 +85,7 @@ TEST(CrashSafety, SigkillDuringExportLeavesThePreviousOutputsIntact) {
   ASSERT_GE(good.size(), 25u);
 
   std::mt19937 random(2011);
-  int mid_export_kills = 0;
+  int mid_export_kills = 0, mid_commit_kills = 0;
   for (int i = 0; i < kKills; ++i) {
     SCOPED_TRACE("kill " + std::to_string(i));
     const pid_t pid = testing::start_program(args);
@@ -108,9 +109,12 @@ TEST(CrashSafety, SigkillDuringExportLeavesThePreviousOutputsIntact) {
     ::kill(pid, SIGKILL);
     testing::wait_program(pid);
 
+    // A kill while the files move in leaves "committing"; the next run in the folder finishes
+    // that commit first (core/output_set.hpp). Every file under a final name is already whole.
+    const std::string state = read_output_manifest(out)->state;
+    ASSERT_TRUE(state == "complete" || state == "committing") << state;
     const std::map<std::string, std::string> now = snapshot(out);
     bool temporaries = false;
-    ASSERT_EQ(read_output_manifest(out)->state, "complete");
     for (const auto& [name, bytes] : now) {
       if (is_temporary_name(name)) {
         temporaries = true;
@@ -123,10 +127,16 @@ TEST(CrashSafety, SigkillDuringExportLeavesThePreviousOutputsIntact) {
     }
     for (const auto& [name, bytes] : good) ASSERT_TRUE(now.count(name)) << name << " was lost";
     if (temporaries) ++mid_export_kills;
+    if (state == "committing") {
+      ++mid_commit_kills;
+      { const OutputSet next(out); }
+      ASSERT_EQ(read_output_manifest(out)->state, "complete") << "the next run finishes it";
+    }
   }
   // The kills must really have hit the export, or the test proves nothing.
   EXPECT_GE(mid_export_kills, kKills / 4);
   RecordProperty("mid_export_kills", mid_export_kills);
+  RecordProperty("mid_commit_kills", mid_commit_kills);
 
   // A complete run afterwards gives the same outputs and removes the killed runs' temporaries.
   ASSERT_EQ(testing::run_program(args, tmp.path()).exit_code, 0);

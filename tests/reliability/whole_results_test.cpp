@@ -256,6 +256,42 @@ TEST(WholeResults, TheSweepRemovesOnlyThisHostsDeadTemporaries) {
   EXPECT_TRUE(fs::exists(out / (".facegraph-stage-" + other_host_tag) / "rig.glb"));
 }
 
+// A run SIGKILLed while moving its files in (manifest "committing"; two entries moved, two still
+// staged) is finished by the next OutputSet in that folder, so the folder holds its whole set.
+TEST(WholeResults, ACommitKilledHalfwayIsFinishedByTheNextRun) {
+  testing::TempFolder tmp;
+  const fs::path out = tmp / "out", killed = tmp / "killed";
+  ASSERT_EQ(testing::run_program(workspace().run(out), tmp.path()).exit_code, 0);
+  ASSERT_EQ(testing::run_program(workspace().run(killed, true), tmp.path()).exit_code, 0);
+  const OutputManifest before = *read_output_manifest(out);
+
+  const pid_t dead = testing::start_program({"--version"});
+  testing::wait_program(dead);
+  OutputManifest interrupted = *read_output_manifest(killed);
+  interrupted.state = "committing";
+  interrupted.pid = dead;
+  interrupted.replacing = before.entries;
+  interrupted.staging = ".facegraph-stage-" + host_tag() + "-" + std::to_string(dead) + "-0";
+  interrupted.files.clear();
+  const fs::path staging = out / interrupted.staging;
+  fs::create_directories(staging);
+  for (const char* moved : {"report.json", "weights.csv"}) fs::rename(killed / moved, out / moved);
+  for (const char* staged : {"rig", "rig.glb"}) fs::rename(killed / staged, staging / staged);
+  json manifest = json::parse(read_file(killed / kRunManifestName));
+  manifest["state"] = interrupted.state;
+  manifest["pid"] = interrupted.pid;
+  manifest["replacing"] = interrupted.replacing;
+  manifest["staging"] = interrupted.staging;
+  manifest["files"] = json::array();
+  write_file_atomically(out / kRunManifestName, manifest.dump(2));
+  ASSERT_EQ(read_output_manifest(out)->state, "committing");
+
+  { const OutputSet next(out); }
+  EXPECT_EQ(expect_one_whole_set(out), static_cast<size_t>(kKeptShapes));
+  EXPECT_EQ(read_output_manifest(out)->run, interrupted.run);
+  EXPECT_FALSE(fs::exists(staging)) << "the finished run's staging folder is swept";
+}
+
 TEST(WholeResults, SampleRefusesAFolderItDidNotWrite) {
   testing::TempFolder tmp;
   const fs::path out = tmp / "case";
