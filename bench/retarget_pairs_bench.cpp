@@ -6,6 +6,8 @@
 //   bench_retarget_pairs --tuning        the tuning pairs instead
 //   bench_retarget_pairs --all-variants  also the research variants
 //   bench_retarget_pairs --seed N        one pair
+//   bench_retarget_pairs --per-frame     also each frame: held-out marker RMS (base, final) and
+//                                        true full-face RMS (base, final)
 //
 // Figures: full-face RMS against the truth (mean over frames of the per-frame RMS over every
 // target vertex), its ratio to the base retarget of the same source and to the oracle (the target
@@ -114,11 +116,12 @@ struct Row {
   double ms = 0;
   int worse = 0;
   size_t added = 0;
-  std::string mirrors;  // the mirror images kept, by name (and their error against the truth)
+  std::string mirrors;    // the mirror images kept, by name (and their error against the truth)
+  std::string per_frame;  // with --per-frame: frame, held-out base/final, true base/final
 };
 
 Row run(const fg::RetargetCase& c, RetargetOptions o, const fg::testing::IctPair& p, bool mocap,
-        const RetargetResult* base) {
+        const RetargetResult* base, bool per_frame) {
   if (mocap) {
     o.neutral_markers = p.mocap_neutral;
     o.stable_markers = p.stable_markers;
@@ -153,18 +156,27 @@ Row run(const fg::RetargetCase& c, RetargetOptions o, const fg::testing::IctPair
   if (base)
     for (size_t f = 0; f < r.frames.size(); ++f)
       row.worse += r.frames[f].surface_final->rms > 1.05 * base->frames[f].surface_final->rms;
+  for (size_t f = 0; per_frame && f < r.frames.size(); ++f) {
+    const fg::FrameReport& fr = r.frames[f];
+    char line[160];
+    std::snprintf(line, sizeof line, "%-8s   frame %4d  held-out %.5f %.5f  true %.5f %.5f\n", "",
+                  fr.frame_number, fr.held_out_base, fr.held_out_final, fr.surface_base->rms,
+                  fr.surface_final->rms);
+    row.per_frame += line;
+  }
   return row;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool tuning = false, all = false;
+  bool tuning = false, all = false, per_frame = false;
   std::string filter;
   std::vector<std::uint64_t> seeds;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--tuning")) tuning = true;
     if (!std::strcmp(argv[i], "--all-variants")) all = true;
+    if (!std::strcmp(argv[i], "--per-frame")) per_frame = true;
     if (!std::strcmp(argv[i], "--filter") && i + 1 < argc) filter = argv[++i];
     if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seeds.push_back(std::stoull(argv[++i]));
   }
@@ -199,12 +211,13 @@ int main(int argc, char** argv) {
       RetargetOptions o;
       v.set(o);
       const RetargetResult& base = v.mocap ? mocap_base : mesh_base;
-      const Row row = run(v.mocap ? p.mocap : p.mesh, o, p, v.mocap, &base);
+      const Row row = run(v.mocap ? p.mocap : p.mesh, o, p, v.mocap, &base, per_frame);
       std::printf("%-8s %-24s %9.5f %7.3f %7.3f %6d %5zu %6.3f %8.0f %8.4f %8.3f\n", "",
                   v.label.c_str(), row.rms, row.rms / mean_surface(base), row.rms / oracle_rms,
                   row.worse, row.added, row.rho, row.ms, row.held_out_final,
                   row.held_out_final / row.held_out_base);
       if (!row.mirrors.empty()) std::printf("%-8s   mirror images:%s\n", "", row.mirrors.c_str());
+      std::fputs(row.per_frame.c_str(), stdout);
     }
     int oracle_worse = 0;
     for (size_t f = 0; f < oracle.frames.size(); ++f)
