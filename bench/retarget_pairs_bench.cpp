@@ -70,6 +70,12 @@ const std::vector<Variant>& variants() {
       {"mocap paper", true, [](RetargetOptions& o) { o = fg::paper_options(); }},
       {"mocap default", true, [](RetargetOptions&) {}},
       {"mocap greedy", true, [](RetargetOptions& o) { o.strategy = SupplementalStrategy::Greedy; }},
+      {"mocap greedy unvalidated", true,
+       [](RetargetOptions& o) {
+         o.strategy = SupplementalStrategy::Greedy;
+         o.validate_shapes = false;
+       },
+       true},
       {"mocap greedy no mirror", true,
        [](RetargetOptions& o) {
          o.strategy = SupplementalStrategy::Greedy;

@@ -60,6 +60,7 @@ RetargetOptions paper_options() {
   o.min_residual_fraction = 0;
   o.min_excursion_fraction = 0;
   o.mirror_shapes = false;
+  o.validate_shapes = false;
   return o;
 }
 

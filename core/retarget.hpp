@@ -51,7 +51,8 @@ enum class SupplementalStrategy {
   None,       // no sculpted shapes (the mirror images of mirror_shapes still come first)
   PerFrame,   // the paper: one shape per problematic frame and region
   Greedy,     // repeatedly the frame and region with the largest marker residual, re-solving
-              // after each shape, until max_new_shapes or residual_threshold
+              // after each shape, until max_new_shapes or residual_threshold; with marker
+              // residuals, a shape only where held-out markers say so (validate_shapes)
   Clustered,  // per region: problematic frames (and frames above residual_threshold) grouped by
               // residual direction into at most max_new_shapes clusters, one shape per cluster
   // Per_frame where the residual is known on the whole surface (dense residuals: within 1.10× the
@@ -127,6 +128,10 @@ struct RetargetOptions {
   // the rig lacks (core/mesh_symmetry.hpp), named by the side convention (eyeBlink_L →
   // eyeBlink_R), kept only where leave-markers-out validation says it lowers the error.
   bool mirror_shapes = true;
+  // Greedy with marker residuals: a shape is added only where leave-markers-out validation of
+  // the way it is built (core/marker_validation.hpp) says the error at held-out markers falls,
+  // and greedy stops when no region's worst frame lowers it. Off: greedy adds max_new_shapes.
+  bool validate_shapes = true;
 
   // Marker-only sources.
   int neutral_frame = 0;                     // frame index taken as the neutral capture ...

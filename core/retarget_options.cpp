@@ -48,7 +48,7 @@ std::vector<RetargetOption> make_table() {
       "auto: per_frame for dense residuals, none for marker residuals; none: no sculpted shapes "
       "(mirror images still, see mirror_shapes); per_frame: one shape per "
       "problematic frame and region (the paper); greedy: the worst (frame, region) repeatedly, "
-      "re-solving; clustered: problematic residuals grouped by direction"),
+      "re-solving (with marker residuals, see validate_shapes); clustered: problematic residuals grouped by direction"),
     option<&O::residuals>("residuals", Sculpt, {},
       "auto: dense for full-mesh sources, markers for marker-only ones; markers: residual at the "
       "region's markers (the paper); dense: at every region vertex (full-mesh sources)"),
@@ -58,6 +58,9 @@ std::vector<RetargetOption> make_table() {
     option<&O::mirror_shapes>("mirror_shapes", Sculpt, {},
       "first, the mirror image of each rig shape whose counterpart the rig lacks (eyeBlink_L → "
       "eyeBlink_R), kept where leave-markers-out validation says it lowers the error"),
+    option<&O::validate_shapes>("validate_shapes", Sculpt, {},
+      "greedy with marker residuals: add a shape only where leave-markers-out validation of how "
+      "it is built lowers the error at held-out markers, and stop when none does"),
     option<&O::max_new_shapes>("max_new_shapes", Sculpt, {0, 10000},
       "greedy: shapes in all; clustered: per region; per_frame: ignored"),
     option<&O::residual_threshold>("residual_threshold", Sculpt, {0, 1e9},

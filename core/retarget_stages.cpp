@@ -10,6 +10,7 @@
 
 #include "core/bounded_lsq.hpp"
 #include "core/error.hpp"
+#include "core/marker_validation.hpp"
 #include "core/mesh_symmetry.hpp"
 #include "core/mesh_topology.hpp"
 #include "core/retarget_options.hpp"
@@ -88,6 +89,11 @@ struct DenseNormalEquations {
     return solve_all_frames(S, E, options, deformed);
   }
 };
+
+Eigen::MatrixXd observed_marker_data(const ProportionMatch& m, const Eigen::MatrixXd& B,
+                                     const WeightSolveOptions& options,
+                                     const ShapeRelations& relations);
+Eigen::MatrixXd observed_marker_mask(const ProportionMatch& m);
 
 // The supplemental stage's working state: the growing rigs and the sculptors built on first use.
 struct Sculpting {
@@ -276,6 +282,116 @@ struct Sculpting {
       out.added.push_back(added);
     }
     return out.target.num_shapes() > base_shapes;
+  }
+
+  // Greedy with marker residuals, validated (RetargetOptions::validate_shapes): each round, the
+  // worst frame of every region that still needs a shape is a candidate; in each fold of the
+  // leave-markers-out split the candidate is built from that fold's own residual at its kept
+  // markers, and the shot is solved again with it. The candidate that lowers the error at the
+  // held-out markers most is added, built from every marker the same way; the rounds end when no
+  // candidate lowers it (or at max_new_shapes). Its shapes are mixes of the rig's shapes before
+  // this step (target_delta_field), so no fold's shape is built from another's markers.
+  // The folds are spatial blocks (blocked_marker_folds): a shape built from a marker's neighbours
+  // on the same contour predicts it well whatever it does between the contours, so interleaved
+  // folds judge sculpted shapes too kindly (on the tuning pairs they kept 14–24 shapes where
+  // blocks keep 5–11 for the same full-face error).
+  template <class NeedsShape>
+  void add_validated_greedy_shapes(Eigen::MatrixXd W, const NeedsShape& needs_shape) {
+    const WeightSolveOptions so = weight_solve_options(o, m);
+    const int R = m.regions.size();
+    const int prior_shapes = out.deformed.num_shapes();
+    const Eigen::MatrixXd B =
+        marker_basis(out.deformed, m.marker_vertices, m.regions, out.shape_regions);
+    std::vector<std::string> names = out.deformed.shape_names;
+    const ShapeRelations relations = resolve_shape_relations(out.deformed.description, names);
+    MarkerCrossValidation validation(
+        observed_marker_data(m, B, so, relations), observed_marker_mask(m),
+        blocked_marker_folds(m.source_points.neutral, m.regions.markers, kHeldOutFolds), B,
+        relations, so);
+    Eigen::MatrixXd Rm = marker_residuals(m, out.deformed, W);
+    std::set<std::pair<int, int>> tried;
+    for (int n = 0; n < o.max_new_shapes; ++n) {
+      names.push_back(o.shape_prefix + "_candidate");
+      const ShapeRelations wider = resolve_shape_relations(out.deformed.description, names);
+      double best = validation.error();
+      int best_f = -1, best_r = -1;
+      std::vector<Eigen::VectorXd> best_columns;
+      for (int r = 0; r < R; ++r) {
+        const int f = worst_untried_frame(Rm, r, tried, needs_shape);
+        if (f < 0) continue;
+        tried.insert({f, r});
+        std::vector<Eigen::VectorXd> columns;
+        for (int k = 0; k < validation.folds(); ++k)
+          columns.push_back(
+              mixed_shape_column(validation.residual(k, f), r, prior_shapes,
+                                 [&](int mk) { return !validation.held_out(mk, k); }));
+        const double error = validation.error_with(columns, wider);
+        if (error < best) {
+          best = error;
+          best_f = f;
+          best_r = r;
+          best_columns = std::move(columns);
+        }
+      }
+      names.pop_back();
+      if (best_f < 0) break;
+      validation.add(best_columns, wider);
+      const std::vector<int>& markers = m.regions.markers[static_cast<size_t>(best_r)];
+      const Positions delta = mixed_shape(Rm.col(best_f), best_r, prior_shapes, markers);
+      append(delta, warp_delta(m.warp, out.target.neutral.V, out.deformed.neutral.V, delta), Rm,
+             best_f, best_r);
+      names.push_back(out.deformed.shape_names.back());
+      W = solve();
+      Rm = marker_residuals(m, out.deformed, W);
+    }
+  }
+
+  // The frame of region r with the largest marker residual (Rm #3M×#F) that needs a shape and
+  // was not tried, or -1.
+  template <class NeedsShape>
+  int worst_untried_frame(const Eigen::MatrixXd& Rm, int r,
+                          const std::set<std::pair<int, int>>& tried,
+                          const NeedsShape& needs_shape) const {
+    double worst = -1;
+    int pick = -1;
+    for (int f = 0; f < m.num_frames(); ++f) {
+      const double e = marker_error_stats(Rm.col(f), m.regions.markers[static_cast<size_t>(r)]).rms;
+      if (e > worst && !tried.count({f, r}) && needs_shape(Rm, f, r)) {
+        worst = e;
+        pick = f;
+      }
+    }
+    return pick;
+  }
+
+  // The target delta (#V×3) of region r's residual (#3M, at every marker; only `markers` are
+  // read) as the best non-negative mix of the first `prior_shapes` shapes acting in r.
+  Positions mixed_shape(const Eigen::VectorXd& residual, int r, int prior_shapes,
+                        const std::vector<int>& markers) const {
+    std::vector<int> vertices, shapes;
+    for (int mk : markers) vertices.push_back(m.marker_vertices[static_cast<size_t>(mk)]);
+    for (int k = 0; k < prior_shapes; ++k) {
+      const std::vector<int>& mine = out.shape_regions[static_cast<size_t>(k)];
+      if (std::find(mine.begin(), mine.end(), r) != mine.end()) shapes.push_back(k);
+    }
+    return target_delta_field(out.target, out.deformed, shapes, vertices,
+                              marker_rows(residual, markers), o.l2);
+  }
+
+  // The masked marker column (#3M) of mixed_shape built from region r's markers that `kept`
+  // accepts (a fold's own version of a candidate); zero if it keeps none of them.
+  template <class Kept>
+  Eigen::VectorXd mixed_shape_column(const Eigen::VectorXd& residual, int r, int prior_shapes,
+                                     const Kept& kept) const {
+    std::vector<int> markers;
+    for (int mk : m.regions.markers[static_cast<size_t>(r)])
+      if (kept(mk)) markers.push_back(mk);
+    if (markers.empty()) return Eigen::VectorXd::Zero(3 * m.markers.size());
+    const Positions delta = mixed_shape(residual, r, prior_shapes, markers);
+    const Positions twin = warp_delta(m.warp, out.target.neutral.V, out.deformed.neutral.V, delta);
+    const std::vector<int> regions =
+        shape_regions_of(twin, m.marker_vertices, m.regions, o.shared_region_fraction);
+    return marker_basis_column(twin, m.marker_vertices, m.regions, &regions);
   }
 
   // The solve after the base one: the dense fit when asked for (from the normal equations kept up
@@ -631,12 +747,8 @@ Eigen::MatrixXd marker_residuals(const ProportionMatch& m, const Rig& deformed,
 Eigen::MatrixXd held_out_marker_distances(const ProportionMatch& m, const Eigen::MatrixXd& B,
                                           const WeightSolveOptions& options,
                                           const ShapeRelations& relations, int folds) {
-  if (folds < 2) throw InputError("held-out validation needs at least 2 folds");
   const int M = m.markers.size(), F = m.num_frames();
-  std::vector<int> fold_of(static_cast<size_t>(M), 0);
-  for (const std::vector<int>& region : m.regions.markers)
-    for (size_t i = 0; i < region.size(); ++i)
-      fold_of[static_cast<size_t>(region[i])] = static_cast<int>(i) % folds;
+  const std::vector<int> fold_of = marker_folds(M, m.regions.markers, folds);
   // Dropped markers (SourceMarkers::dropped) are filled from the other markers, and not measured
   // (distance 0 there; observed_marker_mask tells them apart).
   const Eigen::MatrixXd D = observed_marker_data(m, B, options, relations);
@@ -795,6 +907,10 @@ Supplement add_supplemental_shapes(const ProportionMatch& m, const Rig& target, 
       }
       break;
     case SupplementalStrategy::Greedy: {
+      if (o.residuals == ResidualMode::Markers && o.validate_shapes) {
+        s.add_validated_greedy_shapes(W_start, needs_shape);
+        break;
+      }
       Eigen::MatrixXd W = W_start;
       Eigen::MatrixXd Rm = R_start;
       std::set<std::pair<int, int>> used;

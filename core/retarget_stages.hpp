@@ -130,6 +130,9 @@ Eigen::MatrixXd limit_to_marker_fit(const ProportionMatch& match, const Rig& def
 Eigen::MatrixXd marker_residuals(const ProportionMatch& match, const Rig& deformed,
                                  const Eigen::MatrixXd& W);
 
+// The folds of every leave-markers-out validation (marker_folds).
+inline constexpr int kHeldOutFolds = 5;
+
 // Leave-markers-out validation of the marker solve on `deformed`: the markers are split into
 // `folds` groups (every region's markers spread over all groups); per group every frame is solved
 // again without those markers and the error is taken at them. Each marker is held out once, so
@@ -141,13 +144,14 @@ Eigen::MatrixXd marker_residuals(const ProportionMatch& match, const Rig& deform
 // #F×(#R + 1): per region RMS, then the RMS over all markers.
 Eigen::MatrixXd held_out_marker_errors(const ProportionMatch& match, const Eigen::MatrixXd& B,
                                        const WeightSolveOptions& options,
-                                       const ShapeRelations& relations, int folds = 5);
+                                       const ShapeRelations& relations, int folds = kHeldOutFolds);
 // The same validation per marker: #M×#F, the error at each marker in each frame from the solve
 // that held it out (held_out_marker_errors' figures are these, as RMS per region and overall);
 // 0 where the marker is dropped (it has no data there).
 Eigen::MatrixXd held_out_marker_distances(const ProportionMatch& match, const Eigen::MatrixXd& B,
                                           const WeightSolveOptions& options,
-                                          const ShapeRelations& relations, int folds = 5);
+                                          const ShapeRelations& relations,
+                                          int folds = kHeldOutFolds);
 
 // Fills every frame's held_out_* fields (core/retarget.hpp) from held_out_marker_errors on the
 // base rig (the first `base_shapes` shapes of `deformed`) and on the whole of it. shape_regions
