@@ -289,8 +289,9 @@ struct Sculpting {
   // leave-markers-out split the candidate is built from that fold's own residual at its kept
   // markers, and the shot is solved again with it. The candidate that lowers the error at the
   // held-out markers most is added, built from every marker the same way; the rounds end when no
-  // candidate lowers it (or at max_new_shapes). Its shapes are mixes of the rig's shapes before
-  // this step (target_delta_field), so no fold's shape is built from another's markers.
+  // candidate lowers it (or at max_new_shapes). The marker field builds them (marker_shape); a mix
+  // takes only the rig's shapes from before this step, so no fold's shape is built from another
+  // fold's markers.
   // The folds are spatial blocks (blocked_marker_folds): a shape built from a marker's neighbours
   // on the same contour predicts it well whatever it does between the contours, so interleaved
   // folds judge sculpted shapes too kindly (on the tuning pairs they kept 14–24 shapes where
@@ -323,8 +324,7 @@ struct Sculpting {
         std::vector<Eigen::VectorXd> columns;
         for (int k = 0; k < validation.folds(); ++k)
           columns.push_back(
-              mixed_shape_column(validation.residual(k, f), r, prior_shapes,
-                                 [&](int mk) { return !validation.held_out(mk, k); }));
+              fold_shape_column(validation.residual(k, f), r, prior_shapes, validation, k));
         const double error = validation.error_with(columns, wider);
         if (error < best) {
           best = error;
@@ -337,7 +337,7 @@ struct Sculpting {
       if (best_f < 0) break;
       validation.add(best_columns, wider);
       const std::vector<int>& markers = m.regions.markers[static_cast<size_t>(best_r)];
-      const Positions delta = mixed_shape(Rm.col(best_f), best_r, prior_shapes, markers);
+      const Positions delta = marker_shape(Rm.col(best_f), best_r, prior_shapes, markers, -1);
       append(delta, warp_delta(m.warp, out.target.neutral.V, out.deformed.neutral.V, delta), Rm,
              best_f, best_r);
       names.push_back(out.deformed.shape_names.back());
@@ -364,10 +364,30 @@ struct Sculpting {
     return pick;
   }
 
-  // The target delta (#V×3) of region r's residual (#3M, at every marker; only `markers` are
-  // read) as the best non-negative mix of the first `prior_shapes` shapes acting in r.
-  Positions mixed_shape(const Eigen::VectorXd& residual, int r, int prior_shapes,
-                        const std::vector<int>& markers) const {
+  // The target delta (#V×3) made from region r's residual (#3M, at every marker; only `markers`
+  // are read) by the marker field: the best non-negative mix of the first `prior_shapes` shapes
+  // acting in r, or the shell constrained at `markers` alone (one sculptor per fold, -1: all).
+  Positions marker_shape(const Eigen::VectorXd& residual, int r, int prior_shapes,
+                         const std::vector<int>& markers, int fold) {
+    if (o.marker_field == MarkerField::Shell) {
+      const RegionSculptor* sculptor = &sculptor_for(r);
+      if (fold >= 0) {
+        auto slot = fold_sculptors.find({r, fold});
+        if (slot == fold_sculptors.end()) {
+          std::vector<int> constrained;
+          for (int mk : markers) constrained.push_back(m.marker_vertices[static_cast<size_t>(mk)]);
+          slot =
+              fold_sculptors
+                  .emplace(std::pair{r, fold}, make_region_sculptor(out.target.neutral, r,
+                                                                    m.vertex_regions.vertices_of(r),
+                                                                    constrained, o.shell))
+                  .first;
+        }
+        sculptor = &slot->second;
+      }
+      return sculpt_supplemental_delta(*sculptor, m.warp, m.swapped,
+                                       marker_rows(residual, markers));
+    }
     std::vector<int> vertices, shapes;
     for (int mk : markers) vertices.push_back(m.marker_vertices[static_cast<size_t>(mk)]);
     for (int k = 0; k < prior_shapes; ++k) {
@@ -378,21 +398,21 @@ struct Sculpting {
                               marker_rows(residual, markers), o.l2);
   }
 
-  // The masked marker column (#3M) of mixed_shape built from region r's markers that `kept`
-  // accepts (a fold's own version of a candidate); zero if it keeps none of them.
-  template <class Kept>
-  Eigen::VectorXd mixed_shape_column(const Eigen::VectorXd& residual, int r, int prior_shapes,
-                                     const Kept& kept) const {
+  // The masked marker column (#3M) of fold k's version of a candidate: marker_shape from region
+  // r's markers that the fold keeps; zero if it keeps none of them.
+  Eigen::VectorXd fold_shape_column(const Eigen::VectorXd& residual, int r, int prior_shapes,
+                                    const MarkerCrossValidation& validation, int fold) {
     std::vector<int> markers;
     for (int mk : m.regions.markers[static_cast<size_t>(r)])
-      if (kept(mk)) markers.push_back(mk);
+      if (!validation.held_out(mk, fold)) markers.push_back(mk);
     if (markers.empty()) return Eigen::VectorXd::Zero(3 * m.markers.size());
-    const Positions delta = mixed_shape(residual, r, prior_shapes, markers);
+    const Positions delta = marker_shape(residual, r, prior_shapes, markers, fold);
     const Positions twin = warp_delta(m.warp, out.target.neutral.V, out.deformed.neutral.V, delta);
     const std::vector<int> regions =
         shape_regions_of(twin, m.marker_vertices, m.regions, o.shared_region_fraction);
     return marker_basis_column(twin, m.marker_vertices, m.regions, &regions);
   }
+  std::map<std::pair<int, int>, RegionSculptor> fold_sculptors;  // (region, fold)
 
   // The solve after the base one: the dense fit when asked for (from the normal equations kept up
   // to date with the rig), else at the markers.
