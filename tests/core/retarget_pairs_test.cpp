@@ -97,6 +97,29 @@ TEST_P(RetargetPairs, KeptMirrorImagesAreShapesTheTargetLacks) {
   EXPECT_GT(mirrors, 0);
 }
 
+// Greedy on a marker-only capture (opt-in) with and without leave-markers-out validation of each
+// shape (validate_shapes): validated, it stops on the evidence of the held-out markers well
+// before the budget, and the face is no worse than with every shape the budget allows.
+TEST_P(RetargetPairs, ValidatedGreedyStopsEarlyAndIsNoWorseThanUnvalidated) {
+  const testing::IctPair p = testing::make_ict_pair(GetParam());
+  RetargetOptions o = mocap_options(p);
+  o.strategy = SupplementalStrategy::Greedy;
+  const RetargetResult validated = retarget(p.mocap, o);
+  o.validate_shapes = false;
+  const RetargetResult unvalidated = retarget(p.mocap, o);
+  auto sculpted = [](const RetargetResult& r) {
+    return std::count_if(r.added.begin(), r.added.end(),
+                         [](const AddedShape& a) { return a.mirror_of.empty(); });
+  };
+  const double with = summarize(validated, ErrorKind::SurfaceFinal).mean;
+  const double without = summarize(unvalidated, ErrorKind::SurfaceFinal).mean;
+  std::cout << p.label() << " mocap greedy: validated " << with << " (" << sculpted(validated)
+            << " sculpted shapes), unvalidated " << without << " (" << sculpted(unvalidated)
+            << ")\n";
+  EXPECT_LT(sculpted(validated), o.max_new_shapes / 2);
+  EXPECT_LE(with, 1.01 * without);
+}
+
 INSTANTIATE_TEST_SUITE_P(HeldOut, RetargetPairs,
                          ::testing::ValuesIn(testing::kHeldOutPairSeeds.begin(),
                                              testing::kHeldOutPairSeeds.end()),
