@@ -170,6 +170,9 @@ TEST_F(ViewsPlots, ErrorChartHoldsTheReportPerFrameRms) {
   ASSERT_EQ(plot.marker_final_series()->count(), int(frames.size()));
   ASSERT_TRUE(data_->result.has_truth);
   ASSERT_EQ(plot.surface_final_series()->count(), int(frames.size()));
+  // The estimate without truth, leave-markers-out validation, is drawn too.
+  ASSERT_EQ(plot.held_out_final_series()->count(), int(frames.size()));
+  EXPECT_TRUE(plot.held_out_final_series()->isVisible());
   double base = 0, final = 0;
   for (int f = 0; f < int(frames.size()); ++f) {
     EXPECT_EQ(plot.marker_base_series()->at(f),
@@ -177,6 +180,10 @@ TEST_F(ViewsPlots, ErrorChartHoldsTheReportPerFrameRms) {
     EXPECT_EQ(plot.marker_final_series()->at(f),
               QPointF(frames[f].frame_number, frames[f].marker_final.rms));
     EXPECT_EQ(plot.surface_base_series()->at(f).y(), frames[f].surface_base->rms);
+    EXPECT_EQ(plot.held_out_base_series()->at(f),
+              QPointF(frames[f].frame_number, frames[f].held_out_base));
+    EXPECT_EQ(plot.held_out_final_series()->at(f),
+              QPointF(frames[f].frame_number, frames[f].held_out_final));
     base += frames[f].marker_base.rms;
     final += frames[f].marker_final.rms;
   }

@@ -33,10 +33,16 @@ void fill(QLineSeries* series, const std::vector<QPointF>& points) {
 
 ErrorCurves error_curves(const RetargetResult& result) {
   ErrorCurves out;
+  const bool held_out = std::any_of(result.frames.begin(), result.frames.end(),
+                                    [](const FrameReport& f) { return f.held_out_final > 0; });
   for (const FrameReport& frame : result.frames) {
     const double x = frame.frame_number;
     out.marker_base.emplace_back(x, frame.marker_base.rms);
     out.marker_final.emplace_back(x, frame.marker_final.rms);
+    if (held_out) {
+      out.held_out_base.emplace_back(x, frame.held_out_base);
+      out.held_out_final.emplace_back(x, frame.held_out_final);
+    }
     if (frame.surface_base) out.surface_base.emplace_back(x, frame.surface_base->rms);
     if (frame.surface_final) out.surface_final.emplace_back(x, frame.surface_final->rms);
   }
@@ -48,10 +54,14 @@ ErrorPlotWidget::ErrorPlotWidget(QWidget* parent)
       view_(new QChartView(this)),
       marker_base_(curve(tr("markers, base"), QColor(220, 80, 40), Qt::SolidLine)),
       marker_final_(curve(tr("markers, supplemental"), QColor(40, 110, 220), Qt::SolidLine)),
+      held_out_base_(curve(tr("held-out markers, base"), QColor(220, 80, 40), Qt::DashDotLine)),
+      held_out_final_(
+          curve(tr("held-out markers, supplemental"), QColor(40, 110, 220), Qt::DashDotLine)),
       surface_base_(curve(tr("surface, base"), QColor(220, 80, 40), Qt::DashLine)),
       surface_final_(curve(tr("surface, supplemental"), QColor(40, 110, 220), Qt::DashLine)),
       cursor_(curve(tr("frame"), QColor(90, 90, 90), Qt::DotLine)) {
-  install_chart(view_, {marker_base_, marker_final_, surface_base_, surface_final_, cursor_});
+  install_chart(view_, {marker_base_, marker_final_, held_out_base_, held_out_final_, surface_base_,
+                        surface_final_, cursor_});
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(view_);
@@ -85,6 +95,10 @@ void ErrorPlotWidget::set_report(std::shared_ptr<const nodes::RetargetReport> re
   const ErrorCurves curves = report_ ? error_curves(report_->result) : ErrorCurves{};
   fill(marker_base_, curves.marker_base);
   fill(marker_final_, curves.marker_final);
+  fill(held_out_base_, curves.held_out_base);
+  fill(held_out_final_, curves.held_out_final);
+  held_out_base_->setVisible(!curves.held_out_base.empty());
+  held_out_final_->setVisible(!curves.held_out_final.empty());
   fill(surface_base_, curves.surface_base);
   fill(surface_final_, curves.surface_final);
   surface_base_->setVisible(!curves.surface_base.empty());
@@ -96,8 +110,8 @@ void ErrorPlotWidget::set_report(std::shared_ptr<const nodes::RetargetReport> re
     x0 = curves.marker_base.front().x();
     x1 = std::max(curves.marker_base.back().x(), x0 + 1);
   }
-  for (const auto* points :
-       {&curves.marker_base, &curves.marker_final, &curves.surface_base, &curves.surface_final})
+  for (const auto* points : {&curves.marker_base, &curves.marker_final, &curves.held_out_base,
+                             &curves.held_out_final, &curves.surface_base, &curves.surface_final})
     for (const QPointF& p : *points) y_max_ = std::max(y_max_, p.y());
   y_max_ = y_max_ > 0 ? 1.08 * y_max_ : 1;
   QChart* chart = view_->chart();

@@ -1,6 +1,8 @@
 // Error Report's per-frame errors: marker RMS before (base weights) and after (supplemental
-// shapes), and the full-surface RMS against the truth when the report has it; the timeline's
-// current frame is a vertical line. A click in the plot names the frame under the cursor.
+// shapes), the held-out marker RMS (leave-markers-out validation, the estimate a capture without
+// truth gives) before and after, and the full-surface RMS against the truth when the report has
+// it; the timeline's current frame is a vertical line. A click in the plot names the frame under
+// the cursor.
 #pragma once
 
 #include <QPointF>
@@ -15,9 +17,11 @@ class QLineSeries;
 
 namespace fg::ui {
 
-// One curve per figure, x = frame number, y = RMS; surface curves empty without truth.
+// One curve per figure, x = frame number, y = RMS; surface curves empty without truth, held-out
+// curves empty where the report has no held-out figures.
 struct ErrorCurves {
-  std::vector<QPointF> marker_base, marker_final, surface_base, surface_final;
+  std::vector<QPointF> marker_base, marker_final, held_out_base, held_out_final, surface_base,
+      surface_final;
 };
 ErrorCurves error_curves(const RetargetResult& result);
 
@@ -33,6 +37,8 @@ class ErrorPlotWidget : public QWidget {
   QChartView* chart_view() const { return view_; }
   QLineSeries* marker_base_series() const { return marker_base_; }
   QLineSeries* marker_final_series() const { return marker_final_; }
+  QLineSeries* held_out_base_series() const { return held_out_base_; }
+  QLineSeries* held_out_final_series() const { return held_out_final_; }
   QLineSeries* surface_base_series() const { return surface_base_; }
   QLineSeries* surface_final_series() const { return surface_final_; }
   // The frame index nearest the chart view position `pos` (viewport pixels), or −1.
@@ -47,7 +53,8 @@ class ErrorPlotWidget : public QWidget {
  private:
   std::shared_ptr<const nodes::RetargetReport> report_;
   QChartView* view_;
-  QLineSeries *marker_base_, *marker_final_, *surface_base_, *surface_final_, *cursor_;
+  QLineSeries *marker_base_, *marker_final_, *held_out_base_, *held_out_final_, *surface_base_,
+      *surface_final_, *cursor_;
   double y_max_ = 1;
 };
 
