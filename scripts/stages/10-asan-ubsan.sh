@@ -24,5 +24,10 @@ export ASAN_SYMBOLIZER_PATH="${ASAN_SYMBOLIZER_PATH:-$(command -v llvm-symbolize
 export FACEGRAPH_CANCEL_ROUNDS="${FACEGRAPH_CANCEL_ROUNDS:-5}"
 export FACEGRAPH_CRASH_KILLS="${FACEGRAPH_CRASH_KILLS:-10}"
 # Only the tests of the folders built above (other folders' test programs are not built here and
-# would show up as *_NOT_BUILT).
-ctest --test-dir "$asan" --output-on-failure --parallel "$jobs" -LE 'data|fuzz' -E '_NOT_BUILT$'
+# would show up as *_NOT_BUILT). Run in the Release stage only: the tests that compare whole
+# runs with each other (the graph against retarget() for every strategy, dense; one thread against
+# many), 200 s of this stage's test time: each runs code the other tests here run under the
+# sanitizers, and what they add is equality, which a sanitizer does not check.
+equal_runs='NodesPipeline\.(EveryStrategy|Dense)ReproducesCoreRetarget|RunCommand\.ResultsDoNotDependOnThreads'
+ctest --test-dir "$asan" --output-on-failure --parallel "$jobs" -LE 'data|fuzz' \
+  -E "_NOT_BUILT\$|$equal_runs"
