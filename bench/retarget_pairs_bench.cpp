@@ -70,6 +70,14 @@ const std::vector<Variant>& variants() {
       {"mocap paper", true, [](RetargetOptions& o) { o = fg::paper_options(); }},
       {"mocap default", true, [](RetargetOptions&) {}},
       {"mocap greedy", true, [](RetargetOptions& o) { o.strategy = SupplementalStrategy::Greedy; }},
+      {"mocap base, expr. stab.", true,
+       [](RetargetOptions& o) {
+         o = base_options();
+         o.expression_stabilisation = true;
+       },
+       true},
+      {"mocap default, expr. stab.", true,
+       [](RetargetOptions& o) { o.expression_stabilisation = true; }, true},
       {"mocap greedy unvalidated", true,
        [](RetargetOptions& o) {
          o.strategy = SupplementalStrategy::Greedy;

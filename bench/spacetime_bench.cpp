@@ -14,6 +14,8 @@
 //   spacetime (ours)           exact exclusive pairs, symmetry, second-difference smoothing at a
 //                              cutoff frequency, one bounded problem for the shot
 //   causal (ours, L frames)    the same in live mode, latency L frames
+//   expression-aware head fit  the stable markers fitted onto where the rig's expression puts
+//                              them, not onto the neutral (core/head_stabilisation.hpp)
 // Columns: exclusive-pair violations (frame × pair), weights out of [0, 1] after gains, surface
 // jitter (mean RMS of the second time difference) relative to the truth's, full-face RMS (cm),
 // blink peaks (eyeBlink maxima of the truth above 0.5, worst relative error), time per frame.
@@ -38,6 +40,7 @@
 #include "bench/ict_capture.hpp"
 #include "core/bounded_lsq.hpp"
 #include "core/exclusive_lsq.hpp"
+#include "core/head_stabilisation.hpp"
 #include "core/rig_description.hpp"
 #include "core/rigid_fit.hpp"
 #include "core/shape_weights.hpp"
@@ -56,6 +59,8 @@ struct Capture {
   std::vector<fg::Positions> truth;  // #F full-face frames
   MatrixXd B;                        // #3M×#K shape deltas at the markers
   MatrixXd D;                        // #3M×#F marker deltas after head-motion removal
+  MatrixXd D_expression;             // the same, head motion removed with the expression
+                                     // (core/head_stabilisation.hpp, the solve's rig)
   double fps = 60;
 };
 
@@ -113,11 +118,18 @@ Capture make_capture(unsigned seed, double noise_cm) {
   }
   // Nose bridge (27–30) and eye corners (36, 39, 42, 45): the stable markers.
   const std::vector<int> stable = {27, 28, 29, 30, 36, 39, 42, 45};
-  const std::vector<fg::Positions> steady =
-      fg::remove_rigid_motion(frames, neutral_capture, stable);
-  cap.D.resize(3 * M, static_cast<Eigen::Index>(steady.size()));
-  for (size_t f = 0; f < steady.size(); ++f)
-    cap.D.col(static_cast<Eigen::Index>(f)) = interleave(steady[f] - neutral_capture);
+  auto deltas = [&](const std::vector<fg::Positions>& steady) {
+    MatrixXd D(3 * M, static_cast<Eigen::Index>(steady.size()));
+    for (size_t f = 0; f < steady.size(); ++f)
+      D.col(static_cast<Eigen::Index>(f)) = interleave(steady[f] - neutral_capture);
+    return D;
+  };
+  cap.D = deltas(fg::remove_rigid_motion(frames, neutral_capture, stable));
+  cap.D_expression =
+      deltas(fg::stabilise_with_expression(
+                 frames, neutral_capture, stable, {}, cap.B,
+                 fg::resolve_shape_relations(cap.rig.description, cap.rig.shape_names), {})
+                 .frames);
   return cap;
 }
 
@@ -274,6 +286,22 @@ void print_table() {
                                return fg::solve_shape_weights(cap.B, cap.D, o, rel, &rep);
                              }));
       }
+    }
+    // Head motion removed with the expression (RetargetOptions::expression_stabilisation).
+    rows.push_back(
+        timed("per-frame BVLS, expression-aware head fit", [&](fg::WeightSolveReport& rep) {
+          return fg::solve_shape_weights(cap.B, cap.D_expression, {}, rel, &rep);
+        }));
+    for (double hz : {6.0, 8.0}) {
+      fg::WeightSolveOptions o;
+      o.exclusive = true;
+      o.symmetry = 0.01;
+      o.smoothing = smoothing_for_cutoff(hz, cap.fps);
+      char label[96];
+      std::snprintf(label, sizeof label, "spacetime %.0f Hz, expression-aware head fit (ours)", hz);
+      rows.push_back(timed(label, [&](fg::WeightSolveReport& rep) {
+        return fg::solve_shape_weights(cap.B, cap.D_expression, o, rel, &rep);
+      }));
     }
     // Gains: jawOpen and the blinks × 1.25 (a TD's exaggeration).
     VectorXd gain = unit;

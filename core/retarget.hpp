@@ -138,6 +138,13 @@ struct RetargetOptions {
   std::optional<Positions> neutral_markers;  // ... unless a separate capture is given (#M×3)
   std::vector<std::string>
       stable_markers;  // names for the rigid fit; empty: no head motion removal
+  // With stable markers: they are fitted onto where the target's expression puts them (an eye
+  // corner moves in a blink), re-solving in turn (core/head_stabilisation.hpp). Off by default:
+  // it needs a rig that can make the capture's expressions. With every shape (the ICT capture of
+  // bench_spacetime) it cuts the smoothed solve's full-face error by 30%; on the tuning ICT pairs,
+  // whose targets lack 20 shapes, it ranged from 3% better to 6% worse (worse where jawOpen is
+  // missing: the stand-in expression moves the stable markers wrongly).
+  bool expression_stabilisation = false;
 };
 
 struct AddedShape {

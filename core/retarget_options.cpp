@@ -22,6 +22,9 @@ std::vector<RetargetOption> make_table() {
       "frame index taken as the source neutral when no source_neutral is wired"),
     option<&O::stable_markers>("stable_markers", Match, {},
       "mocap: comma-separated marker names for removing rigid head motion (empty: none)"),
+    option<&O::expression_stabilisation>("expression_stabilisation", Match, {},
+      "mocap with stable_markers: fit them onto where the target's expression puts them (an eye "
+      "corner moves in a blink), not onto the neutral, re-solving in turn"),
 
     option<&O::variance_kept>("variance_kept", Compare, {1e-6, 1},
       "fraction of the deformed target's variance the kept PCA axes explain"),

@@ -10,6 +10,7 @@
 
 #include "core/bounded_lsq.hpp"
 #include "core/error.hpp"
+#include "core/head_stabilisation.hpp"
 #include "core/marker_validation.hpp"
 #include "core/mesh_symmetry.hpp"
 #include "core/mesh_topology.hpp"
@@ -517,7 +518,7 @@ std::vector<int> observed_markers(const ProportionMatch& m, int f) {
 }  // namespace
 
 SourceMarkerOptions source_marker_options(const RetargetOptions& o) {
-  return {o.neutral_frame, o.neutral_markers, o.stable_markers};
+  return {o.neutral_frame, o.neutral_markers, o.stable_markers, o.expression_stabilisation};
 }
 
 Positions neutral_capture_markers(const Animation& capture, const MarkerSet& markers,
@@ -621,10 +622,30 @@ SourceMarkers source_markers(const Animation& anim, const Mesh* source_neutral,
       if (found < 0) throw InputError("stable_markers: no marker is named '" + name + "'");
       stable.push_back(found);
     }
+    out.captured = out.frames;
+    out.stable = stable;
     out.frames = remove_rigid_motion(out.frames, out.neutral, stable, {}, out.dropped);
   }
   return out;
 }
+
+namespace {
+
+// #3M×#K: the deltas of the warped target (T(n + d) − T(n)) at the marker vertices.
+Eigen::MatrixXd warped_marker_deltas(const Rig& target, const ProportionMatch& m) {
+  const Positions rest = gather_rows(target.neutral.V, m.marker_vertices);
+  const Positions warped_rest = apply_tps(m.warp, rest);
+  Eigen::MatrixXd B(3 * rest.rows(), target.num_shapes());
+  for (int k = 0; k < target.num_shapes(); ++k) {
+    const Positions twin =
+        warp_delta(m.warp, rest, warped_rest,
+                   gather_rows(target.deltas[static_cast<size_t>(k)], m.marker_vertices));
+    B.col(k) = Eigen::Map<const Eigen::VectorXd>(twin.data(), twin.size());
+  }
+  return B;
+}
+
+}  // namespace
 
 ProportionMatch match_proportions(const Rig& target, const MarkerSet& markers,
                                   std::shared_ptr<const Animation> source,
@@ -650,6 +671,15 @@ ProportionMatch match_proportions(const Rig& target, const MarkerSet& markers,
                    tps_options);
   m.swapped = fit_swapped_tps(m.warp);
   m.vertex_regions = target_vertex_regions(target, markers, m.regions);
+  if (!m.source_points.stable.empty() && source_options.expression_stabilisation) {
+    m.source_points.frames =
+        stabilise_with_expression(
+            m.source_points.captured, m.source_points.neutral, m.source_points.stable,
+            m.source_points.dropped, warped_marker_deltas(target, m),
+            resolve_shape_relations(target.description, target.shape_names), WeightSolveOptions{})
+            .frames;
+    m.D = marker_delta_columns(m.source_points.frames, m.source_points.neutral);
+  }
   return m;
 }
 

@@ -26,6 +26,9 @@ struct SourceMarkerOptions {
   int neutral_frame = 0;  // frame index taken as the neutral when there is no neutral mesh
   std::optional<Positions> neutral_markers;  // mocap: a separate neutral capture (#M×3)
   std::vector<std::string> stable_markers;   // mocap: names for the rigid head-motion fit
+  // mocap with stable markers: fit them onto where the target's expression puts them, not onto
+  // the neutral (core/head_stabilisation.hpp; match_proportions; RetargetOptions).
+  bool expression_stabilisation = false;
 };
 
 SourceMarkerOptions source_marker_options(const RetargetOptions& options);
@@ -44,6 +47,10 @@ struct SourceMarkers {
   // (indices into the marker set, increasing) without data there, which every solve leaves out
   // of that frame. Empty when every marker has data in every frame.
   std::vector<std::vector<int>> dropped;
+  // Marker captures with stable markers: the frames as captured (#F, head motion in) and the
+  // stable markers' indices; `frames` has the head motion removed.
+  std::vector<Positions> captured;
+  std::vector<int> stable;
 };
 
 // Throws InputError naming the marker (source vertex out of range, unknown source marker) or the
@@ -69,7 +76,10 @@ struct ProportionMatch {
 
 // Stage 1. Validates the inputs, takes the source at the markers, fits the TPS from the target
 // neutral's markers onto the source neutral's and labels the target's vertices by region
-// (target.regions when present, else nearest marker). `source` must outlive the result's use;
+// (target.regions when present, else nearest marker). A marker capture with stable markers has
+// its head motion removed with the target's expression taken into account
+// (stabilise_with_expression, with the warped target's marker deltas and a per-frame solve) when
+// source_options.expression_stabilisation is on. `source` must outlive the result's use;
 // pass an owning pointer, or an aliasing one to data that outlives it.
 ProportionMatch match_proportions(const Rig& target, const MarkerSet& markers,
                                   std::shared_ptr<const Animation> source,
