@@ -1,19 +1,29 @@
 // Linear shell speed: factor once per (mesh, region, constraint set), then one solve per shape.
 //   bench_linear_shell --benchmark_min_time=1
+//   bench_linear_shell --export=DIR   also writes the ICT systems (the free vertices' matrix, a
+//                                     right-hand side and LinearShell's solution of it) to DIR for
+//                                     bench/peer_scipy_shell.py, which factors them with SciPy
 // ICT face (../shared/data, skipped when absent): the whole face with its 68 landmarks
 // constrained, and the lower face (below the nose tip) with its 37 jaw and mouth landmarks.
 // Procedural wavy quad grids of ~10k / 50k / 100k vertices, whole mesh free, 64 constraints.
 #include <benchmark/benchmark.h>
 
+#include <Eigen/SparseCholesky>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "core/io_obj.hpp"
+#include "core/laplacian.hpp"
 #include "core/linear_shell.hpp"
 #include "tests/core/grid_mesh.hpp"
 
@@ -93,6 +103,107 @@ void solve(benchmark::State& state, const ShellCase* c) {
   report(state, *c, shell.num_free());
 }
 
+// The free vertices' system LinearShell factors, rebuilt from the public operators with its free
+// set (core/linear_shell.cpp, restricted_system, default ShellOptions): A_ff = ks·L(f,f) +
+// kb·L(:,f)ᵀ·M̂⁻¹·L(:,f) and A_fc the same with the constrained columns, M̂ the lumped mass over its
+// mean. export_systems checks it against LinearShell::solve.
+struct ShellSystem {
+  Eigen::SparseMatrix<double> A_ff, A_fc;
+};
+
+ShellSystem shell_system(const ShellCase& c, const fg::LinearShell& shell) {
+  const fg::ShellOptions o;
+  const fg::Triangles T = c.mesh.triangulate();
+  const Eigen::SparseMatrix<double> L = fg::cotangent_laplacian(c.mesh.V, T, o.cotangent);
+  const Eigen::VectorXd mass = fg::lumped_mass(c.mesh.V, T);
+  const double mean_mass = mass.sum() / static_cast<double>((mass.array() > 0).count());
+  Eigen::VectorXd inverse_mass(mass.size());
+  for (Eigen::Index v = 0; v < mass.size(); ++v)
+    inverse_mass[v] = mass[v] > 0 ? mean_mass / mass[v] : 0.0;
+  auto columns = [&](const std::vector<int>& vertices) {
+    std::vector<Eigen::Triplet<double>> ones;
+    for (size_t k = 0; k < vertices.size(); ++k)
+      ones.emplace_back(vertices[k], static_cast<int>(k), 1.0);
+    Eigen::SparseMatrix<double> P(L.rows(), static_cast<Eigen::Index>(vertices.size()));
+    P.setFromTriplets(ones.begin(), ones.end());
+    return P;
+  };
+  const Eigen::SparseMatrix<double> P_free = columns(shell.free_vertices());
+  const Eigen::SparseMatrix<double> P_constrained = columns(shell.constrained_vertices());
+  const Eigen::SparseMatrix<double> L_free = L * P_free, L_constrained = L * P_constrained;
+  const Eigen::SparseMatrix<double> weighted = inverse_mass.asDiagonal() * L_free;
+  ShellSystem s;
+  s.A_ff = o.ks * Eigen::SparseMatrix<double>(P_free.transpose() * L_free) +
+           o.kb * Eigen::SparseMatrix<double>(weighted.transpose() * L_free);
+  s.A_fc = o.ks * Eigen::SparseMatrix<double>(P_free.transpose() * L_constrained) +
+           o.kb * Eigen::SparseMatrix<double>(weighted.transpose() * L_constrained);
+  s.A_ff.makeCompressed();
+  return s;
+}
+
+// The factorisation alone, as LinearShell does it (SimplicialLDLT of A_ff).
+void ldlt(benchmark::State& state, const ShellCase* c) {
+  if (!c) return state.SkipWithError("ICT face data absent (../shared/data/ict-face)");
+  const fg::LinearShell shell(c->mesh, c->region, c->constraints);
+  const ShellSystem s = shell_system(*c, shell);
+  for (auto _ : state) {
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor(s.A_ff);
+    benchmark::DoNotOptimize(factor.info());
+  }
+  report(state, *c, shell.num_free());
+  state.counters["nonzeros"] = static_cast<double>(s.A_ff.nonZeros());
+}
+
+template <class T>
+void write_array(const std::filesystem::path& path, const T* data, size_t count) {
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(count * sizeof(T)));
+}
+
+// Per ICT case NAME: NAME.json (sizes), NAME_indptr.bin / NAME_indices.bin (int32) and
+// NAME_data.bin (double) of A_ff in CSC (both triangles), NAME_rhs.bin (−A_fc·d for a random
+// displacement d of the constraints, #free×3 column-major) and NAME_x.bin (LinearShell::solve's
+// free rows for d, the same layout). Throws when the rebuilt system does not reproduce the solve.
+void export_systems(const std::filesystem::path& folder) {
+  std::filesystem::create_directories(folder);
+  nlohmann::json index = nlohmann::json::array();
+  for (const auto& [name, c] :
+       {std::pair{"ict_face", ict_case(false)}, std::pair{"ict_lower_face", ict_case(true)}}) {
+    if (!c) {
+      std::cerr << "ICT face data absent (../shared/data/ict-face): nothing exported\n";
+      return;
+    }
+    const fg::LinearShell shell(c->mesh, c->region, c->constraints);
+    const ShellSystem s = shell_system(*c, shell);
+    const fg::Positions d = random_displacements(static_cast<int>(c->constraints.size()), 1);
+    const Eigen::MatrixXd rhs = -(s.A_fc * Eigen::MatrixXd(d));
+    const fg::Positions solved = shell.solve(d);
+    Eigen::MatrixXd x(shell.num_free(), 3);
+    for (int k = 0; k < shell.num_free(); ++k) x.row(k) = solved.row(shell.free_vertices()[k]);
+    const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> check(s.A_ff);
+    const double error = (check.solve(rhs) - x).norm() / x.norm();
+    if (!(error < 1e-9))
+      throw std::runtime_error(std::string(name) + ": the rebuilt shell system does not " +
+                               "reproduce LinearShell::solve (relative error " +
+                               std::to_string(error) + ")");
+    const std::string base = (folder / name).string();
+    std::vector<int> indptr(s.A_ff.outerIndexPtr(), s.A_ff.outerIndexPtr() + s.A_ff.cols() + 1);
+    write_array(base + "_indptr.bin", indptr.data(), indptr.size());
+    write_array(base + "_indices.bin", s.A_ff.innerIndexPtr(),
+                static_cast<size_t>(s.A_ff.nonZeros()));
+    write_array(base + "_data.bin", s.A_ff.valuePtr(), static_cast<size_t>(s.A_ff.nonZeros()));
+    write_array(base + "_rhs.bin", rhs.data(), static_cast<size_t>(rhs.size()));
+    write_array(base + "_x.bin", x.data(), static_cast<size_t>(x.size()));
+    index.push_back({{"name", name},
+                     {"vertices", c->mesh.num_vertices()},
+                     {"free", shell.num_free()},
+                     {"constraints", c->constraints.size()},
+                     {"nonzeros", s.A_ff.nonZeros()}});
+  }
+  std::ofstream(folder / "systems.json") << index.dump(1) << "\n";
+  std::cerr << "exported the ICT shell systems to " << folder << "\n";
+}
+
 const ShellCase* grid(int cells) {
   static std::map<int, std::unique_ptr<ShellCase>> cache;
   auto& entry = cache[cells];
@@ -105,6 +216,12 @@ void BM_ShellFactor_IctFace(benchmark::State& state) {
 }
 void BM_ShellSolve_IctFace(benchmark::State& state) {
   solve(state, ict_case(false));
+}
+void BM_ShellLdlt_IctFace(benchmark::State& state) {
+  ldlt(state, ict_case(false));
+}
+void BM_ShellLdlt_IctLowerFace(benchmark::State& state) {
+  ldlt(state, ict_case(true));
 }
 void BM_ShellFactor_IctLowerFace(benchmark::State& state) {
   factor(state, ict_case(true));
@@ -122,11 +239,27 @@ void BM_ShellSolve_Grid(benchmark::State& state) {
 // Grid sizes: 99² → 10,000, 223² → 50,176, 316² → 100,489 vertices.
 BENCHMARK(BM_ShellFactor_IctFace)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ShellSolve_IctFace)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShellLdlt_IctFace)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ShellFactor_IctLowerFace)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ShellSolve_IctLowerFace)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShellLdlt_IctLowerFace)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ShellFactor_Grid)->Arg(99)->Arg(223)->Arg(316)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ShellSolve_Grid)->Arg(99)->Arg(223)->Arg(316)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--export=", 9) == 0) {
+      export_systems(argv[i] + 9);
+    } else {
+      args.push_back(argv[i]);
+    }
+  }
+  int count = static_cast<int>(args.size());
+  benchmark::Initialize(&count, args.data());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
