@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "core/io_csv.hpp"
-#include "core/io_obj.hpp"
+#include "core/io/csv.hpp"
+#include "core/io/obj.hpp"
 
 namespace fg::bench {
 

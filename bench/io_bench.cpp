@@ -8,10 +8,10 @@
 
 #include <filesystem>
 
-#include "core/io_animation.hpp"
-#include "core/io_gltf.hpp"
-#include "core/io_obj.hpp"
-#include "core/io_rig.hpp"
+#include "core/io/animation.hpp"
+#include "core/io/gltf.hpp"
+#include "core/io/obj.hpp"
+#include "core/io/rig.hpp"
 
 namespace {
 

@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "core/io_obj.hpp"
+#include "core/io/obj.hpp"
 #include "core/linear_shell.hpp"
 #include "tests/core/grid_mesh.hpp"
 

@@ -6,7 +6,7 @@
 
 #include <filesystem>
 
-#include "core/atomic_file.hpp"
+#include "core/io/atomic_file.hpp"
 #include "graph/evaluator.hpp"
 #include "graph/preset.hpp"
 #include "nodes/face_nodes.hpp"

@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "core/io_obj.hpp"
-#include "core/io_rig.hpp"
+#include "core/io/obj.hpp"
+#include "core/io/rig.hpp"
 #include "core/tps.hpp"
 
 namespace {

@@ -5,9 +5,9 @@
 #include <memory>
 #include <set>
 
-#include "core/atomic_file.hpp"
 #include "core/error.hpp"
-#include "core/io_text.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/text.hpp"
 #include "graph/error.hpp"
 #include "graph/graph.hpp"
 #include "graph/preset.hpp"

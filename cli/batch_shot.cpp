@@ -14,8 +14,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/io/atomic_file.hpp"
 #include "graph/graph.hpp"
 #include "graph/hash.hpp"
 #include "nodes/face_nodes.hpp"

@@ -9,8 +9,8 @@
 #include <thread>
 
 #include "cli/batch_process.hpp"
-#include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/io/atomic_file.hpp"
 
 namespace fg::cli {
 namespace {

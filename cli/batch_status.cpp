@@ -5,8 +5,8 @@
 
 #include "cli/batch_shot.hpp"
 #include "cli/batch_slurm.hpp"
-#include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/io/atomic_file.hpp"
 
 namespace fg::cli {
 namespace {

@@ -5,7 +5,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "core/atomic_file.hpp"
+#include "core/io/atomic_file.hpp"
 
 namespace fg::cli {
 namespace {

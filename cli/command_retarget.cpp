@@ -16,7 +16,7 @@
 #include "cli/embedded_presets.hpp"
 #include "cli/graph_runner.hpp"
 #include "core/error.hpp"
-#include "core/retarget_case.hpp"
+#include "core/io/retarget_case.hpp"
 #include "core/retarget_options.hpp"
 #include "graph/error.hpp"
 #include "graph/preset.hpp"
@@ -65,7 +65,7 @@ void set_on_type(graph::Graph& g, const std::string& type, const std::string& pa
     if (g.type(id) == type) g.set_param(id, param, value);
 }
 
-// The case folder's files (core/retarget_case.hpp) as the preset's exposed paths.
+// The case folder's files (core/io/retarget_case.hpp) as the preset's exposed paths.
 void point_at_case(graph::Graph& g, const fs::path& dir) {
   const fs::path source = dir / "source";
   g.set_exposed("source_animation", case_source_animation(dir).string());

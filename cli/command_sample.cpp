@@ -9,7 +9,7 @@
 #include <string>
 
 #include "cli/commands.hpp"
-#include "core/output_set.hpp"
+#include "core/io/output_set.hpp"
 #include "samples/face_animation.hpp"
 #include "samples/sample_case.hpp"
 #include "samples/sample_manifest.hpp"

@@ -15,10 +15,10 @@
 #include <set>
 #include <thread>
 
-#include "core/atomic_file.hpp"
 #include "core/error.hpp"
-#include "core/output_set.hpp"
-#include "core/retarget_report.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/output_set.hpp"
+#include "core/io/retarget_report.hpp"
 #include "graph/error.hpp"
 #include "graph/evaluator.hpp"
 #include "graph/preset.hpp"
@@ -356,7 +356,7 @@ std::string without_staging(std::string text, const OutputSet* set) {
   return text;
 }
 
-// Every marker gap the Load Animation nodes filled (core/io_mocap.hpp), as report.json lists them.
+// Every marker gap the Load Animation nodes filled (core/io/mocap.hpp), as report.json lists them.
 json gap_fills_json(const graph::Graph& g, const std::vector<graph::NodeId>& loaders,
                     const std::vector<graph::EvalResult>& results, size_t first) {
   json fills = json::array();
@@ -409,7 +409,7 @@ int run_prepared_graph(graph::Graph& graph, const RunOptions& o, const std::stri
   }
 
   // Every Export inside --out writes into a staging folder there; the files move in together
-  // when all are written (core/output_set.hpp), so --out never holds a mix of two runs.
+  // when all are written (core/io/output_set.hpp), so --out never holds a mix of two runs.
   const std::vector<StagedExport> staged = exports_inside_out(*g, exports, o.out);
   std::unique_ptr<OutputSet> set;
   try {

@@ -1,6 +1,6 @@
 // What a rig's author says about its shapes, beyond their geometry: per-shape limits and gains,
 // exclusive groups, symmetry pairs and shapes the solve leaves out. Stored in a JSON file beside
-// the rig (rig_description_path) and carried by Rig::description.
+// the rig (rig_description_path, core/io/rig_description.hpp) and carried by Rig::description.
 //
 // The file (every key optional; unknown keys and shape names the rig lacks are errors):
 //   {
@@ -22,7 +22,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
@@ -86,18 +85,5 @@ ShapeRelations resolve_shape_relations(const RigDescription& description,
 
 // The default relations alone (see the file comment) for `shape_names`.
 RigDescription default_rig_description(const std::vector<std::string>& shape_names);
-
-// Where the description of the rig at `rig_path` lives: FOLDER/rig.json for a rig folder,
-// DIR/NAME.rig.json beside a rig file DIR/NAME.EXT.
-std::filesystem::path rig_description_path(const std::filesystem::path& rig_path);
-
-// Reads the file above. Every error (malformed JSON, unknown key, a shape the rig does not have —
-// `shape_names`, #K — min > max, a zero multiplier, a group of one, …) names the file and the
-// shape. Throws InputError.
-RigDescription read_rig_description(const std::filesystem::path& path,
-                                    const std::vector<std::string>& shape_names);
-
-// Writes it atomically (only the keys that differ from the defaults).
-void write_rig_description(const std::filesystem::path& path, const RigDescription& description);
 
 }  // namespace fg

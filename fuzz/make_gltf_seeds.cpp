@@ -3,7 +3,7 @@
 // Usage: fuzz_make_gltf_seeds FOLDER
 #include <iostream>
 
-#include "core/io_gltf.hpp"
+#include "core/io/gltf.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

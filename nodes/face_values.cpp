@@ -1,7 +1,7 @@
 #include "nodes/face_values.hpp"
 
+#include "core/io/retarget_report.hpp"
 #include "core/retarget_options.hpp"
-#include "core/retarget_report.hpp"
 #include "nodes/option_params.hpp"
 
 namespace fg::graph {

@@ -3,13 +3,14 @@
 #include <filesystem>
 
 #include "core/error.hpp"
-#include "core/io_animation.hpp"
-#include "core/io_case.hpp"
-#include "core/io_gltf.hpp"
-#include "core/io_mocap.hpp"
-#include "core/io_obj.hpp"
-#include "core/io_rig.hpp"
-#include "core/io_text.hpp"
+#include "core/io/animation.hpp"
+#include "core/io/case_json.hpp"
+#include "core/io/gltf.hpp"
+#include "core/io/mocap.hpp"
+#include "core/io/obj.hpp"
+#include "core/io/rig.hpp"
+#include "core/io/rig_description.hpp"
+#include "core/io/text.hpp"
 #include "nodes/face_nodes.hpp"
 #include "nodes/face_values.hpp"
 

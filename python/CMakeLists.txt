@@ -17,7 +17,7 @@ file(GLOB FACEGRAPH_PYTHON_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR
 # NO_EXTRAS: no LTO (minutes of linking on CI for no measurable gain in a thin binding layer).
 pybind11_add_module(_facegraph NO_EXTRAS ${FACEGRAPH_PYTHON_SOURCES})
 target_link_libraries(_facegraph PRIVATE facegraph_nodes facegraph_graph
-                      facegraph_core nlohmann_json::nlohmann_json facegraph_warnings)
+                      facegraph_core facegraph_io nlohmann_json::nlohmann_json facegraph_warnings)
 set_target_properties(_facegraph PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${FACEGRAPH_PYTHON_PACKAGE_DIR}"
   BUILD_RPATH "$ORIGIN"

@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
-#include "core/retarget_report.hpp"
+#include "core/io/retarget_report.hpp"
 
 namespace fg::python {
 namespace {

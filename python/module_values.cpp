@@ -1,10 +1,10 @@
 // The Graph setters that take numpy arrays, and file readers for scripts and tests.
 #include <pybind11/stl.h>
 
-#include "core/io_case.hpp"
-#include "core/io_obj.hpp"
-#include "core/io_rig.hpp"
-#include "core/io_weights.hpp"
+#include "core/io/case_json.hpp"
+#include "core/io/obj.hpp"
+#include "core/io/rig.hpp"
+#include "core/io/weights.hpp"
 #include "python/convert.hpp"
 #include "python/module_graph.hpp"
 

@@ -4,10 +4,11 @@
 #include <string>
 #include <system_error>
 
-#include "core/atomic_file.hpp"
 #include "core/error.hpp"
-#include "core/io_obj.hpp"
-#include "core/io_weights.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/obj.hpp"
+#include "core/io/retarget_case.hpp"
+#include "core/io/weights.hpp"
 #include "samples/face_animation.hpp"
 #include "samples/face_expressions.hpp"
 #include "samples/face_markers.hpp"

@@ -9,7 +9,7 @@ build="${FACEGRAPH_BUILD_DIR:-$root/build}"
 lines="${1:-100}"
 shift || true
 cd "$root"
-if [ $# -eq 0 ]; then set -- core/*.cpp graph/*.cpp nodes/*.cpp; fi
+if [ $# -eq 0 ]; then set -- core/*.cpp core/io/*.cpp graph/*.cpp nodes/*.cpp; fi
 config="{CheckOptions: [{key: readability-function-size.LineThreshold, value: $lines}]}"
 for f in "$@"; do
   clang-tidy -p "$build" --quiet --checks='-*,readability-function-size' --config="$config" "$f" \

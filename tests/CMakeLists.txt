@@ -1,25 +1,36 @@
 # tests/ mirrors the source folders. Every <folder>/<name>_test.cpp is its own executable
-# <folder>_<name>_test linked against that folder's library. A test file that needs labels other
-# than "fast" sets <folder>_<name>_test_LABELS in the folder's labels.cmake.
+# <folder>_<name>_test linked against that folder's library (a nested folder's "/" is a "_":
+# core/io/obj_test.cpp is core_io_obj_test). A test file that needs labels other than "fast" sets
+# <folder>_<name>_test_LABELS in the folder's labels.cmake. tests_<folder> builds a folder's tests,
+# those of its nested folders included (tests_core also builds tests_core_io).
 
 facegraph_add_test_headers_owner()
 
 function(facegraph_add_test_folder folder)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  string(REPLACE "/" "_" _id "${folder}")
   file(GLOB _tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp")
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/labels.cmake")
     include("${CMAKE_CURRENT_SOURCE_DIR}/${folder}/labels.cmake")
   endif()
-  add_custom_target(tests_${folder})
+  add_custom_target(tests_${_id})
   foreach(_src IN LISTS _tests)
     get_filename_component(_stem "${_src}" NAME_WE)
-    set(_name "${folder}_${_stem}")
+    set(_name "${_id}_${_stem}")
     facegraph_add_test(${_name} SOURCES "${_src}" LIBS ${ARG_LIBS} LABELS ${${_name}_LABELS})
-    add_dependencies(tests_${folder} ${_name})
+    add_dependencies(tests_${_id} ${_name})
   endforeach()
+  # A nested folder is added after its parent.
+  get_filename_component(_parent "${folder}" DIRECTORY)
+  if(_parent)
+    string(REPLACE "/" "_" _parent_id "${_parent}")
+    add_dependencies(tests_${_parent_id} tests_${_id})
+  endif()
 endfunction()
 
-facegraph_add_test_folder(core LIBS facegraph_core TBB::tbb nlohmann_json::nlohmann_json)
+# The algorithms' tests read their fixtures through core/io.
+facegraph_add_test_folder(core LIBS facegraph_core facegraph_io TBB::tbb nlohmann_json::nlohmann_json)
+facegraph_add_test_folder(core/io LIBS facegraph_io TBB::tbb nlohmann_json::nlohmann_json)
 if(TARGET facegraph_graph)
   facegraph_add_test_folder(graph LIBS facegraph_graph nlohmann_json::nlohmann_json)
   add_subdirectory(graph/plugin)

@@ -15,7 +15,7 @@ add_library(facegraph_ui STATIC ${FACEGRAPH_UI_SOURCES})
 target_include_directories(facegraph_ui PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(facegraph_ui
   PUBLIC facegraph_nodes facegraph_graph facegraph_core Qt6::Core Qt6::Gui Qt6::Widgets
-  PRIVATE nlohmann_json::nlohmann_json facegraph_warnings)
+  PRIVATE facegraph_io nlohmann_json::nlohmann_json facegraph_warnings)
 if(TARGET facegraph_ui_views)
   target_link_libraries(facegraph_ui PUBLIC facegraph_ui_views)
   target_compile_definitions(facegraph_ui PUBLIC FACEGRAPH_HAS_UI_VIEWS=1)

@@ -6,7 +6,7 @@
 #include <QFileInfo>
 #include <QStandardPaths>
 
-#include "core/atomic_file.hpp"
+#include "core/io/atomic_file.hpp"
 
 namespace fg::ui {
 

@@ -5,7 +5,7 @@
 #include <QMetaObject>
 #include <QThread>
 
-#include "core/atomic_file.hpp"
+#include "core/io/atomic_file.hpp"
 #include "graph/error.hpp"
 #include "graph/preset.hpp"
 #include "ui/auto_layout.hpp"

@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "core/atomic_file.hpp"
 #include "core/error.hpp"
-#include "core/io_csv.hpp"
-#include "core/io_obj.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/csv.hpp"
+#include "core/io/obj.hpp"
 #include "core/retarget_case.hpp"
 
 namespace fg::testing {

@@ -3,8 +3,8 @@
 
 #include <algorithm>
 
-#include "core/io_obj.hpp"
-#include "core/io_rig.hpp"
+#include "core/io/obj.hpp"
+#include "core/io/rig.hpp"
 #include "temp_folder.hpp"
 
 namespace fg {

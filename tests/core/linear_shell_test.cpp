@@ -13,7 +13,7 @@
 #include <thread>
 
 #include "core/error.hpp"
-#include "core/io_obj.hpp"
+#include "core/io/obj.hpp"
 #include "core/laplacian.hpp"
 #include "core/mesh_topology.hpp"
 #include "tests/core/grid_mesh.hpp"

@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
-#include "core/io_obj.hpp"
+#include "core/io/obj.hpp"
 #include "tests/core/grid_mesh.hpp"
 
 namespace fg {

@@ -15,8 +15,8 @@
 #include <sstream>
 
 #include "core/error.hpp"
-#include "core/io_mocap.hpp"
-#include "core/retarget_report.hpp"
+#include "core/io/mocap.hpp"
+#include "core/io/retarget_report.hpp"
 #include "core/rigid_fit.hpp"
 #include "retarget_expectations.hpp"
 #include "synthetic_retarget_case.hpp"

@@ -6,7 +6,8 @@
 
 #include "core/bounded_lsq.hpp"
 #include "core/error.hpp"
-#include "core/io_rig.hpp"
+#include "core/io/rig.hpp"
+#include "core/io/rig_description.hpp"
 #include "core/shape_weights.hpp"
 #include "temp_folder.hpp"
 #include "test_rigs.hpp"

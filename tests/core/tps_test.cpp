@@ -11,7 +11,7 @@
 #include <random>
 
 #include "core/error.hpp"
-#include "core/io_obj.hpp"
+#include "core/io/obj.hpp"
 
 namespace {
 

@@ -5,14 +5,14 @@
 #include <algorithm>
 #include <cstdlib>
 
-#include "core/atomic_file.hpp"
-#include "core/io_animation.hpp"
-#include "core/io_gltf.hpp"
-#include "core/io_rig.hpp"
-#include "core/io_weights.hpp"
+#include "core/io/animation.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/gltf.hpp"
+#include "core/io/retarget_case.hpp"
+#include "core/io/rig.hpp"
+#include "core/io/rig_description.hpp"
+#include "core/io/weights.hpp"
 #include "core/retarget.hpp"
-#include "core/retarget_case.hpp"
-#include "core/rig_description.hpp"
 #include "nodes/face_values.hpp"
 #include "sample_graph.hpp"
 #include "tests/core/gltf_validator.hpp"

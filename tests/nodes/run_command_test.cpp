@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/io_gltf.hpp"
-#include "core/io_rig.hpp"
-#include "core/io_weights.hpp"
+#include "core/io/gltf.hpp"
+#include "core/io/rig.hpp"
+#include "core/io/weights.hpp"
 #include "core/subdivision.hpp"
 #include "sample_graph.hpp"
 

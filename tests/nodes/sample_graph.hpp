@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "core/atomic_file.hpp"
+#include "core/io/atomic_file.hpp"
 #include "graph/evaluator.hpp"
 #include "graph/preset.hpp"
 #include "nodes/face_nodes.hpp"

@@ -18,10 +18,10 @@
 #include <sstream>
 
 #include "core/error.hpp"
-#include "core/io_gltf.hpp"
-#include "core/io_mocap.hpp"
-#include "core/io_obj.hpp"
-#include "core/io_weights.hpp"
+#include "core/io/gltf.hpp"
+#include "core/io/mocap.hpp"
+#include "core/io/obj.hpp"
+#include "core/io/weights.hpp"
 #include "tests/core/temp_folder.hpp"
 #include "tests/reliability/program.hpp"
 

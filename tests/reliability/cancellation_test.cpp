@@ -16,7 +16,7 @@
 #include <random>
 #include <thread>
 
-#include "core/atomic_file.hpp"
+#include "core/io/atomic_file.hpp"
 #include "graph/evaluator.hpp"
 #include "graph/executor.hpp"
 #include "tests/core/temp_folder.hpp"

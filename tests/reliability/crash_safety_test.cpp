@@ -7,7 +7,7 @@
 // facegraph-run.json (whose run id changes) is complete, or "committing" if the kill hit the moves
 // (the next OutputSet there finishes that commit), and the only other files are the killed run's
 // staging folder and temporaries. The next complete run removes those (this host's dead
-// processes' temporaries, core/atomic_file.cpp and core/output_set.cpp).
+// processes' temporaries, core/io/atomic_file.cpp and core/io/output_set.cpp).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -16,7 +16,7 @@
 #include <random>
 #include <thread>
 
-#include "core/output_set.hpp"
+#include "core/io/output_set.hpp"
 #include "tests/core/temp_folder.hpp"
 #include "tests/nodes/sample_graph.hpp"
 #include "tests/reliability/program.hpp"
@@ -110,7 +110,7 @@ TEST(CrashSafety, SigkillDuringExportLeavesThePreviousOutputsIntact) {
     testing::wait_program(pid);
 
     // A kill while the files move in leaves "committing"; the next run in the folder finishes
-    // that commit first (core/output_set.hpp). Every file under a final name is already whole.
+    // that commit first (core/io/output_set.hpp). Every file under a final name is already whole.
     const std::string state = read_output_manifest(out)->state;
     ASSERT_TRUE(state == "complete" || state == "committing") << state;
     const std::map<std::string, std::string> now = snapshot(out);

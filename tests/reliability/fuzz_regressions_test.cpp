@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <map>
 
-#include "core/atomic_file.hpp"
+#include "core/io/atomic_file.hpp"
 #include "fuzz/fuzz_readers.hpp"
 
 namespace {

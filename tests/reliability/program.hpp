@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "core/atomic_file.hpp"
+#include "core/io/atomic_file.hpp"
 
 extern char** environ;
 
@@ -93,8 +93,8 @@ inline std::map<std::string, std::string> snapshot(const std::filesystem::path& 
 }
 
 // True for the atomic writer's temporary names ("<final>.tmp-<host>-<pid>-<n>",
-// core/atomic_file.cpp) and what lies in a run's staging folder
-// (".facegraph-stage-<host>-<pid>-<n>/", core/output_set.cpp); `name` is a file name or a path
+// core/io/atomic_file.cpp) and what lies in a run's staging folder
+// (".facegraph-stage-<host>-<pid>-<n>/", core/io/output_set.cpp); `name` is a file name or a path
 // relative to the output folder.
 inline bool is_temporary_name(const std::string& name) {
   return name.find(".tmp-") != std::string::npos || name.rfind(".facegraph-stage-", 0) == 0;

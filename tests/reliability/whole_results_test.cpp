@@ -1,4 +1,4 @@
-// Whole results (core/output_set.hpp): the output folder of `facegraph run` always holds one
+// Whole results (core/io/output_set.hpp): the output folder of `facegraph run` always holds one
 // run's complete set of outputs. The base preset plus an OBJ-shapes export is run on the 6-frame
 // sample with two target rigs, 14 shapes and 8 shapes, so that every output says which rig it
 // came from: rig.glb's morph targets, weights.csv's columns, rig/shapes/*.obj and report.json's
@@ -15,10 +15,10 @@
 #include <set>
 #include <thread>
 
-#include "core/atomic_file.hpp"
-#include "core/io_gltf.hpp"
-#include "core/io_weights.hpp"
-#include "core/output_set.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/gltf.hpp"
+#include "core/io/output_set.hpp"
+#include "core/io/weights.hpp"
 #include "tests/core/temp_folder.hpp"
 #include "tests/reliability/program.hpp"
 

@@ -10,11 +10,11 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "core/atomic_file.hpp"
 #include "core/error.hpp"
-#include "core/io_obj.hpp"
-#include "core/io_weights.hpp"
-#include "core/retarget_case.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/obj.hpp"
+#include "core/io/retarget_case.hpp"
+#include "core/io/weights.hpp"
 #include "samples/face_animation.hpp"
 #include "samples/sample_case.hpp"
 

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/retarget_case.hpp"
+#include "core/io/retarget_case.hpp"
 
 namespace {
 

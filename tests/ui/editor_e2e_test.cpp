@@ -26,7 +26,7 @@
 #include <set>
 
 #include "../core/temp_folder.hpp"
-#include "core/atomic_file.hpp"
+#include "core/io/atomic_file.hpp"
 #include "ui/graph_document.hpp"
 #include "ui/graph_view.hpp"
 #include "ui/main_window.hpp"

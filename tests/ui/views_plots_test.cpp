@@ -25,8 +25,8 @@
 
 #include "../core/temp_folder.hpp"
 #include "core/error_field.hpp"
+#include "core/io/retarget_case.hpp"
 #include "core/retarget.hpp"
-#include "core/retarget_case.hpp"
 #include "core/retarget_stages.hpp"
 #include "nodes/face_values.hpp"
 #include "ui/views/error_heat.hpp"
