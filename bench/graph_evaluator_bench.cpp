@@ -1,10 +1,11 @@
-// The dataflow engine's own overheads, on trivial numeric nodes (tests/graph/test_nodes.hpp):
-// what a cache hit, a dirty mark and a compute cost per node, for a long chain and a wide fan.
+// The dataflow engine's own overheads, on trivial numeric nodes
+// (tests/support/graph_test_nodes.hpp): what a cache hit, a dirty mark and a compute cost per node,
+// for a long chain and a wide fan.
 #include <benchmark/benchmark.h>
 
 #include "graph/evaluator.hpp"
 #include "graph/registry.hpp"
-#include "tests/graph/test_nodes.hpp"
+#include "tests/support/graph_test_nodes.hpp"
 
 namespace {
 

@@ -15,7 +15,7 @@
 
 #include "core/io/obj.hpp"
 #include "core/linear_shell.hpp"
-#include "tests/core/grid_mesh.hpp"
+#include "tests/support/grid_mesh.hpp"
 
 namespace {
 

@@ -1,7 +1,7 @@
 // Accuracy and speed of the whole retarget pipeline (core/retarget), issue 3 "Accuracy":
 //   - the procedural sample (samples/): base NNLS vs supplemental shapes (markers / dense
 //     residuals, each strategy) vs the oracle (the target with its own version of every shape);
-//   - the ICT-FaceKit case (tests/core/ict_case.hpp) when ../shared/data is present.
+//   - the ICT-FaceKit case (tests/support/ict_case.hpp) when ../shared/data is present.
 // Each table row: marker RMS and full-surface RMS against the truth, mean over frames and worst
 // frame, over all frames and over the flagged (problematic) frames, and the shapes added.
 //
@@ -17,7 +17,7 @@
 
 #include "core/retarget.hpp"
 #include "samples/sample_case.hpp"
-#include "tests/core/ict_case.hpp"
+#include "tests/support/ict_case.hpp"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // Issue 13's acceptance bench: full-face accuracy on held-out ICT identity pairs
-// (tests/core/ict_pairs.hpp), each run as a mesh source and as a marker-only capture.
+// (tests/support/ict_pairs.hpp), each run as a mesh source and as a marker-only capture.
 //
 //   bench_retarget_pairs                 the held-out pairs: base, paper, default, oracle (and
 //                                        marker-only greedy, the opt-in for mocap)
@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "core/retarget.hpp"
-#include "tests/core/ict_pairs.hpp"
+#include "tests/support/ict_pairs.hpp"
 
 namespace {
 

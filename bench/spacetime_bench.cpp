@@ -1,5 +1,5 @@
 // The weight solve of issue 14 against an Audio2Face-style baseline, on marker-only captures
-// built from the ICT data (tests/core/ict_case.hpp), and its speed.
+// built from the ICT data (tests/support/ict_case.hpp), and its speed.
 //
 // Capture: the ICT target person with all 53 expressions (the oracle rig of the ICT case) driven
 // by the real 180-frame ARKit performance at 60 fps; the 68 landmarks as markers, with rigid head
@@ -42,7 +42,7 @@
 #include "core/rigid_fit.hpp"
 #include "core/shape_weights.hpp"
 #include "core/spacetime_lsq.hpp"
-#include "tests/core/ict_case.hpp"
+#include "tests/support/ict_case.hpp"
 
 namespace {
 

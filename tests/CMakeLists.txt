@@ -3,6 +3,8 @@
 # core/io/obj_test.cpp is core_io_obj_test). A test file that needs labels other than "fast" sets
 # <folder>_<name>_test_LABELS in the folder's labels.cmake. tests_<folder> builds a folder's tests,
 # those of its nested folders included (tests_core also builds tests_core_io).
+# Helpers more than one folder (or bench/) uses live in tests/support/, included as
+# "tests/support/NAME.hpp".
 
 facegraph_add_test_headers_owner()
 

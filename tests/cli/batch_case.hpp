@@ -10,7 +10,7 @@
 #include <string>
 
 #include "tests/cli/process.hpp"
-#include "tests/core/temp_folder.hpp"
+#include "tests/support/temp_folder.hpp"
 
 namespace fg::testing {
 

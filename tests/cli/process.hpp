@@ -15,7 +15,7 @@
 #include <thread>
 #include <vector>
 
-#include "tests/core/temp_folder.hpp"
+#include "tests/support/temp_folder.hpp"
 
 extern char** environ;
 

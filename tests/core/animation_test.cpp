@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "core/error.hpp"
-#include "temp_folder.hpp"
+#include "tests/support/temp_folder.hpp"
 
 namespace fg {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "temp_folder.hpp"
+#include "tests/support/temp_folder.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
-#include "tests/core/grid_mesh.hpp"
+#include "tests/support/grid_mesh.hpp"
 
 namespace fg {
 namespace {

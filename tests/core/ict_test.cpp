@@ -5,7 +5,7 @@
 
 #include "core/io/obj.hpp"
 #include "core/io/rig.hpp"
-#include "temp_folder.hpp"
+#include "tests/support/temp_folder.hpp"
 
 namespace fg {
 namespace {

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "core/error.hpp"
-#include "tests/core/grid_mesh.hpp"
+#include "tests/support/grid_mesh.hpp"
 
 namespace fg {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "temp_folder.hpp"
+#include "tests/support/temp_folder.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -16,7 +16,7 @@
 #include "core/io/obj.hpp"
 #include "core/laplacian.hpp"
 #include "core/mesh_topology.hpp"
-#include "tests/core/grid_mesh.hpp"
+#include "tests/support/grid_mesh.hpp"
 
 namespace fg {
 namespace {

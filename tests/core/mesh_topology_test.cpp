@@ -7,7 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/io/obj.hpp"
-#include "tests/core/grid_mesh.hpp"
+#include "tests/support/grid_mesh.hpp"
 
 namespace fg {
 namespace {

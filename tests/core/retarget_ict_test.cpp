@@ -1,12 +1,12 @@
 // The pipeline on the real ICT-FaceKit face driven by a real ARKit capture
-// (tests/core/ict_case.hpp; issue 3, Accuracy): dense residuals must cut the full-face error of the
-// base solve by ≥ 30%. Skips when ../shared/data is absent.
+// (tests/support/ict_case.hpp; issue 3, Accuracy): dense residuals must cut the full-face error of
+// the base solve by ≥ 30%. Skips when ../shared/data is absent.
 #include <gtest/gtest.h>
 
 #include <iostream>
 
 #include "core/retarget.hpp"
-#include "ict_case.hpp"
+#include "tests/support/ict_case.hpp"
 
 namespace fg {
 namespace {

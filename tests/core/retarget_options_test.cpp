@@ -9,7 +9,7 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "temp_folder.hpp"
+#include "tests/support/temp_folder.hpp"
 
 namespace fg {
 namespace {

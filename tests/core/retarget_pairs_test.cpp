@@ -1,4 +1,4 @@
-// Issue 13's acceptance test on the held-out ICT identity pairs (tests/core/ict_pairs.hpp; the
+// Issue 13's acceptance test on the held-out ICT identity pairs (tests/support/ict_pairs.hpp; the
 // seeds were fixed before any tuning and only the tuning seeds were looked at while choosing the
 // defaults). bench/retarget_pairs_bench.cpp prints the whole table. Skips when ../shared/data is
 // absent.
@@ -11,7 +11,7 @@
 #include <iostream>
 
 #include "core/retarget.hpp"
-#include "ict_pairs.hpp"
+#include "tests/support/ict_pairs.hpp"
 
 namespace fg {
 namespace {

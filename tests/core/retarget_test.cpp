@@ -18,9 +18,9 @@
 #include "core/io/mocap.hpp"
 #include "core/io/retarget_report.hpp"
 #include "core/rigid_fit.hpp"
-#include "retarget_expectations.hpp"
-#include "synthetic_retarget_case.hpp"
-#include "temp_folder.hpp"
+#include "tests/support/retarget_expectations.hpp"
+#include "tests/support/synthetic_retarget_case.hpp"
+#include "tests/support/temp_folder.hpp"
 
 namespace fg {
 namespace {

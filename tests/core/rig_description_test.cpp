@@ -9,8 +9,8 @@
 #include "core/io/rig.hpp"
 #include "core/io/rig_description.hpp"
 #include "core/shape_weights.hpp"
-#include "temp_folder.hpp"
-#include "test_rigs.hpp"
+#include "tests/support/temp_folder.hpp"
+#include "tests/support/test_rigs.hpp"
 
 namespace fg {
 namespace {

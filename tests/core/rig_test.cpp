@@ -5,8 +5,8 @@
 #include <limits>
 
 #include "core/error.hpp"
-#include "temp_folder.hpp"
-#include "test_rigs.hpp"
+#include "tests/support/temp_folder.hpp"
+#include "tests/support/test_rigs.hpp"
 
 namespace fg {
 namespace {

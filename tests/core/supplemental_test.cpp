@@ -9,8 +9,8 @@
 
 #include "core/error.hpp"
 #include "core/mesh_topology.hpp"
-#include "grid_mesh.hpp"
-#include "temp_folder.hpp"
+#include "tests/support/grid_mesh.hpp"
+#include "tests/support/temp_folder.hpp"
 
 namespace fg {
 namespace {

@@ -6,7 +6,7 @@
 
 #include "graph/builtin_nodes.hpp"
 #include "graph/registry.hpp"
-#include "tests/graph/test_nodes.hpp"
+#include "tests/support/graph_test_nodes.hpp"
 
 namespace fg::graph {
 namespace {

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "graph/registry.hpp"
-#include "tests/graph/test_nodes.hpp"
+#include "tests/support/graph_test_nodes.hpp"
 
 namespace fg::graph {
 namespace {

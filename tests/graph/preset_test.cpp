@@ -5,7 +5,7 @@
 
 #include "graph/evaluator.hpp"
 #include "graph/registry.hpp"
-#include "tests/graph/test_nodes.hpp"
+#include "tests/support/graph_test_nodes.hpp"
 
 namespace fg::graph {
 namespace {

@@ -7,7 +7,7 @@
 #include "graph/evaluator.hpp"
 #include "graph/preset.hpp"
 #include "graph/registry.hpp"
-#include "tests/graph/test_nodes.hpp"
+#include "tests/support/graph_test_nodes.hpp"
 
 namespace fg::graph {
 namespace {

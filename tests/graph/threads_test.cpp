@@ -6,7 +6,7 @@
 
 #include "graph/evaluator.hpp"
 #include "graph/registry.hpp"
-#include "tests/graph/test_nodes.hpp"
+#include "tests/support/graph_test_nodes.hpp"
 
 #if defined(__SANITIZE_THREAD__)
 constexpr bool kUnderThreadSanitizer = true;

@@ -9,7 +9,7 @@
 #include "core/retarget_options.hpp"
 #include "nodes/face_nodes.hpp"
 #include "nodes/face_values.hpp"
-#include "sample_graph.hpp"
+#include "tests/support/sample_graph.hpp"
 
 namespace fg {
 namespace {

@@ -14,8 +14,8 @@
 #include "core/io/weights.hpp"
 #include "core/retarget.hpp"
 #include "nodes/face_values.hpp"
-#include "sample_graph.hpp"
-#include "tests/core/gltf_validator.hpp"
+#include "tests/support/gltf_validator.hpp"
+#include "tests/support/sample_graph.hpp"
 
 namespace fg {
 namespace {
@@ -326,7 +326,7 @@ TEST(NodesPipeline, InterchangeExportsReadBack) {
 }
 
 // Every export format that writes glTF, on the sample's supplemental rig: 0 errors from the
-// Khronos validator (tests/core/gltf_validator.hpp).
+// Khronos validator (tests/support/gltf_validator.hpp).
 TEST(NodesPipeline, ExportedGltfPassesTheKhronosValidator) {
   SampleRun run;
   graph::Graph& g = *run.graph;

@@ -12,7 +12,7 @@
 #include "core/io/rig.hpp"
 #include "core/io/weights.hpp"
 #include "core/subdivision.hpp"
-#include "sample_graph.hpp"
+#include "tests/support/sample_graph.hpp"
 
 namespace fg {
 namespace {

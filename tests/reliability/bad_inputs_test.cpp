@@ -22,8 +22,8 @@
 #include "core/io/mocap.hpp"
 #include "core/io/obj.hpp"
 #include "core/io/weights.hpp"
-#include "tests/core/temp_folder.hpp"
 #include "tests/reliability/program.hpp"
+#include "tests/support/temp_folder.hpp"
 
 namespace fg {
 namespace {

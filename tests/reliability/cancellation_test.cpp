@@ -19,9 +19,9 @@
 #include "core/io/atomic_file.hpp"
 #include "graph/evaluator.hpp"
 #include "graph/executor.hpp"
-#include "tests/core/temp_folder.hpp"
-#include "tests/nodes/sample_graph.hpp"
 #include "tests/reliability/repeat_count.hpp"
+#include "tests/support/sample_graph.hpp"
+#include "tests/support/temp_folder.hpp"
 
 namespace fg {
 namespace {

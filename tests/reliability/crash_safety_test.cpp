@@ -17,10 +17,10 @@
 #include <thread>
 
 #include "core/io/output_set.hpp"
-#include "tests/core/temp_folder.hpp"
-#include "tests/nodes/sample_graph.hpp"
 #include "tests/reliability/program.hpp"
 #include "tests/reliability/repeat_count.hpp"
+#include "tests/support/sample_graph.hpp"
+#include "tests/support/temp_folder.hpp"
 
 namespace fg {
 namespace {

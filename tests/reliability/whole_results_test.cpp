@@ -19,8 +19,8 @@
 #include "core/io/gltf.hpp"
 #include "core/io/output_set.hpp"
 #include "core/io/weights.hpp"
-#include "tests/core/temp_folder.hpp"
 #include "tests/reliability/program.hpp"
+#include "tests/support/temp_folder.hpp"
 
 namespace fg {
 namespace {

@@ -12,7 +12,7 @@
 #include "samples/face_animation.hpp"
 #include "samples/sample_case.hpp"
 #include "samples/sample_manifest.hpp"
-#include "tests/core/retarget_expectations.hpp"
+#include "tests/support/retarget_expectations.hpp"
 
 namespace fg {
 namespace {

@@ -8,11 +8,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "../core/temp_folder.hpp"
 #include "graph/evaluator.hpp"
 #include "graph/preset.hpp"
 #include "nodes/face_nodes.hpp"
 #include "test_nodes.hpp"
+#include "tests/support/temp_folder.hpp"
 #include "ui/autosave.hpp"
 #include "ui/evaluation_worker.hpp"
 #include "ui/graph_document.hpp"

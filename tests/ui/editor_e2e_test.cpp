@@ -25,8 +25,8 @@
 #include <filesystem>
 #include <set>
 
-#include "../core/temp_folder.hpp"
 #include "core/io/atomic_file.hpp"
+#include "tests/support/temp_folder.hpp"
 #include "ui/graph_document.hpp"
 #include "ui/graph_view.hpp"
 #include "ui/main_window.hpp"

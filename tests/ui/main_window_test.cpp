@@ -8,9 +8,9 @@
 #include <QStandardPaths>
 #include <QTest>
 
-#include "../core/temp_folder.hpp"
 #include "graph/preset.hpp"
 #include "test_nodes.hpp"
+#include "tests/support/temp_folder.hpp"
 #include "ui/attribute_editor.hpp"
 #include "ui/autosave.hpp"
 #include "ui/graph_document.hpp"

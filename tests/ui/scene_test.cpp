@@ -23,10 +23,10 @@
 #include <fstream>
 #include <memory>
 
-#include "../core/temp_folder.hpp"
 #include "graph/evaluator.hpp"
 #include "nodes/face_nodes.hpp"
 #include "test_nodes.hpp"
+#include "tests/support/temp_folder.hpp"
 #include "ui/evaluation_worker.hpp"
 #include "ui/graph_document.hpp"
 #include "ui/graph_scene.hpp"

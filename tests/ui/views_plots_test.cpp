@@ -23,12 +23,12 @@
 #include <cmath>
 #include <memory>
 
-#include "../core/temp_folder.hpp"
 #include "core/error_field.hpp"
 #include "core/io/retarget_case.hpp"
 #include "core/retarget.hpp"
 #include "core/retarget_stages.hpp"
 #include "nodes/face_values.hpp"
+#include "tests/support/temp_folder.hpp"
 #include "ui/views/error_heat.hpp"
 #include "ui/views/error_plot_widget.hpp"
 #include "ui/views/heat_legend.hpp"

@@ -4,8 +4,8 @@
 
 #include "core/error.hpp"
 #include "core/io/obj.hpp"
-#include "tests/core/temp_folder.hpp"
-#include "tests/core/test_rigs.hpp"
+#include "tests/support/temp_folder.hpp"
+#include "tests/support/test_rigs.hpp"
 
 namespace fg {
 namespace {

@@ -4,7 +4,7 @@
 
 #include "core/error.hpp"
 #include "core/io/rig.hpp"
-#include "tests/core/temp_folder.hpp"
+#include "tests/support/temp_folder.hpp"
 
 namespace fg {
 namespace {

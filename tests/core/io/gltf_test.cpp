@@ -6,9 +6,9 @@
 
 #include "core/error.hpp"
 #include "core/io/rig.hpp"
-#include "tests/core/gltf_validator.hpp"
-#include "tests/core/temp_folder.hpp"
-#include "tests/core/test_rigs.hpp"
+#include "tests/support/gltf_validator.hpp"
+#include "tests/support/temp_folder.hpp"
+#include "tests/support/test_rigs.hpp"
 
 namespace fg {
 namespace {
@@ -195,7 +195,7 @@ TEST(ReadGltf, AccessorPastItsBufferIsAnError) {
 }
 
 // The Khronos glTF validator (npm package gltf-validator) over every container written here
-// (tests/core/gltf_validator.hpp: skipped when it is not installed, unless CI requires it).
+// (tests/support/gltf_validator.hpp: skipped when it is not installed, unless CI requires it).
 TEST(WriteGltf, KhronosValidatorReportsNoErrors) {
   const Rig rig = testing::grid_rig(5);
   const Weights weights = ramp_weights(rig, 30);

@@ -5,7 +5,7 @@
 #include <random>
 
 #include "core/error.hpp"
-#include "tests/core/temp_folder.hpp"
+#include "tests/support/temp_folder.hpp"
 
 namespace fg {
 namespace {

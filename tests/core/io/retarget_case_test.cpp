@@ -5,7 +5,7 @@
 #include "core/error.hpp"
 #include "core/io/gltf.hpp"
 #include "core/io/obj.hpp"
-#include "tests/core/temp_folder.hpp"
+#include "tests/support/temp_folder.hpp"
 
 namespace fg {
 namespace {

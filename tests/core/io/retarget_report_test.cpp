@@ -10,8 +10,8 @@
 #include "core/io/atomic_file.hpp"
 #include "core/io/rig.hpp"
 #include "core/io/weights.hpp"
-#include "tests/core/synthetic_retarget_case.hpp"
-#include "tests/core/temp_folder.hpp"
+#include "tests/support/synthetic_retarget_case.hpp"
+#include "tests/support/temp_folder.hpp"
 
 namespace fg {
 namespace {

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/retarget_case.hpp"
-#include "grid_mesh.hpp"
+#include "tests/support/grid_mesh.hpp"
 
 namespace fg::testing {
 

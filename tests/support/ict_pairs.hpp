@@ -30,7 +30,7 @@
 
 #include <Eigen/Geometry>
 
-#include "tests/core/ict_case.hpp"
+#include "tests/support/ict_case.hpp"
 
 namespace fg::testing {
 
@@ -38,12 +38,12 @@ inline constexpr std::array<std::uint64_t, 3> kTuningPairSeeds = {11, 12, 13};
 inline constexpr std::array<std::uint64_t, 4> kHeldOutPairSeeds = {101, 102, 103, 104};
 
 struct IctPairOptions {
-  double gain = 1.5;           // on the ARKit weights
-  int dropped = 20;            // expressions the target lacks
-  double head_degrees = 8.0;   // mocap: peak rotation about each axis
-  double head_cm = 1.0;        // mocap: peak translation along each axis
-  double noise_cm = 0.02;      // mocap: σ of the marker noise (0.2 mm)
-  int frames = 0;              // ≤ 0: all 180
+  double gain = 1.5;          // on the ARKit weights
+  int dropped = 20;           // expressions the target lacks
+  double head_degrees = 8.0;  // mocap: peak rotation about each axis
+  double head_cm = 1.0;       // mocap: peak translation along each axis
+  double noise_cm = 0.02;     // mocap: σ of the marker noise (0.2 mm)
+  int frames = 0;             // ≤ 0: all 180
 };
 
 struct IctPair {
@@ -61,11 +61,11 @@ struct IctPair {
 // The shared data, read once per process.
 struct IctData {
   Mesh neutral;
-  std::array<Positions, 5> identities;  // identity00i − neutral
-  std::vector<std::string> expressions; // the 53 names
-  std::vector<Positions> deltas;        // #53, each #V×3
-  Eigen::MatrixXd weights;              // #F×53 the capture's weights (gain 1)
-  std::vector<int> landmarks;           // #68 vertex indices
+  std::array<Positions, 5> identities;   // identity00i − neutral
+  std::vector<std::string> expressions;  // the 53 names
+  std::vector<Positions> deltas;         // #53, each #V×3
+  Eigen::MatrixXd weights;               // #F×53 the capture's weights (gain 1)
+  std::vector<int> landmarks;            // #68 vertex indices
 };
 
 inline const IctData& ict_data() {
@@ -82,10 +82,9 @@ inline const IctData& ict_data() {
       d->deltas.push_back(read_obj(ict / "expressions" / (e + ".obj")).V - d->neutral.V);
     for (const std::string& v : ict_json_array(landmarks_text, "landmarks_multipie68"))
       d->landmarks.push_back(std::stoi(v));
-    const CsvTable csv =
-        read_numeric_csv(ict_data_dir() / "performance" / "dao_arkit_weights.csv");
-    d->weights = Eigen::MatrixXd::Zero(csv.values.rows(),
-                                       static_cast<Eigen::Index>(d->expressions.size()));
+    const CsvTable csv = read_numeric_csv(ict_data_dir() / "performance" / "dao_arkit_weights.csv");
+    d->weights =
+        Eigen::MatrixXd::Zero(csv.values.rows(), static_cast<Eigen::Index>(d->expressions.size()));
     for (size_t col = 0; col < csv.columns.size(); ++col)
       for (const std::string& shape : ict_shapes_of_arkit(csv.columns[col]))
         for (size_t k = 0; k < d->expressions.size(); ++k)
@@ -223,7 +222,8 @@ inline IctPair make_ict_pair(std::uint64_t seed, const IctPairOptions& o = {}) {
                                       rng.uniform(-0.5, 0.5));
   p.mocap_neutral = capture(source_person, neutral_angles, neutral_shift);
   // Nose bridge (27–30) and the eye corners (36, 39, 42, 45).
-  for (int i : {27, 28, 29, 30, 36, 39, 42, 45}) p.stable_markers.push_back("lm" + std::to_string(i));
+  for (int i : {27, 28, 29, 30, 36, 39, 42, 45})
+    p.stable_markers.push_back("lm" + std::to_string(i));
   return p;
 }
 
