@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "core/error.hpp"
+#include "core/region_assignment.hpp"
 #include "core/retarget_options.hpp"
 #include "core/retarget_stages.hpp"
 

@@ -17,10 +17,10 @@
 #include <utility>
 #include <vector>
 
+#include "core/error_stats.hpp"
 #include "core/expression_space.hpp"
 #include "core/linear_shell.hpp"
 #include "core/retarget_case.hpp"
-#include "core/supplemental.hpp"
 #include "core/tps.hpp"
 #include "core/weights.hpp"
 

@@ -9,12 +9,19 @@
 #include <cmath>
 
 #include "core/bounded_lsq.hpp"
+#include "core/cluster_representatives.hpp"
+#include "core/dense_expression_residual.hpp"
 #include "core/error.hpp"
+#include "core/error_stats.hpp"
+#include "core/limit_marker_error.hpp"
+#include "core/marker_basis.hpp"
 #include "core/mesh_symmetry.hpp"
 #include "core/mesh_topology.hpp"
+#include "core/region_assignment.hpp"
 #include "core/retarget_options.hpp"
 #include "core/rigid_fit.hpp"
 #include "core/shape_weights.hpp"
+#include "core/supplemental.hpp"
 
 namespace fg {
 namespace {

@@ -16,8 +16,10 @@
 #include <vector>
 
 #include "core/animation.hpp"
+#include "core/region_assignment.hpp"
 #include "core/retarget.hpp"
 #include "core/shape_weights.hpp"
+#include "core/surface_correspondence.hpp"
 
 namespace fg {
 

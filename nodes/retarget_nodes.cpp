@@ -2,6 +2,7 @@
 // Compare, NNLS Solve, Shell Sculpt, Apply Weights, Error Report.
 
 #include "core/error.hpp"
+#include "core/region_assignment.hpp"
 #include "core/retarget_options.hpp"
 #include "core/retarget_stages.hpp"
 #include "nodes/face_nodes.hpp"

@@ -7,8 +7,14 @@
 #include <limits>
 #include <random>
 
+#include "core/cluster_representatives.hpp"
+#include "core/dense_expression_residual.hpp"
 #include "core/error.hpp"
+#include "core/error_stats.hpp"
+#include "core/limit_marker_error.hpp"
+#include "core/marker_basis.hpp"
 #include "core/mesh_topology.hpp"
+#include "core/region_assignment.hpp"
 #include "tests/support/grid_mesh.hpp"
 #include "tests/support/temp_folder.hpp"
 

@@ -4,8 +4,9 @@
 #include <numeric>
 
 #include "core/error.hpp"
+#include "core/marker_basis.hpp"
+#include "core/region_assignment.hpp"
 #include "core/rig_description.hpp"
-#include "core/supplemental.hpp"
 #include "core/weights.hpp"
 
 namespace fg::ui {

@@ -13,7 +13,7 @@
 #include <map>
 
 #include "core/error.hpp"
-#include "core/supplemental.hpp"
+#include "core/region_assignment.hpp"
 #include "core/weights.hpp"
 #include "nodes/face_values.hpp"
 #include "ui/views/error_heat.hpp"
