@@ -20,6 +20,14 @@ namespace {
 using graph::ComputeContext;
 using graph::ParamSpec;
 
+// Port names, one spelling for the declaration and compute(); presets wire them by these names.
+namespace port {
+constexpr const char* animation = "animation";
+constexpr const char* markers = "markers";
+constexpr const char* mesh = "mesh";
+constexpr const char* rig = "rig";
+}  // namespace port
+
 namespace fs = std::filesystem;
 
 // The Path parameter `name`, which must be set.
@@ -32,18 +40,18 @@ fs::path required_path(const ComputeContext& ctx, const std::string& name) {
 class LoadMesh final : public graph::Node {
  public:
   LoadMesh() {
-    add_output<Mesh>("mesh", "the mesh, faces as in the file");
+    add_output<Mesh>(port::mesh, "the mesh, faces as in the file");
     add_param(ParamSpec::path("path", "").describe("OBJ file").hint("file:*.obj").track_file());
   }
   void compute(ComputeContext& ctx) const override {
-    ctx.output("mesh", read_obj(required_path(ctx, "path")));
+    ctx.output(port::mesh, read_obj(required_path(ctx, "path")));
   }
 };
 
 class LoadRig final : public graph::Node {
  public:
   LoadRig() {
-    add_output<Rig>("rig", "neutral plus named shapes (deltas)");
+    add_output<Rig>(port::rig, "neutral plus named shapes (deltas)");
     add_param(ParamSpec::path("path", "")
                   .describe("a folder (neutral.obj + shapes/NAME.obj), a .gltf/.glb with morph "
                             "targets, or an .fbx/.dae with blendshapes")
@@ -60,7 +68,7 @@ class LoadRig final : public graph::Node {
     Rig rig = read_rig(required_path(ctx, "path"));
     const std::string& description = ctx.param_as<std::string>("description");
     if (!description.empty()) rig.description = read_rig_description(description, rig.shape_names);
-    ctx.output("rig", std::move(rig));
+    ctx.output(port::rig, std::move(rig));
   }
 };
 
@@ -97,7 +105,7 @@ Animation select_frames(Animation a, const FrameRange& range, const std::string&
 class LoadAnimation final : public graph::Node {
  public:
   LoadAnimation() {
-    add_output<Animation>("animation",
+    add_output<Animation>(port::animation,
                           "the frames read (an empty animation when optional "
                           "and no file is given)");
     add_param(ParamSpec::path("path", "")
@@ -124,7 +132,7 @@ class LoadAnimation final : public graph::Node {
   void compute(ComputeContext& ctx) const override {
     const std::string& path = ctx.param_as<std::string>("path");
     if (ctx.param_as<bool>("optional") && (path.empty() || !fs::exists(path))) {
-      ctx.output("animation", Animation{});
+      ctx.output(port::animation, Animation{});
       return;
     }
     const std::string& frames = ctx.param_as<std::string>("frames");
@@ -132,14 +140,14 @@ class LoadAnimation final : public graph::Node {
     Animation a = read_any_animation(required_path(ctx, "path"), ctx.param_as<double>("fps"),
                                      static_cast<int>(ctx.param_as<std::int64_t>("max_gap")));
     if (range.first || range.last) a = select_frames(std::move(a), range, frames);
-    ctx.output("animation", std::move(a));
+    ctx.output(port::animation, std::move(a));
   }
 };
 
 class LoadMarkers final : public graph::Node {
  public:
   LoadMarkers() {
-    add_output<CaseMarkers>("markers", "marker correspondences and target regions");
+    add_output<CaseMarkers>(port::markers, "marker correspondences and target regions");
     add_param(ParamSpec::path("markers", "")
                   .describe("markers.json: source vertex (or mocap marker) ↔ target vertex, region")
                   .hint("file:*.json")
@@ -155,7 +163,7 @@ class LoadMarkers final : public graph::Node {
     out.markers = read_markers_json(required_path(ctx, "markers"));
     const std::string& regions = ctx.param_as<std::string>("regions");
     if (!regions.empty()) out.regions = read_regions_json(regions);
-    ctx.output("markers", std::move(out));
+    ctx.output(port::markers, std::move(out));
   }
 };
 

@@ -23,15 +23,24 @@ namespace {
 using graph::ComputeContext;
 using graph::ParamSpec;
 
+// Port names, one spelling for the declaration and compute(); presets wire them by these names.
+namespace port {
+constexpr const char* animation = "animation";
+constexpr const char* path = "path";
+constexpr const char* report = "report";
+constexpr const char* rig = "rig";
+constexpr const char* weights = "weights";
+}  // namespace port
+
 class Subdivide final : public graph::Node {
  public:
   Subdivide() {
-    add_input<Rig>("rig", "the rig to refine");
-    add_output<Rig>("rig", "the refined neutral with every shape's delta carried exactly");
+    add_input<Rig>(port::rig, "the rig to refine");
+    add_output<Rig>(port::rig, "the refined neutral with every shape's delta carried exactly");
     add_param(ParamSpec::integer("levels", 1).range(0, 3).describe("uniform refinement levels"));
     add_param(ParamSpec::choice("scheme", {"automatic", "catmull_clark", "loop"}, "automatic")
                   .describe("automatic: Loop for all-triangle meshes, Catmull-Clark otherwise"));
-    set_pass_through("rig", "rig");
+    set_pass_through(port::rig, port::rig);
   }
   void compute(ComputeContext& ctx) const override {
     SubdivisionOptions o;
@@ -40,7 +49,7 @@ class Subdivide final : public graph::Node {
     o.scheme = scheme == "loop"            ? SubdivisionScheme::Loop
                : scheme == "catmull_clark" ? SubdivisionScheme::CatmullClark
                                            : SubdivisionScheme::Automatic;
-    ctx.output("rig", subdivide_rig(ctx.input_as<Rig>("rig"), o));
+    ctx.output(port::rig, subdivide_rig(ctx.input_as<Rig>(port::rig), o));
   }
 };
 
@@ -48,12 +57,13 @@ class Subdivide final : public graph::Node {
 class Export final : public graph::Node {
  public:
   Export() {
-    add_input<Rig>("rig", "gltf, fbx, obj_shapes, obj_frames (topology)").optional = true;
-    add_input<Weights>("weights", "gltf, fbx (the weights animation), csv, arkit_csv, maya_anim")
+    add_input<Rig>(port::rig, "gltf, fbx, obj_shapes, obj_frames (topology)").optional = true;
+    add_input<Weights>(port::weights,
+                       "gltf, fbx (the weights animation), csv, arkit_csv, maya_anim")
         .optional = true;
-    add_input<Animation>("animation", "obj_frames: the frames to write").optional = true;
-    add_input<RetargetReport>("report", "json").optional = true;
-    add_output<std::string>("path", "the file or folder written");
+    add_input<Animation>(port::animation, "obj_frames: the frames to write").optional = true;
+    add_input<RetargetReport>(port::report, "json").optional = true;
+    add_output<std::string>(port::path, "the file or folder written");
     add_param(ParamSpec::choice("format",
                                 {"gltf", "fbx", "obj_shapes", "obj_frames", "csv", "arkit_csv",
                                  "maya_anim", "json"},
@@ -85,23 +95,25 @@ class Export final : public graph::Node {
     if (format == "gltf") {
       GltfWriteOptions o;
       o.fps = ctx.param_as<double>("fps");
-      const Weights* w = ctx.has_input("weights") ? &ctx.input_as<Weights>("weights") : nullptr;
-      write_gltf(path, ctx.input_as<Rig>("rig"), w, o);
+      const Weights* w =
+          ctx.has_input(port::weights) ? &ctx.input_as<Weights>(port::weights) : nullptr;
+      write_gltf(path, ctx.input_as<Rig>(port::rig), w, o);
     } else if (format == "fbx") {
       FbxWriteOptions o;
       o.fps = ctx.param_as<double>("fps");
-      const Weights* w = ctx.has_input("weights") ? &ctx.input_as<Weights>("weights") : nullptr;
-      write_fbx(path, ctx.input_as<Rig>("rig"), w, o);
+      const Weights* w =
+          ctx.has_input(port::weights) ? &ctx.input_as<Weights>(port::weights) : nullptr;
+      write_fbx(path, ctx.input_as<Rig>(port::rig), w, o);
     } else if (format == "obj_shapes") {
-      write_rig_obj_folder(path, ctx.input_as<Rig>("rig"));
+      write_rig_obj_folder(path, ctx.input_as<Rig>(port::rig));
     } else if (format == "obj_frames") {
-      write_obj_sequence(path, ctx.input_as<Rig>("rig").neutral,
-                         ctx.input_as<Animation>("animation"));
+      write_obj_sequence(path, ctx.input_as<Rig>(port::rig).neutral,
+                         ctx.input_as<Animation>(port::animation));
     } else if (format == "csv") {
-      write_weights_csv(path, ctx.input_as<Weights>("weights"));
+      write_weights_csv(path, ctx.input_as<Weights>(port::weights));
     } else if (format == "arkit_csv") {
       const ArkitWeights arkit =
-          write_arkit_csv(path, ctx.input_as<Weights>("weights"), ctx.param_as<double>("fps"));
+          write_arkit_csv(path, ctx.input_as<Weights>(port::weights), ctx.param_as<double>("fps"));
       if (!arkit.uncarried_shapes.empty()) {
         std::string names;
         for (const std::string& name : arkit.uncarried_shapes)
@@ -113,9 +125,9 @@ class Export final : public graph::Node {
       MayaAnimOptions o;
       o.fps = ctx.param_as<double>("fps");
       o.node = ctx.param_as<std::string>("blend_shape_node");
-      write_maya_anim(path, ctx.input_as<Weights>("weights"), o);
+      write_maya_anim(path, ctx.input_as<Weights>(port::weights), o);
     } else {
-      const RetargetReport& r = ctx.input_as<RetargetReport>("report");
+      const RetargetReport& r = ctx.input_as<RetargetReport>(port::report);
       // The cook of every node that fed the report, as the framework recorded it.
       RetargetCosts costs;
       for (const graph::NodeCook& cook : ctx.upstream_cooks()) {
@@ -124,7 +136,7 @@ class Export final : public graph::Node {
       }
       write_file_atomically(path, retarget_report_json(r.result, r.options, &costs));
     }
-    ctx.output("path", path.string());
+    ctx.output(port::path, path.string());
   }
 };
 

@@ -15,6 +15,25 @@ namespace {
 using graph::ComputeContext;
 using graph::ParamSpec;
 
+// Port names, one spelling for the declaration and compute(); presets wire them by these names.
+namespace port {
+constexpr const char* animation = "animation";
+constexpr const char* base_weights = "base_weights";
+constexpr const char* deformed = "deformed";
+constexpr const char* markers = "markers";
+constexpr const char* neutral_capture = "neutral_capture";
+constexpr const char* report = "report";
+constexpr const char* rig = "rig";
+constexpr const char* source = "source";
+constexpr const char* source_neutral = "source_neutral";
+constexpr const char* spaces = "spaces";
+constexpr const char* supplement = "supplement";
+constexpr const char* target = "target";
+constexpr const char* truth = "truth";
+constexpr const char* warp = "warp";
+constexpr const char* weights = "weights";
+}  // namespace port
+
 // The parameters of the options `stages` read (core/retarget_options.hpp), in table order.
 std::vector<ParamSpec> option_params(std::initializer_list<RetargetStage> stages) {
   std::vector<ParamSpec> specs;
@@ -55,70 +74,71 @@ Eigen::MatrixXd weights_for_rig(const Weights& w, const Rig& rig, const std::str
 class TpsMatch final : public graph::Node {
  public:
   TpsMatch() {
-    add_input<Rig>("target", "the target rig");
-    add_input<CaseMarkers>("markers", "marker correspondences (and target regions)");
-    add_input<Animation>("source", "the source animation (full mesh or mocap markers)");
-    add_input<Mesh>("source_neutral", "the source rest pose; without it frame neutral_frame")
+    add_input<Rig>(port::target, "the target rig");
+    add_input<CaseMarkers>(port::markers, "marker correspondences (and target regions)");
+    add_input<Animation>(port::source, "the source animation (full mesh or mocap markers)");
+    add_input<Mesh>(port::source_neutral, "the source rest pose; without it frame neutral_frame")
         .optional = true;
     add_input<Animation>(
-        "neutral_capture",
+        port::neutral_capture,
         "mocap: a separate neutral capture whose first frame is the neutral (instead of "
         "frame neutral_frame)")
         .optional = true;
-    add_output<ProportionMatch>("warp",
+    add_output<ProportionMatch>(port::warp,
                                 "the TPS (target neutral → source neutral) and the source at the "
                                 "markers, shared by the later stages");
-    add_output<Rig>("target", "the target rig with its per-vertex regions");
-    add_output<Rig>("deformed", "the target rig warped to the source's proportions");
+    add_output<Rig>(port::target, "the target rig with its per-vertex regions");
+    add_output<Rig>(port::deformed, "the target rig warped to the source's proportions");
     for (ParamSpec& spec : option_params({RetargetStage::Match})) add_param(std::move(spec));
   }
   void compute(ComputeContext& ctx) const override {
-    const CaseMarkers& markers = ctx.input_as<CaseMarkers>("markers");
-    Rig target = ctx.input_as<Rig>("target");
+    const CaseMarkers& markers = ctx.input_as<CaseMarkers>(port::markers);
+    Rig target = ctx.input_as<Rig>(port::target);
     if (!markers.regions.empty()) target.regions = markers.regions;
     const RetargetOptions o = read_options(ctx, {RetargetStage::Match});
     SourceMarkerOptions so = source_marker_options(o);
-    if (ctx.has_input("neutral_capture"))
-      so.neutral_markers = neutral_capture_markers(ctx.input_as<Animation>("neutral_capture"),
+    if (ctx.has_input(port::neutral_capture))
+      so.neutral_markers = neutral_capture_markers(ctx.input_as<Animation>(port::neutral_capture),
                                                    markers.markers, "input neutral_capture");
     std::optional<Mesh> neutral;
-    if (ctx.has_input("source_neutral")) neutral = ctx.input_as<Mesh>("source_neutral");
+    if (ctx.has_input(port::source_neutral)) neutral = ctx.input_as<Mesh>(port::source_neutral);
     ProportionMatch match =
-        match_proportions(target, markers.markers, shared_input<Animation>(ctx, "source"),
+        match_proportions(target, markers.markers, shared_input<Animation>(ctx, port::source),
                           std::move(neutral), so, o.tps);
     Rig labelled = with_match_regions(std::move(target), match);
-    ctx.output("deformed", deform_rig(match, labelled));
-    ctx.output("target", std::move(labelled));
-    ctx.output("warp", std::move(match));
+    ctx.output(port::deformed, deform_rig(match, labelled));
+    ctx.output(port::target, std::move(labelled));
+    ctx.output(port::warp, std::move(match));
   }
 };
 
 class PcaCompare final : public graph::Node {
  public:
   PcaCompare() {
-    add_input<ProportionMatch>("warp", "from TPS Match");
-    add_input<Rig>("deformed", "the deformed target rig");
-    add_output<ExpressionSpaces>("spaces", "per region: axes, ranges, problematic frames");
+    add_input<ProportionMatch>(port::warp, "from TPS Match");
+    add_input<Rig>(port::deformed, "the deformed target rig");
+    add_output<ExpressionSpaces>(port::spaces, "per region: axes, ranges, problematic frames");
     for (ParamSpec& spec : option_params({RetargetStage::Compare})) add_param(std::move(spec));
   }
   void compute(ComputeContext& ctx) const override {
     ExpressionSpaces out;
     out.variance_kept = read_options(ctx, {RetargetStage::Compare}).variance_kept;
-    out.regions = compare_region_spaces(ctx.input_as<ProportionMatch>("warp"),
-                                        ctx.input_as<Rig>("deformed"), out.variance_kept);
-    ctx.output("spaces", std::move(out));
+    out.regions = compare_region_spaces(ctx.input_as<ProportionMatch>(port::warp),
+                                        ctx.input_as<Rig>(port::deformed), out.variance_kept);
+    ctx.output(port::spaces, std::move(out));
   }
 };
 
 class NnlsSolve final : public graph::Node {
  public:
   NnlsSolve() {
-    add_input<ProportionMatch>("warp", "from TPS Match");
-    add_input<Rig>("deformed", "the deformed target rig (base or augmented)");
-    add_input<Rig>("target", "the target rig (needed by a dense fit)").optional = true;
-    add_input<SupplementInfo>("supplement", "Shell Sculpt's result: fit = auto follows its options")
+    add_input<ProportionMatch>(port::warp, "from TPS Match");
+    add_input<Rig>(port::deformed, "the deformed target rig (base or augmented)");
+    add_input<Rig>(port::target, "the target rig (needed by a dense fit)").optional = true;
+    add_input<SupplementInfo>(port::supplement,
+                              "Shell Sculpt's result: fit = auto follows its options")
         .optional = true;
-    add_output<Weights>("weights",
+    add_output<Weights>(port::weights,
                         "one row per frame, named after the rig's shapes, within their limits "
                         "([0, 1] unless the rig's description says otherwise)");
     for (ParamSpec& spec : option_params({RetargetStage::Solve})) add_param(std::move(spec));
@@ -129,33 +149,34 @@ class NnlsSolve final : public graph::Node {
                             "markers (as core's retarget())"));
   }
   void compute(ComputeContext& ctx) const override {
-    const ProportionMatch& match = ctx.input_as<ProportionMatch>("warp");
-    const Rig& deformed = ctx.input_as<Rig>("deformed");
+    const ProportionMatch& match = ctx.input_as<ProportionMatch>(port::warp);
+    const Rig& deformed = ctx.input_as<Rig>(port::deformed);
     const RetargetOptions o = read_options(ctx, {RetargetStage::Solve});
     Eigen::MatrixXd W;
     const auto shape_regions = assign_shapes_to_regions(deformed, match.marker_vertices,
                                                         match.regions, o.shared_region_fraction);
     if (dense_fit(ctx)) {
-      if (!ctx.has_input("target")) throw graph::PortError("target", "fit = dense needs it");
+      if (!ctx.has_input(port::target))
+        throw graph::PortError(port::target, "fit = dense needs it");
       // The marker error stays within Shell Sculpt's dense_marker_slack of the marker fit's.
       const double slack =
-          ctx.has_input("supplement")
-              ? ctx.input_as<SupplementInfo>("supplement").options.dense_marker_slack
+          ctx.has_input(port::supplement)
+              ? ctx.input_as<SupplementInfo>(port::supplement).options.dense_marker_slack
               : RetargetOptions{}.dense_marker_slack;
-      W = solve_dense_weights(dense_source(match, ctx.input_as<Rig>("target"), deformed), match,
+      W = solve_dense_weights(dense_source(match, ctx.input_as<Rig>(port::target), deformed), match,
                               deformed, shape_regions, weight_solve_options(o, match), slack);
     } else {
       W = solve_marker_weights(match, deformed, shape_regions, weight_solve_options(o, match));
     }
-    ctx.output("weights", make_weights(deformed, match.frame_numbers(), W));
+    ctx.output(port::weights, make_weights(deformed, match.frame_numbers(), W));
   }
 
  private:
   static bool dense_fit(const ComputeContext& ctx) {
     const std::string& fit = ctx.param_as<std::string>("fit");
     if (fit != "auto") return fit == "dense";
-    if (!ctx.has_input("supplement")) return false;
-    const RetargetOptions& o = ctx.input_as<SupplementInfo>("supplement").options;
+    if (!ctx.has_input(port::supplement)) return false;
+    const RetargetOptions& o = ctx.input_as<SupplementInfo>(port::supplement).options;
     return o.residuals == ResidualMode::Dense && o.dense_fit;
   }
 };
@@ -163,21 +184,21 @@ class NnlsSolve final : public graph::Node {
 class ShellSculpt final : public graph::Node {
  public:
   ShellSculpt() {
-    add_input<ProportionMatch>("warp", "from TPS Match");
-    add_input<Rig>("target", "the target rig with regions (TPS Match.target)");
-    add_input<Rig>("deformed", "its deformed twin (TPS Match.deformed)");
-    add_input<ExpressionSpaces>("spaces", "problematic frames (PCA Compare)");
-    add_input<Weights>("weights", "base weights (NNLS Solve on the deformed rig)");
-    add_output<Rig>("target", "the target rig with the supplemental shapes appended");
-    add_output<Rig>("deformed", "its deformed twin, same shape order");
-    add_output<SupplementInfo>("supplement", "the shapes added (for Error Report)");
+    add_input<ProportionMatch>(port::warp, "from TPS Match");
+    add_input<Rig>(port::target, "the target rig with regions (TPS Match.target)");
+    add_input<Rig>(port::deformed, "its deformed twin (TPS Match.deformed)");
+    add_input<ExpressionSpaces>(port::spaces, "problematic frames (PCA Compare)");
+    add_input<Weights>(port::weights, "base weights (NNLS Solve on the deformed rig)");
+    add_output<Rig>(port::target, "the target rig with the supplemental shapes appended");
+    add_output<Rig>(port::deformed, "its deformed twin, same shape order");
+    add_output<SupplementInfo>(port::supplement, "the shapes added (for Error Report)");
     for (ParamSpec& spec : option_params({RetargetStage::Sculpt, RetargetStage::Solve}))
       add_param(std::move(spec));
   }
   void compute(ComputeContext& ctx) const override {
-    const ProportionMatch& match = ctx.input_as<ProportionMatch>("warp");
-    const Rig& target = ctx.input_as<Rig>("target");
-    const Rig& deformed = ctx.input_as<Rig>("deformed");
+    const ProportionMatch& match = ctx.input_as<ProportionMatch>(port::warp);
+    const Rig& target = ctx.input_as<Rig>(port::target);
+    const Rig& deformed = ctx.input_as<Rig>(port::deformed);
     RetargetOptions o = read_options(ctx, {RetargetStage::Sculpt, RetargetStage::Solve});
     o.tps.regularization = match.warp.regularization;
     // Concrete from here on, so NNLS Solve's fit = auto and the report see what ran.
@@ -186,30 +207,30 @@ class ShellSculpt final : public graph::Node {
     std::optional<DenseSource> dense;
     if (o.residuals == ResidualMode::Dense) dense = dense_source(match, target, deformed);
     const Eigen::MatrixXd W_base =
-        weights_for_rig(ctx.input_as<Weights>("weights"), deformed, "weights");
+        weights_for_rig(ctx.input_as<Weights>(port::weights), deformed, port::weights);
     Supplement s = add_supplemental_shapes(
         match, target, deformed,
         assign_shapes_to_regions(deformed, match.marker_vertices, match.regions,
                                  o.shared_region_fraction),
-        ctx.input_as<ExpressionSpaces>("spaces").regions, W_base, o, dense ? &*dense : nullptr);
-    ctx.output("target", std::move(s.target));
-    ctx.output("deformed", std::move(s.deformed));
-    ctx.output("supplement", SupplementInfo{std::move(s.added), o});
+        ctx.input_as<ExpressionSpaces>(port::spaces).regions, W_base, o, dense ? &*dense : nullptr);
+    ctx.output(port::target, std::move(s.target));
+    ctx.output(port::deformed, std::move(s.deformed));
+    ctx.output(port::supplement, SupplementInfo{std::move(s.added), o});
   }
 };
 
 class ApplyWeights final : public graph::Node {
  public:
   ApplyWeights() {
-    add_input<Rig>("rig", "the rig to pose");
-    add_input<Weights>("weights", "weights, columns matched to the rig's shapes by name");
-    add_output<Animation>("animation", "one full-mesh frame per weights row");
+    add_input<Rig>(port::rig, "the rig to pose");
+    add_input<Weights>(port::weights, "weights, columns matched to the rig's shapes by name");
+    add_output<Animation>(port::animation, "one full-mesh frame per weights row");
     add_param(ParamSpec::real("fps", 30.0).range(1e-3, 1000).describe("frame rate of the result"));
   }
   void compute(ComputeContext& ctx) const override {
-    const Rig& rig = ctx.input_as<Rig>("rig");
-    const Weights& w = ctx.input_as<Weights>("weights");
-    const Eigen::MatrixXd W = weights_for_rig(w, rig, "weights");
+    const Rig& rig = ctx.input_as<Rig>(port::rig);
+    const Weights& w = ctx.input_as<Weights>(port::weights);
+    const Eigen::MatrixXd W = weights_for_rig(w, rig, port::weights);
     Animation out;
     out.fps = ctx.param_as<double>("fps");
     out.frame_numbers = w.frame_numbers;
@@ -217,51 +238,52 @@ class ApplyWeights final : public graph::Node {
       ctx.check_cancelled();
       out.frames.push_back(rig.evaluate(W.row(f).transpose()));
     }
-    ctx.output("animation", std::move(out));
+    ctx.output(port::animation, std::move(out));
   }
 };
 
 class ErrorReport final : public graph::Node {
  public:
   ErrorReport() {
-    add_input<ProportionMatch>("warp", "from TPS Match");
-    add_input<Rig>("target", "the final target rig (augmented, or the base one)");
-    add_input<Rig>("deformed", "its deformed twin");
-    add_input<Weights>("base_weights", "weights before (on the base shapes)");
-    add_input<Weights>("weights", "weights after (on the final rig)");
-    add_input<ExpressionSpaces>("spaces", "problematic frames, for the report").optional = true;
-    add_input<SupplementInfo>("supplement", "the shapes added, for the report").optional = true;
-    add_input<Animation>("truth",
+    add_input<ProportionMatch>(port::warp, "from TPS Match");
+    add_input<Rig>(port::target, "the final target rig (augmented, or the base one)");
+    add_input<Rig>(port::deformed, "its deformed twin");
+    add_input<Weights>(port::base_weights, "weights before (on the base shapes)");
+    add_input<Weights>(port::weights, "weights after (on the final rig)");
+    add_input<ExpressionSpaces>(port::spaces, "problematic frames, for the report").optional = true;
+    add_input<SupplementInfo>(port::supplement, "the shapes added, for the report").optional = true;
+    add_input<Animation>(port::truth,
                          "ground-truth target frames: full-surface errors "
                          "(an empty animation counts as none)")
         .optional = true;
-    add_output<RetargetReport>("report", "per-frame marker (and surface) errors, before and after");
+    add_output<RetargetReport>(port::report,
+                               "per-frame marker (and surface) errors, before and after");
   }
   void compute(ComputeContext& ctx) const override {
-    const ProportionMatch& match = ctx.input_as<ProportionMatch>("warp");
-    const Rig& target = ctx.input_as<Rig>("target");
-    const Rig& deformed = ctx.input_as<Rig>("deformed");
-    const Weights& base = ctx.input_as<Weights>("base_weights");
-    const Weights& final_weights = ctx.input_as<Weights>("weights");
+    const ProportionMatch& match = ctx.input_as<ProportionMatch>(port::warp);
+    const Rig& target = ctx.input_as<Rig>(port::target);
+    const Rig& deformed = ctx.input_as<Rig>(port::deformed);
+    const Weights& base = ctx.input_as<Weights>(port::base_weights);
+    const Weights& final_weights = ctx.input_as<Weights>(port::weights);
     RetargetReport report;
-    if (ctx.has_input("supplement")) {
-      const SupplementInfo& s = ctx.input_as<SupplementInfo>("supplement");
+    if (ctx.has_input(port::supplement)) {
+      const SupplementInfo& s = ctx.input_as<SupplementInfo>(port::supplement);
       report.options = s.options;
       report.result.added = s.added;
     } else {
       report.options.strategy = SupplementalStrategy::None;
     }
     report.options.tps.regularization = match.warp.regularization;
-    if (ctx.has_input("spaces")) {
-      const ExpressionSpaces& spaces = ctx.input_as<ExpressionSpaces>("spaces");
+    if (ctx.has_input(port::spaces)) {
+      const ExpressionSpaces& spaces = ctx.input_as<ExpressionSpaces>(port::spaces);
       report.options.variance_kept = spaces.variance_kept;
       report.result.spaces = spaces.regions;
     }
     const Animation* truth = nullptr;
-    if (ctx.has_input("truth") && ctx.input_as<Animation>("truth").num_frames() > 0)
-      truth = &ctx.input_as<Animation>("truth");
-    const Eigen::MatrixXd W_base = weights_for_rig(base, deformed, "base_weights");
-    const Eigen::MatrixXd W_final = weights_for_rig(final_weights, deformed, "weights");
+    if (ctx.has_input(port::truth) && ctx.input_as<Animation>(port::truth).num_frames() > 0)
+      truth = &ctx.input_as<Animation>(port::truth);
+    const Eigen::MatrixXd W_base = weights_for_rig(base, deformed, port::base_weights);
+    const Eigen::MatrixXd W_final = weights_for_rig(final_weights, deformed, port::weights);
     report.result.frames = frame_reports(match, report.result.spaces, target, W_base,
                                          marker_residuals(match, deformed, W_base), W_final,
                                          marker_residuals(match, deformed, W_final), truth);
@@ -272,7 +294,7 @@ class ErrorReport final : public graph::Node {
     report.result.base_weights = base;
     report.result.weights = final_weights;
     report.result.has_truth = truth != nullptr;
-    ctx.output("report", std::move(report));
+    ctx.output(port::report, std::move(report));
   }
 };
 
