@@ -33,6 +33,105 @@ struct LiveProblem {
   BoundedLsqOptions bo;
 };
 
+// The strengths of the relations and smoothing terms (smoothing_hz is checked, and turned into
+// smoothing, before).
+void require_strengths(const WeightSolveOptions& o) {
+  require_option(o.symmetry >= 0 && std::isfinite(o.symmetry), "symmetry must be >= 0");
+  require_option(o.smoothing >= 0 && std::isfinite(o.smoothing), "smoothing must be >= 0");
+  require_option(o.smoothing_first >= 0 && std::isfinite(o.smoothing_first),
+                 "smoothing_first must be >= 0");
+  require_option(o.max_branch_depth >= 0, "max_branch_depth must be >= 0");
+}
+
+// The shapes the solve moves: they move the rows, are active and have room between their limits.
+struct LiveShapes {
+  std::vector<int> live;   // #n shape indices, ascending
+  std::vector<int> index;  // #K each shape's place in `live`, or -1
+};
+
+LiveShapes live_shapes(const MatrixXd& B, const ShapeRelations& relations) {
+  const Eigen::Index K = B.cols();
+  LiveShapes s;
+  std::vector<int>& live = s.live;
+  std::vector<int>& live_index = s.index;
+  live_index.assign(static_cast<size_t>(K), -1);
+  for (Eigen::Index k = 0; k < K; ++k)
+    if (B.col(k).squaredNorm() > 0 && relations.active[static_cast<size_t>(k)] &&
+        relations.lower[k] < relations.upper[k]) {
+      live_index[static_cast<size_t>(k)] = static_cast<int>(live.size());
+      live.push_back(static_cast<int>(k));
+    }
+  return s;
+}
+
+// The exclusive groups over live indices; a group with fewer than two live members is none.
+std::vector<std::vector<int>> live_groups(const ShapeRelations& relations,
+                                          const std::vector<int>& live_index) {
+  std::vector<std::vector<int>> groups;
+  for (const std::vector<int>& group : relations.exclusive) {
+    std::vector<int> members;
+    for (int k : group)
+      if (live_index[static_cast<size_t>(k)] >= 0)
+        members.push_back(live_index[static_cast<size_t>(k)]);
+    if (members.size() >= 2) groups.push_back(std::move(members));
+  }
+  return groups;
+}
+
+// The symmetry pairs over live indices, those of weight 0 left out.
+std::vector<ShapeRelations::Symmetry> live_pairs(const ShapeRelations& relations,
+                                                 const std::vector<int>& live_index) {
+  std::vector<ShapeRelations::Symmetry> pairs;
+  for (const ShapeRelations::Symmetry& s : relations.symmetry) {
+    const int a = live_index[static_cast<size_t>(s.left)],
+              b = live_index[static_cast<size_t>(s.right)];
+    if (a >= 0 && b >= 0 && s.weight > 0) pairs.push_back({a, b, s.weight});
+  }
+  return pairs;
+}
+
+// The rig description folded into p (whose B holds the live columns of B): gains, offsets and
+// limits of the live shapes, the held shapes moved into the data, symmetry as extra rows.
+void fold_relations(LiveProblem& p, const MatrixXd& B, const MatrixXd& D,
+                    const ShapeRelations& relations, const VectorXd& rest,
+                    const std::vector<int>& live,
+                    const std::vector<ShapeRelations::Symmetry>& pairs, double symmetry,
+                    double mean_diagonal) {
+  const Eigen::Index n = static_cast<Eigen::Index>(live.size());
+  // Gains folded in: B w = B diag(1/m) (u − offset). Held shapes move their part into the data,
+  // at their fitted weight (rest − offset) / m.
+  VectorXd held_fitted = (rest - relations.offset).cwiseQuotient(relations.multiplier);
+  p.offset.resize(n);
+  p.lower.resize(n);
+  p.upper.resize(n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const int k = live[static_cast<size_t>(j)];
+    p.B.col(j) /= relations.multiplier[k];
+    p.offset[j] = relations.offset[k];
+    p.lower[j] = relations.lower[k];
+    p.upper[j] = relations.upper[k];
+    held_fitted[k] = 0;  // solved, not held
+  }
+  p.bo.lower_bounds = p.lower;
+  p.bo.upper_bounds = p.upper;
+  const Eigen::Index rows = B.rows(), extra = static_cast<Eigen::Index>(pairs.size());
+  p.data_rows = rows;
+  p.D.resize(rows + extra, D.cols());
+  p.D.topRows(rows) = D;
+  p.D.topRows(rows).colwise() += p.B * p.offset - B * held_fitted;
+  p.D.bottomRows(extra).setZero();
+  if (extra > 0) {  // symmetry: rows √(s·weight)·(e_a − e_b), data 0
+    p.B.conservativeResize(rows + extra, n);
+    p.B.bottomRows(extra).setZero();
+    for (Eigen::Index i = 0; i < extra; ++i) {
+      const auto& s = pairs[static_cast<size_t>(i)];
+      const double root = std::sqrt(symmetry * mean_diagonal * s.weight);
+      p.B(rows + i, s.left) = root;
+      p.B(rows + i, s.right) = -root;
+    }
+  }
+}
+
 // Frame-by-frame solve (exclusive search when groups are given). Chunks of 128 frames run in
 // parallel, each warm-started in order (a temporal term chains the whole shot); the split depends
 // on the frame count only.
@@ -162,25 +261,15 @@ Eigen::MatrixXd solve_shape_weights(const Eigen::MatrixXd& B, const Eigen::Matri
     by_strength.smoothing_hz = 0;
     return solve_shape_weights(B, D, by_strength, relations, report);
   }
-  require_option(o.symmetry >= 0 && std::isfinite(o.symmetry), "symmetry must be >= 0");
-  require_option(o.smoothing >= 0 && std::isfinite(o.smoothing), "smoothing must be >= 0");
-  require_option(o.smoothing_first >= 0 && std::isfinite(o.smoothing_first),
-                 "smoothing_first must be >= 0");
-  require_option(o.max_branch_depth >= 0, "max_branch_depth must be >= 0");
+  require_strengths(o);
   WeightSolveReport local;
   WeightSolveReport& rep = report ? *report : local;
   rep = {};
   // A shape that cannot move the rows, or is inactive, rests at its gain offset (the output of
   // a zero fitted weight), inside its limits.
   const VectorXd rest = relations.offset.cwiseMax(relations.lower).cwiseMin(relations.upper);
-  std::vector<int> live;
-  std::vector<int> live_index(static_cast<size_t>(K), -1);
-  for (Eigen::Index k = 0; k < K; ++k)
-    if (B.col(k).squaredNorm() > 0 && relations.active[static_cast<size_t>(k)] &&
-        relations.lower[k] < relations.upper[k]) {
-      live_index[static_cast<size_t>(k)] = static_cast<int>(live.size());
-      live.push_back(static_cast<int>(k));
-    }
+  const LiveShapes shapes = live_shapes(B, relations);
+  const std::vector<int>& live = shapes.live;
   MatrixXd W = rest.transpose().replicate(D.cols(), 1);
   if (live.empty()) return W;
   const Eigen::Index n = static_cast<Eigen::Index>(live.size());
@@ -191,21 +280,9 @@ Eigen::MatrixXd solve_shape_weights(const Eigen::MatrixXd& B, const Eigen::Matri
   p.bo.l2 = o.l2 * mean_diagonal;
   p.bo.temporal = o.temporal * mean_diagonal;
 
-  if (o.exclusive)
-    for (const std::vector<int>& group : relations.exclusive) {
-      std::vector<int> members;
-      for (int k : group)
-        if (live_index[static_cast<size_t>(k)] >= 0)
-          members.push_back(live_index[static_cast<size_t>(k)]);
-      if (members.size() >= 2) p.groups.push_back(std::move(members));
-    }
+  if (o.exclusive) p.groups = live_groups(relations, shapes.index);
   std::vector<ShapeRelations::Symmetry> pairs;
-  if (o.symmetry > 0)
-    for (const ShapeRelations::Symmetry& s : relations.symmetry) {
-      const int a = live_index[static_cast<size_t>(s.left)],
-                b = live_index[static_cast<size_t>(s.right)];
-      if (a >= 0 && b >= 0 && s.weight > 0) pairs.push_back({a, b, s.weight});
-    }
+  if (o.symmetry > 0) pairs = live_pairs(relations, shapes.index);
   const bool smooth = o.smoothing > 0 || o.smoothing_first > 0;
 
   if (relations.default_limits() && p.groups.empty() && pairs.empty() && !smooth) {
@@ -216,38 +293,7 @@ Eigen::MatrixXd solve_shape_weights(const Eigen::MatrixXd& B, const Eigen::Matri
     return W;
   }
 
-  // Gains folded in: B w = B diag(1/m) (u − offset). Held shapes move their part into the data,
-  // at their fitted weight (rest − offset) / m.
-  VectorXd held_fitted = (rest - relations.offset).cwiseQuotient(relations.multiplier);
-  p.offset.resize(n);
-  p.lower.resize(n);
-  p.upper.resize(n);
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const int k = live[static_cast<size_t>(j)];
-    p.B.col(j) /= relations.multiplier[k];
-    p.offset[j] = relations.offset[k];
-    p.lower[j] = relations.lower[k];
-    p.upper[j] = relations.upper[k];
-    held_fitted[k] = 0;  // solved, not held
-  }
-  p.bo.lower_bounds = p.lower;
-  p.bo.upper_bounds = p.upper;
-  const Eigen::Index rows = B.rows(), extra = static_cast<Eigen::Index>(pairs.size());
-  p.data_rows = rows;
-  p.D.resize(rows + extra, D.cols());
-  p.D.topRows(rows) = D;
-  p.D.topRows(rows).colwise() += p.B * p.offset - B * held_fitted;
-  p.D.bottomRows(extra).setZero();
-  if (extra > 0) {  // symmetry: rows √(s·weight)·(e_a − e_b), data 0
-    p.B.conservativeResize(rows + extra, n);
-    p.B.bottomRows(extra).setZero();
-    for (Eigen::Index i = 0; i < extra; ++i) {
-      const auto& s = pairs[static_cast<size_t>(i)];
-      const double root = std::sqrt(o.symmetry * mean_diagonal * s.weight);
-      p.B(rows + i, s.left) = root;
-      p.B(rows + i, s.right) = -root;
-    }
-  }
+  fold_relations(p, B, D, relations, rest, live, pairs, o.symmetry, mean_diagonal);
   MatrixXd W_live = solve_frames(p, o, rep);
   if (smooth) W_live = solve_smooth(p, o, mean_diagonal, W_live, rep);
   if (!p.groups.empty()) rep.exclusive_violations = count_violations(W_live, p.groups);

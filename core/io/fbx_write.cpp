@@ -209,10 +209,10 @@ void add_definitions(FbxNode& definitions, bool animated, int shapes) {
     if (count > 0) definitions.add("ObjectType").str(type).add("Count").i32(count);
 }
 
-}  // namespace
-
-void write_fbx(const fs::path& path, const Rig& rig, const Weights* animation,
-               const FbxWriteOptions& options) {
+// The checks of write_fbx's arguments; the animation's weights in the rig's shape order (none
+// without an animation).
+Eigen::MatrixXd checked_weights(const fs::path& path, const Rig& rig, const Weights* animation,
+                                const FbxWriteOptions& options) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -227,27 +227,22 @@ void write_fbx(const fs::path& path, const Rig& rig, const Weights* animation,
     check_keyframes(*animation, path.string());
     W = weights_in_rig_order(*animation, rig, path.string() + ": animation");
   }
-  const std::int64_t start = animation ? ktime(animation->frame_numbers.front(), options.fps) : 0;
-  const std::int64_t stop = animation ? ktime(animation->frame_numbers.back(), options.fps) : 0;
+  return W;
+}
 
-  std::list<FbxNode> top;
-  add_header(top.emplace_back("FBXHeaderExtension"));
-  add_global_settings(top.emplace_back("GlobalSettings"), options.fps, start, stop);
-  {
-    FbxNode& documents = top.emplace_back("Documents");
-    documents.add("Count").i32(1);
-    FbxNode& document = documents.add("Document").i64(1).str("Scene").str("Scene");
-    FbxNode& p = document.add("Properties70");
-    property(p, "SourceObject", "object", "");
-    property(p, "ActiveAnimStackName", "KString", "").str(animation ? "weights" : "");
-    document.add("RootNode").i64(0);
-  }
-  top.emplace_back("References");
-  add_definitions(top.emplace_back("Definitions"), animation != nullptr, rig.num_shapes());
+void add_documents(std::list<FbxNode>& top, bool animated) {
+  FbxNode& documents = top.emplace_back("Documents");
+  documents.add("Count").i32(1);
+  FbxNode& document = documents.add("Document").i64(1).str("Scene").str("Scene");
+  FbxNode& p = document.add("Properties70");
+  property(p, "SourceObject", "object", "");
+  property(p, "ActiveAnimStackName", "KString", "").str(animated ? "weights" : "");
+  document.add("RootNode").i64(0);
+}
 
-  FbxNode& objects = top.emplace_back("Objects");
-  FbxNode& connections = top.emplace_back("Connections");
-  std::int64_t next_id = 1000000;
+// The mesh model and its geometry (the neutral); returns the geometry's id.
+std::int64_t add_model(FbxNode& objects, FbxNode& connections, std::int64_t& next_id,
+                       const Mesh& neutral) {
   const std::int64_t model = next_id++, geometry = next_id++;
   FbxNode& m = objects.add("Model").i64(model).object_name("face", "Model").str("Mesh");
   m.add("Version").i32(232);
@@ -255,87 +250,102 @@ void write_fbx(const fs::path& path, const Rig& rig, const Weights* animation,
   m.add("Shading").boolean(true);
   m.add("Culling").str("CullingOff");
   add_connection(connections, model, 0);
-  add_mesh_geometry(objects, geometry, rig.neutral);
+  add_mesh_geometry(objects, geometry, neutral);
   add_connection(connections, geometry, model);
+  return geometry;
+}
 
+// The blend shape deformer on `geometry`, one channel and shape geometry per shape; returns the
+// channels' ids.
+std::vector<std::int64_t> add_blend_shapes(FbxNode& objects, FbxNode& connections,
+                                           std::int64_t& next_id, std::int64_t geometry,
+                                           const Rig& rig) {
   std::vector<std::int64_t> channels;
-  if (rig.num_shapes() > 0) {
-    const std::int64_t blend_shape = next_id++;
-    objects.add("Deformer")
-        .i64(blend_shape)
-        .object_name("face", "Deformer")
-        .str("BlendShape")
-        .add("Version")
-        .i32(100);
-    add_connection(connections, blend_shape, geometry);
-    for (int k = 0; k < rig.num_shapes(); ++k) {
-      const std::string& name = rig.shape_names[static_cast<size_t>(k)];
-      const std::int64_t channel = next_id++, shape = next_id++;
-      FbxNode& c = objects.add("Deformer")
-                       .i64(channel)
-                       .object_name(name, "SubDeformer")
-                       .str("BlendShapeChannel");
-      c.add("Version").i32(100);
-      c.add("DeformPercent").f64(0.0);
-      c.add("FullWeights").array(std::vector<double>{100.0});  // the whole shape, every vertex
-      add_connection(connections, channel, blend_shape);
-      add_shape_geometry(objects, shape, name, rig.deltas[static_cast<size_t>(k)]);
-      add_connection(connections, shape, channel);
-      channels.push_back(channel);
-    }
+  const std::int64_t blend_shape = next_id++;
+  objects.add("Deformer")
+      .i64(blend_shape)
+      .object_name("face", "Deformer")
+      .str("BlendShape")
+      .add("Version")
+      .i32(100);
+  add_connection(connections, blend_shape, geometry);
+  for (int k = 0; k < rig.num_shapes(); ++k) {
+    const std::string& name = rig.shape_names[static_cast<size_t>(k)];
+    const std::int64_t channel = next_id++, shape = next_id++;
+    FbxNode& c = objects.add("Deformer")
+                     .i64(channel)
+                     .object_name(name, "SubDeformer")
+                     .str("BlendShapeChannel");
+    c.add("Version").i32(100);
+    c.add("DeformPercent").f64(0.0);
+    c.add("FullWeights").array(std::vector<double>{100.0});  // the whole shape, every vertex
+    add_connection(connections, channel, blend_shape);
+    add_shape_geometry(objects, shape, name, rig.deltas[static_cast<size_t>(k)]);
+    add_connection(connections, shape, channel);
+    channels.push_back(channel);
   }
+  return channels;
+}
 
-  if (animation) {
-    const std::int64_t stack = next_id++, layer = next_id++;
-    FbxNode& s =
-        objects.add("AnimationStack").i64(stack).object_name("weights", "AnimStack").str("");
-    FbxNode& p = s.add("Properties70");
-    property(p, "LocalStart", "KTime", "Time").i64(start);
-    property(p, "LocalStop", "KTime", "Time").i64(stop);
-    property(p, "ReferenceStart", "KTime", "Time").i64(start);
-    property(p, "ReferenceStop", "KTime", "Time").i64(stop);
-    objects.add("AnimationLayer").i64(layer).object_name("BaseLayer", "AnimLayer").str("");
-    add_connection(connections, layer, stack);
-    std::vector<std::int64_t> times;
-    for (int frame : animation->frame_numbers) times.push_back(ktime(frame, options.fps));
-    for (size_t f = 1; f < times.size(); ++f)
-      if (times[f] <= times[f - 1])
-        throw InputError(path.string() + ": frames " +
-                         std::to_string(animation->frame_numbers[f - 1]) + " and " +
-                         std::to_string(animation->frame_numbers[f]) + " fall on the same time");
-    const auto keys = static_cast<std::int32_t>(times.size());
-    for (int k = 0; k < rig.num_shapes(); ++k) {
-      const std::int64_t node = next_id++, curve = next_id++;
-      FbxNode& n = objects.add("AnimationCurveNode")
-                       .i64(node)
-                       .object_name("DeformPercent", "AnimCurveNode")
-                       .str("");
-      property(n.add("Properties70"), "d|DeformPercent", "Number", "A").f64(0.0);
-      std::vector<float> percent(times.size());
-      for (Eigen::Index f = 0; f < W.rows(); ++f)
-        percent[static_cast<size_t>(f)] = static_cast<float>(100.0 * W(f, k));
-      FbxNode& c = objects.add("AnimationCurve").i64(curve).object_name("", "AnimCurve").str("");
-      c.add("Default").f64(0.0);
-      c.add("KeyVer").i32(4008);
-      c.add("KeyTime").array(times);
-      c.add("KeyValueFloat").array(percent);
-      // One attribute shared by every key: linear interpolation
-      // (FbxAnimCurveDef::eInterpolationLinear).
-      c.add("KeyAttrFlags").array(std::vector<std::int32_t>{0x4});
-      c.add("KeyAttrDataFloat").array(std::vector<float>{0, 0, 0, 0});
-      c.add("KeyAttrRefCount").array(std::vector<std::int32_t>{keys});
-      add_connection(connections, node, layer);
-      add_property_connection(connections, node, channels[static_cast<size_t>(k)], "DeformPercent");
-      add_property_connection(connections, curve, node, "d|DeformPercent");
-    }
-    FbxNode& takes = top.emplace_back("Takes");
-    takes.add("Current").str("weights");
-    FbxNode& take = takes.add("Take").str("weights");
-    take.add("FileName").str("weights.tak");
-    take.add("LocalTime").i64(start).i64(stop);
-    take.add("ReferenceTime").i64(start).i64(stop);
+// The animation stack and layer, and one DeformPercent curve per channel keyed at every frame.
+void add_weights_animation(FbxNode& objects, FbxNode& connections, std::int64_t& next_id,
+                           const fs::path& path, const Weights& weights, const Eigen::MatrixXd& W,
+                           const std::vector<std::int64_t>& channels,
+                           const FbxWriteOptions& options, std::int64_t start, std::int64_t stop) {
+  const std::int64_t stack = next_id++, layer = next_id++;
+  FbxNode& s = objects.add("AnimationStack").i64(stack).object_name("weights", "AnimStack").str("");
+  FbxNode& p = s.add("Properties70");
+  property(p, "LocalStart", "KTime", "Time").i64(start);
+  property(p, "LocalStop", "KTime", "Time").i64(stop);
+  property(p, "ReferenceStart", "KTime", "Time").i64(start);
+  property(p, "ReferenceStop", "KTime", "Time").i64(stop);
+  objects.add("AnimationLayer").i64(layer).object_name("BaseLayer", "AnimLayer").str("");
+  add_connection(connections, layer, stack);
+  std::vector<std::int64_t> times;
+  for (int frame : weights.frame_numbers) times.push_back(ktime(frame, options.fps));
+  for (size_t f = 1; f < times.size(); ++f)
+    if (times[f] <= times[f - 1])
+      throw InputError(path.string() + ": frames " + std::to_string(weights.frame_numbers[f - 1]) +
+                       " and " + std::to_string(weights.frame_numbers[f]) +
+                       " fall on the same time");
+  const auto keys = static_cast<std::int32_t>(times.size());
+  for (int k = 0; k < static_cast<int>(channels.size()); ++k) {
+    const std::int64_t node = next_id++, curve = next_id++;
+    FbxNode& n = objects.add("AnimationCurveNode")
+                     .i64(node)
+                     .object_name("DeformPercent", "AnimCurveNode")
+                     .str("");
+    property(n.add("Properties70"), "d|DeformPercent", "Number", "A").f64(0.0);
+    std::vector<float> percent(times.size());
+    for (Eigen::Index f = 0; f < W.rows(); ++f)
+      percent[static_cast<size_t>(f)] = static_cast<float>(100.0 * W(f, k));
+    FbxNode& c = objects.add("AnimationCurve").i64(curve).object_name("", "AnimCurve").str("");
+    c.add("Default").f64(0.0);
+    c.add("KeyVer").i32(4008);
+    c.add("KeyTime").array(times);
+    c.add("KeyValueFloat").array(percent);
+    // One attribute shared by every key: linear interpolation
+    // (FbxAnimCurveDef::eInterpolationLinear).
+    c.add("KeyAttrFlags").array(std::vector<std::int32_t>{0x4});
+    c.add("KeyAttrDataFloat").array(std::vector<float>{0, 0, 0, 0});
+    c.add("KeyAttrRefCount").array(std::vector<std::int32_t>{keys});
+    add_connection(connections, node, layer);
+    add_property_connection(connections, node, channels[static_cast<size_t>(k)], "DeformPercent");
+    add_property_connection(connections, curve, node, "d|DeformPercent");
   }
+}
 
+void add_takes(std::list<FbxNode>& top, std::int64_t start, std::int64_t stop) {
+  FbxNode& takes = top.emplace_back("Takes");
+  takes.add("Current").str("weights");
+  FbxNode& take = takes.add("Take").str("weights");
+  take.add("FileName").str("weights.tak");
+  take.add("LocalTime").i64(start).i64(stop);
+  take.add("ReferenceTime").i64(start).i64(stop);
+}
+
+// The binary file: header, the top-level nodes, the footer FBX SDK files end with.
+std::string fbx_binary(const fs::path& path, const std::list<FbxNode>& top) {
   std::string out = "Kaydara FBX Binary  ";
   out += '\0';
   out += "\x1a";
@@ -359,7 +369,37 @@ void write_fbx(const fs::path& path, const Rig& rig, const Weights* animation,
   out.append(reinterpret_cast<const char*>(&version), sizeof version);
   out.append(120, '\0');
   out.append(reinterpret_cast<const char*>(footer_magic), sizeof footer_magic);
-  write_file_atomically(path, out);
+  return out;
+}
+
+}  // namespace
+
+void write_fbx(const fs::path& path, const Rig& rig, const Weights* animation,
+               const FbxWriteOptions& options) {
+  const Eigen::MatrixXd W = checked_weights(path, rig, animation, options);
+  const std::int64_t start = animation ? ktime(animation->frame_numbers.front(), options.fps) : 0;
+  const std::int64_t stop = animation ? ktime(animation->frame_numbers.back(), options.fps) : 0;
+
+  std::list<FbxNode> top;
+  add_header(top.emplace_back("FBXHeaderExtension"));
+  add_global_settings(top.emplace_back("GlobalSettings"), options.fps, start, stop);
+  add_documents(top, animation != nullptr);
+  top.emplace_back("References");
+  add_definitions(top.emplace_back("Definitions"), animation != nullptr, rig.num_shapes());
+
+  FbxNode& objects = top.emplace_back("Objects");
+  FbxNode& connections = top.emplace_back("Connections");
+  std::int64_t next_id = 1000000;
+  const std::int64_t geometry = add_model(objects, connections, next_id, rig.neutral);
+  std::vector<std::int64_t> channels;
+  if (rig.num_shapes() > 0)
+    channels = add_blend_shapes(objects, connections, next_id, geometry, rig);
+  if (animation) {
+    add_weights_animation(objects, connections, next_id, path, *animation, W, channels, options,
+                          start, stop);
+    add_takes(top, start, stop);
+  }
+  write_file_atomically(path, fbx_binary(path, top));
 }
 
 }  // namespace fg
