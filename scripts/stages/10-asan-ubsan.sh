@@ -10,6 +10,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 asan="${FACEGRAPH_BUILD_DIR:-$root/build}-sanitize"
 jobs="$(nproc)"
 "$root/scripts/configure-sanitizers.sh" "$asan"
+# tests_core also builds the nested tests/core/io/ (tests_core_io).
 folders=(core graph nodes samples cli)
 [ -f "$root/tests/reliability/CMakeLists.txt" ] && folders+=(reliability)
 cmake --build "$asan" --target facegraph "${folders[@]/#/tests_}" --parallel "$jobs"
