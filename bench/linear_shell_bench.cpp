@@ -22,10 +22,10 @@
 #include <string>
 #include <vector>
 
-#include "core/io_obj.hpp"
+#include "core/io/obj.hpp"
 #include "core/laplacian.hpp"
 #include "core/linear_shell.hpp"
-#include "tests/core/grid_mesh.hpp"
+#include "tests/support/grid_mesh.hpp"
 
 namespace {
 

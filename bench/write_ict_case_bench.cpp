@@ -1,6 +1,6 @@
-// Writes the ICT-FaceKit retargeting case of tests/core/ict_case.hpp (9409 vertices, 33 of the 53
-// expressions on the target, 180 frames of a real ARKit capture, ground truth) as a case folder
-// (core/retarget_case.hpp, write_case), for whole-process comparisons such as
+// Writes the ICT-FaceKit retargeting case of tests/support/ict_case.hpp (9409 vertices, 33 of the
+// 53 expressions on the target, 180 frames of a real ARKit capture, ground truth) as a case folder
+// (core/io/retarget_case.hpp, write_case), for whole-process comparisons such as
 // bench/peer_numpy_retarget.py:
 //   bench_write_ict_case DIR [--frames N]
 // Skips with a message (exit 0, nothing written) when ../shared/data is absent.
@@ -9,8 +9,8 @@
 #include <exception>
 #include <string>
 
-#include "core/retarget_case.hpp"
-#include "tests/core/ict_case.hpp"
+#include "core/io/retarget_case.hpp"
+#include "tests/support/ict_case.hpp"
 
 int main(int argc, char** argv) {
   if (argc < 2 || std::string(argv[1]).starts_with("-")) {

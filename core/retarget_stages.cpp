@@ -9,14 +9,21 @@
 #include <cmath>
 
 #include "core/bounded_lsq.hpp"
+#include "core/cluster_representatives.hpp"
+#include "core/dense_expression_residual.hpp"
 #include "core/error.hpp"
+#include "core/error_stats.hpp"
 #include "core/head_stabilisation.hpp"
+#include "core/limit_marker_error.hpp"
+#include "core/marker_basis.hpp"
 #include "core/marker_validation.hpp"
 #include "core/mesh_symmetry.hpp"
 #include "core/mesh_topology.hpp"
+#include "core/region_assignment.hpp"
 #include "core/retarget_options.hpp"
 #include "core/rigid_fit.hpp"
 #include "core/shape_weights.hpp"
+#include "core/supplemental.hpp"
 
 namespace fg {
 namespace {
@@ -103,6 +110,7 @@ struct Sculpting {
   const DenseSource* dense;
   Supplement& out;
   std::vector<std::optional<RegionSculptor>> sculptors;
+  std::map<std::pair<int, int>, RegionSculptor> fold_sculptors;  // (region, fold): validated greedy
 
   const RegionSculptor& sculptor_for(int r) {
     auto& slot = sculptors[static_cast<size_t>(r)];
@@ -413,7 +421,6 @@ struct Sculpting {
         shape_regions_of(twin, m.marker_vertices, m.regions, o.shared_region_fraction);
     return marker_basis_column(twin, m.marker_vertices, m.regions, &regions);
   }
-  std::map<std::pair<int, int>, RegionSculptor> fold_sculptors;  // (region, fold)
 
   // The solve after the base one: the dense fit when asked for (from the normal equations kept up
   // to date with the rig), else at the markers.
@@ -907,8 +914,8 @@ Supplement add_supplemental_shapes(const ProportionMatch& m, const Rig& target, 
                      std::to_string(deformed.num_shapes()) + " (frames × shapes)");
 
   Supplement out{target, deformed, std::move(shape_regions), {}};
-  Sculpting s{m, o, dense, out, std::vector<std::optional<RegionSculptor>>(static_cast<size_t>(R)),
-              {}};
+  Sculpting s{m,  o, dense, out, std::vector<std::optional<RegionSculptor>>(static_cast<size_t>(R)),
+              {}, {}};
   // Mirror images first: every strategy then starts from the solve on the rig with them.
   Eigen::MatrixXd W_start = W_base;
   if (o.mirror_shapes && s.add_mirror_shapes()) W_start = s.solve();

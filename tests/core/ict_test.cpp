@@ -3,9 +3,9 @@
 
 #include <algorithm>
 
-#include "core/io_obj.hpp"
-#include "core/io_rig.hpp"
-#include "temp_folder.hpp"
+#include "core/io/obj.hpp"
+#include "core/io/rig.hpp"
+#include "tests/support/temp_folder.hpp"
 
 namespace fg {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "temp_folder.hpp"
+#include "tests/support/temp_folder.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -13,10 +13,10 @@
 #include <thread>
 
 #include "core/error.hpp"
-#include "core/io_obj.hpp"
+#include "core/io/obj.hpp"
 #include "core/laplacian.hpp"
 #include "core/mesh_topology.hpp"
-#include "tests/core/grid_mesh.hpp"
+#include "tests/support/grid_mesh.hpp"
 
 namespace fg {
 namespace {

@@ -6,8 +6,8 @@
 #include <filesystem>
 
 #include "core/error.hpp"
-#include "core/io_obj.hpp"
-#include "tests/core/grid_mesh.hpp"
+#include "core/io/obj.hpp"
+#include "tests/support/grid_mesh.hpp"
 
 namespace fg {
 namespace {

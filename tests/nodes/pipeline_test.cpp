@@ -5,17 +5,17 @@
 #include <algorithm>
 #include <cstdlib>
 
-#include "core/atomic_file.hpp"
-#include "core/io_animation.hpp"
-#include "core/io_gltf.hpp"
-#include "core/io_rig.hpp"
-#include "core/io_weights.hpp"
+#include "core/io/animation.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/gltf.hpp"
+#include "core/io/retarget_case.hpp"
+#include "core/io/rig.hpp"
+#include "core/io/rig_description.hpp"
+#include "core/io/weights.hpp"
 #include "core/retarget.hpp"
-#include "core/retarget_case.hpp"
-#include "core/rig_description.hpp"
 #include "nodes/face_values.hpp"
-#include "sample_graph.hpp"
-#include "tests/core/gltf_validator.hpp"
+#include "tests/support/gltf_validator.hpp"
+#include "tests/support/sample_graph.hpp"
 
 namespace fg {
 namespace {
@@ -326,7 +326,7 @@ TEST(NodesPipeline, InterchangeExportsReadBack) {
 }
 
 // Every export format that writes glTF, on the sample's supplemental rig: 0 errors from the
-// Khronos validator (tests/core/gltf_validator.hpp).
+// Khronos validator (tests/support/gltf_validator.hpp).
 TEST(NodesPipeline, ExportedGltfPassesTheKhronosValidator) {
   SampleRun run;
   graph::Graph& g = *run.graph;

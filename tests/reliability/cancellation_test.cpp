@@ -16,12 +16,12 @@
 #include <random>
 #include <thread>
 
-#include "core/atomic_file.hpp"
+#include "core/io/atomic_file.hpp"
 #include "graph/evaluator.hpp"
 #include "graph/executor.hpp"
-#include "tests/core/temp_folder.hpp"
-#include "tests/nodes/sample_graph.hpp"
 #include "tests/reliability/repeat_count.hpp"
+#include "tests/support/sample_graph.hpp"
+#include "tests/support/temp_folder.hpp"
 
 namespace fg {
 namespace {
