@@ -13,20 +13,13 @@
 #include "core/io/text.hpp"
 #include "nodes/face_nodes.hpp"
 #include "nodes/face_values.hpp"
+#include "nodes/port_names.hpp"
 
 namespace fg::nodes {
 namespace {
 
 using graph::ComputeContext;
 using graph::ParamSpec;
-
-// Port names, one spelling for the declaration and compute(); presets wire them by these names.
-namespace port {
-constexpr const char* animation = "animation";
-constexpr const char* markers = "markers";
-constexpr const char* mesh = "mesh";
-constexpr const char* rig = "rig";
-}  // namespace port
 
 namespace fs = std::filesystem;
 

@@ -16,21 +16,13 @@
 #include "core/subdivision.hpp"
 #include "nodes/face_nodes.hpp"
 #include "nodes/face_values.hpp"
+#include "nodes/port_names.hpp"
 
 namespace fg::nodes {
 namespace {
 
 using graph::ComputeContext;
 using graph::ParamSpec;
-
-// Port names, one spelling for the declaration and compute(); presets wire them by these names.
-namespace port {
-constexpr const char* animation = "animation";
-constexpr const char* path = "path";
-constexpr const char* report = "report";
-constexpr const char* rig = "rig";
-constexpr const char* weights = "weights";
-}  // namespace port
 
 class Subdivide final : public graph::Node {
  public:

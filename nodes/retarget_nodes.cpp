@@ -8,31 +8,13 @@
 #include "nodes/face_nodes.hpp"
 #include "nodes/face_values.hpp"
 #include "nodes/option_params.hpp"
+#include "nodes/port_names.hpp"
 
 namespace fg::nodes {
 namespace {
 
 using graph::ComputeContext;
 using graph::ParamSpec;
-
-// Port names, one spelling for the declaration and compute(); presets wire them by these names.
-namespace port {
-constexpr const char* animation = "animation";
-constexpr const char* base_weights = "base_weights";
-constexpr const char* deformed = "deformed";
-constexpr const char* markers = "markers";
-constexpr const char* neutral_capture = "neutral_capture";
-constexpr const char* report = "report";
-constexpr const char* rig = "rig";
-constexpr const char* source = "source";
-constexpr const char* source_neutral = "source_neutral";
-constexpr const char* spaces = "spaces";
-constexpr const char* supplement = "supplement";
-constexpr const char* target = "target";
-constexpr const char* truth = "truth";
-constexpr const char* warp = "warp";
-constexpr const char* weights = "weights";
-}  // namespace port
 
 // The parameters of the options `stages` read (core/retarget_options.hpp), in table order.
 std::vector<ParamSpec> option_params(std::initializer_list<RetargetStage> stages) {
