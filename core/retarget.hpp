@@ -132,6 +132,7 @@ struct RetargetOptions {
   // the way it is built (core/marker_validation.hpp) says the error at held-out markers falls,
   // and greedy stops when no region's worst frame lowers it. Off: greedy adds max_new_shapes.
   bool validate_shapes = true;
+  int validation_folds = 5;  // validated greedy: spatial blocks of each region's markers (≥ 2)
 
   // Marker-only sources.
   int neutral_frame = 0;                     // frame index taken as the neutral capture ...

@@ -64,6 +64,9 @@ std::vector<RetargetOption> make_table() {
     option<&O::validate_shapes>("validate_shapes", Sculpt, {},
       "greedy with marker residuals: add a shape only where leave-markers-out validation of how "
       "it is built lowers the error at held-out markers, and stop when none does"),
+    option<&O::validation_folds>("validation_folds", Sculpt, {2, 1000},
+      "validated greedy: folds of the leave-markers-out split (spatial blocks of each region's "
+      "markers); more folds hold out fewer markers at a time"),
     option<&O::max_new_shapes>("max_new_shapes", Sculpt, {0, 10000},
       "greedy: shapes in all; clustered: per region; per_frame: ignored"),
     option<&O::residual_threshold>("residual_threshold", Sculpt, {0, 1e9},

@@ -316,7 +316,7 @@ struct Sculpting {
     const ShapeRelations relations = resolve_shape_relations(out.deformed.description, names);
     MarkerCrossValidation validation(
         observed_marker_data(m, B, so, relations), observed_marker_mask(m),
-        blocked_marker_folds(m.source_points.neutral, m.regions.markers, kHeldOutFolds), B,
+        blocked_marker_folds(m.source_points.neutral, m.regions.markers, o.validation_folds), B,
         relations, so);
     Eigen::MatrixXd Rm = marker_residuals(m, out.deformed, W);
     std::set<std::pair<int, int>> tried;
