@@ -269,16 +269,25 @@ void print_table() {
     rows.push_back(timed("A2F-style (pull 1, two-pass cancel)", [&](fg::WeightSolveReport&) {
       return a2f_baseline(cap.B, cap.D, rel, 1.0, unit);
     }));
-    for (double hz : {4.0, 6.0, 8.0}) {
+    // Our spacetime solve at a cutoff: exclusive pairs, symmetry 0.01.
+    auto spacetime = [&](double hz) {
       fg::WeightSolveOptions o;
       o.exclusive = true;
       o.symmetry = 0.01;
       o.smoothing = smoothing_for_cutoff(hz, cap.fps);
+      return o;
+    };
+    auto spacetime_row = [&](const char* format, double hz, const MatrixXd& D) {
       char label[96];
-      std::snprintf(label, sizeof label, "spacetime %.0f Hz, exclusive, symmetry 0.01 (ours)", hz);
+      std::snprintf(label, sizeof label, format, hz);
+      const fg::WeightSolveOptions o = spacetime(hz);
       rows.push_back(timed(label, [&](fg::WeightSolveReport& rep) {
-        return fg::solve_shape_weights(cap.B, cap.D, o, rel, &rep);
+        return fg::solve_shape_weights(cap.B, D, o, rel, &rep);
       }));
+    };
+    for (double hz : {4.0, 6.0, 8.0}) {
+      spacetime_row("spacetime %.0f Hz, exclusive, symmetry 0.01 (ours)", hz, cap.D);
+      fg::WeightSolveOptions o = spacetime(hz);
       if (hz == 6.0) {
         o.lookahead = 6;
         rows.push_back(timed("causal 6 Hz, lookahead 6 frames = 100 ms (ours)",
@@ -292,17 +301,8 @@ void print_table() {
         timed("per-frame BVLS, expression-aware head fit", [&](fg::WeightSolveReport& rep) {
           return fg::solve_shape_weights(cap.B, cap.D_expression, {}, rel, &rep);
         }));
-    for (double hz : {6.0, 8.0}) {
-      fg::WeightSolveOptions o;
-      o.exclusive = true;
-      o.symmetry = 0.01;
-      o.smoothing = smoothing_for_cutoff(hz, cap.fps);
-      char label[96];
-      std::snprintf(label, sizeof label, "spacetime %.0f Hz, expression-aware head fit (ours)", hz);
-      rows.push_back(timed(label, [&](fg::WeightSolveReport& rep) {
-        return fg::solve_shape_weights(cap.B, cap.D_expression, o, rel, &rep);
-      }));
-    }
+    for (double hz : {6.0, 8.0})
+      spacetime_row("spacetime %.0f Hz, expression-aware head fit (ours)", hz, cap.D_expression);
     // Gains: jawOpen and the blinks × 1.25 (a TD's exaggeration).
     VectorXd gain = unit;
     for (const char* name : {"jawOpen", "eyeBlink_L", "eyeBlink_R"})
@@ -313,10 +313,7 @@ void print_table() {
     {
       fg::ShapeRelations folded = rel;
       folded.multiplier = gain;
-      fg::WeightSolveOptions o;
-      o.exclusive = true;
-      o.symmetry = 0.01;
-      o.smoothing = smoothing_for_cutoff(6.0, cap.fps);
+      const fg::WeightSolveOptions o = spacetime(6.0);
       rows.push_back(
           timed("spacetime 6 Hz, gains 1.25 folded in (ours)", [&](fg::WeightSolveReport& rep) {
             return fg::solve_shape_weights(cap.B, cap.D, o, folded, &rep);
