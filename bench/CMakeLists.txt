@@ -1,4 +1,5 @@
-# bench/: Google Benchmark programs. Every <name>_bench.cpp is the program bench_<name>.
+# bench/: Google Benchmark programs. Every <name>_bench.cpp is the program bench_<name>
+# (viewport_bench.cpp only when the UI is built).
 file(GLOB _benches CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
 foreach(_src IN LISTS _benches)
   get_filename_component(_stem "${_src}" NAME_WE)
@@ -12,6 +13,13 @@ foreach(_src IN LISTS _benches)
   endif()
   if(TARGET facegraph_nodes)
     list(APPEND _libs facegraph_nodes)
+  endif()
+  # The viewport bench draws with the editor's OpenGL viewport: only with the UI.
+  if(_stem STREQUAL "viewport")
+    if(NOT TARGET facegraph_ui_views)
+      continue()
+    endif()
+    list(APPEND _libs facegraph_ui_views)
   endif()
   facegraph_add_bench(bench_${_stem} SOURCES "${_src}" LIBS ${_libs})
 endforeach()

@@ -3,10 +3,15 @@
 #include <QKeyEvent>
 #include <QLabel>
 #include <QMouseEvent>
+#include <QOffscreenSurface>
+#include <QOpenGLContext>
+#include <QOpenGLFunctions>
 #include <QSurfaceFormat>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 
 #include "core/error.hpp"
@@ -15,6 +20,29 @@
 namespace fg::ui {
 
 namespace {
+
+// Multisampling for the viewport: 4× on a GPU; none with a software rasteriser (Mesa's llvmpipe,
+// softpipe, swrast: a render farm node, a VM, Xvfb), where 4× halves the frame rate of a 37k-vertex
+// face (16.9 against 32.3 fps, bench/viewport_bench.cpp). FACEGRAPH_VIEWPORT_SAMPLES overrides it.
+// The renderer is asked once, of a probe context; if none can be made, 4×.
+int viewport_samples() {
+  static const int samples = [] {
+    if (const char* set = std::getenv("FACEGRAPH_VIEWPORT_SAMPLES"))
+      return std::clamp(std::atoi(set), 0, 16);
+    QOpenGLContext probe;
+    QOffscreenSurface surface;
+    surface.create();
+    if (!probe.create() || !probe.makeCurrent(&surface)) return 4;
+    const char* renderer =
+        reinterpret_cast<const char*>(probe.functions()->glGetString(GL_RENDERER));
+    const bool software =
+        renderer && (std::strstr(renderer, "llvmpipe") || std::strstr(renderer, "softpipe") ||
+                     std::strstr(renderer, "Software Rasterizer"));
+    probe.doneCurrent();
+    return software ? 0 : 4;
+  }();
+  return samples;
+}
 
 // The refined vertices take the region of the coarse vertex with the largest stencil weight
 // (as subdivide_rig labels them).
@@ -39,7 +67,7 @@ ViewportWidget::ViewportWidget(QWidget* parent) : QOpenGLWidget(parent) {
   format.setVersion(3, 3);
   format.setProfile(QSurfaceFormat::CoreProfile);
   format.setDepthBufferSize(24);
-  format.setSamples(4);
+  format.setSamples(viewport_samples());
   setFormat(format);
   setFocusPolicy(Qt::StrongFocus);
   setMinimumSize(200, 140);
