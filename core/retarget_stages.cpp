@@ -272,13 +272,15 @@ struct Sculpting {
     }
     std::sort(scored.begin(), scored.end(),
               [](const Scored& a, const Scored& b) { return a.error < b.error; });
+    bool kept_any = false;  // until one is kept, a candidate's error is its score alone
     for (Scored& c : scored) {
       const MirrorCandidate& candidate = candidates[c.candidate];
       std::vector<std::string> trial_names = names;
       trial_names.push_back(candidate.name);
       Eigen::MatrixXd trial = with_column(B, c.column);
-      const double error = held_out_error(trial, trial_names);
+      const double error = kept_any ? held_out_error(trial, trial_names) : c.error;
       if (!(error < current)) continue;
+      kept_any = true;
       current = error;
       B = std::move(trial);
       names = std::move(trial_names);
