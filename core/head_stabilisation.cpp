@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/marker_basis.hpp"
 #include "core/rigid_fit.hpp"
 
 namespace fg {
@@ -38,16 +39,6 @@ Eigen::MatrixXd solve_observed(const Eigen::MatrixXd& B, const Eigen::MatrixXd& 
   return W;
 }
 
-Eigen::MatrixXd delta_columns(const std::vector<Positions>& frames, const Positions& neutral) {
-  Eigen::MatrixXd D(3 * neutral.rows(), static_cast<Eigen::Index>(frames.size()));
-  for (size_t f = 0; f < frames.size(); ++f) {
-    const Positions delta = frames[f] - neutral;
-    D.col(static_cast<Eigen::Index>(f)) =
-        Eigen::Map<const Eigen::VectorXd>(delta.data(), delta.size());
-  }
-  return D;
-}
-
 Positions rows_of(const Positions& P, const std::vector<int>& rows) {
   Positions out(static_cast<Eigen::Index>(rows.size()), 3);
   for (size_t i = 0; i < rows.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = P.row(rows[i]);
@@ -75,8 +66,8 @@ ExpressionStabilisation stabilise_with_expression(
   const double size =
       std::sqrt((neutral.rowwise() - neutral.colwise().mean()).rowwise().squaredNorm().mean());
   for (int round = 1; round <= stabilisation.max_rounds; ++round) {
-    const Eigen::MatrixXd W =
-        solve_observed(B, delta_columns(out.frames, neutral), left_out, per_frame, relations);
+    const Eigen::MatrixXd W = solve_observed(B, marker_delta_columns(out.frames, neutral), left_out,
+                                             per_frame, relations);
     const Eigen::MatrixXd predicted = B * W.transpose();  // #3M×#F
     double change = 0;
     for (size_t f = 0; f < captured.size(); ++f) {

@@ -100,27 +100,25 @@ Eigen::VectorXd MarkerCrossValidation::residual(int fold, int frame) const {
   return D_.col(frame) - s.B * s.W.row(frame).transpose();
 }
 
-double MarkerCrossValidation::error_with(const std::vector<Eigen::VectorXd>& columns,
-                                         const ShapeRelations& relations) const {
+MarkerCrossValidation::Trial MarkerCrossValidation::trial(
+    const std::vector<Eigen::VectorXd>& columns, const ShapeRelations& relations) const {
   if (static_cast<int>(columns.size()) != folds())
     throw InputError("held-out validation: " + std::to_string(columns.size()) +
                      " candidate columns for " + std::to_string(folds()) + " folds");
-  double sum = 0;
-  for (int k = 0; k < folds(); ++k)
-    sum += solved(widened(states_[static_cast<size_t>(k)].B, columns[static_cast<size_t>(k)]), k,
-                  relations)
-               .error;
-  return sum;
+  Trial out;
+  for (int k = 0; k < folds(); ++k) {
+    out.folds_.push_back(solved(
+        widened(states_[static_cast<size_t>(k)].B, columns[static_cast<size_t>(k)]), k, relations));
+    out.error_ += out.folds_.back().error;
+  }
+  return out;
 }
 
-void MarkerCrossValidation::add(const std::vector<Eigen::VectorXd>& columns,
-                                const ShapeRelations& relations) {
-  if (static_cast<int>(columns.size()) != folds())
-    throw InputError("held-out validation: " + std::to_string(columns.size()) +
-                     " candidate columns for " + std::to_string(folds()) + " folds");
-  for (int k = 0; k < folds(); ++k)
-    states_[static_cast<size_t>(k)] = solved(
-        widened(states_[static_cast<size_t>(k)].B, columns[static_cast<size_t>(k)]), k, relations);
+void MarkerCrossValidation::add(Trial tried) {
+  if (static_cast<int>(tried.folds_.size()) != folds())
+    throw InputError("held-out validation: a trial of " + std::to_string(tried.folds_.size()) +
+                     " folds for " + std::to_string(folds()));
+  states_ = std::move(tried.folds_);
 }
 
 }  // namespace fg

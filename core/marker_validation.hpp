@@ -27,6 +27,12 @@ std::vector<int> blocked_marker_folds(const Eigen::MatrixXd& points,
                                       int folds);
 
 class MarkerCrossValidation {
+  struct Fold {
+    Eigen::MatrixXd B;  // #3M×#K this fold's basis
+    Eigen::MatrixXd W;  // #F×#K its solve without the fold's markers
+    double error = 0;   // squared error at its held-out markers
+  };
+
  public:
   // D #3M×#F marker data (dropped markers already filled); observed #M×#F, 1 where a marker has
   // data in a frame (its error counts), 0 where not; fold_of #M (marker_folds); B #3M×#K the
@@ -34,6 +40,17 @@ class MarkerCrossValidation {
   MarkerCrossValidation(Eigen::MatrixXd D, Eigen::MatrixXd observed, std::vector<int> fold_of,
                         const Eigen::MatrixXd& B, const ShapeRelations& relations,
                         const WeightSolveOptions& options);
+
+  // One more shape tried in every fold: what add() keeps, so the folds are not solved again.
+  class Trial {
+   public:
+    double error() const { return error_; }  // as error() would be with the shape
+
+   private:
+    friend class MarkerCrossValidation;
+    std::vector<Fold> folds_;
+    double error_ = 0;
+  };
 
   int folds() const { return static_cast<int>(states_.size()); }
   bool held_out(int marker, int fold) const {
@@ -44,19 +61,17 @@ class MarkerCrossValidation {
   // #3M: frame f's residual D − B·w of fold k's solve (at every marker; its held-out markers'
   // rows are what the fold was not fitted to).
   Eigen::VectorXd residual(int fold, int frame) const;
-  // error() with one more shape: columns #folds, each #3M, the shape's column in that fold's
-  // basis; relations #K+1 for the wider basis.
+  // One more shape: columns #folds, each #3M, the shape's column in that fold's basis; relations
+  // #K+1 for the wider basis. Throws InputError on a column count other than folds().
+  Trial trial(const std::vector<Eigen::VectorXd>& columns, const ShapeRelations& relations) const;
   double error_with(const std::vector<Eigen::VectorXd>& columns,
-                    const ShapeRelations& relations) const;
-  // Adds the shape for good (columns and relations as for error_with).
-  void add(const std::vector<Eigen::VectorXd>& columns, const ShapeRelations& relations);
+                    const ShapeRelations& relations) const {
+    return trial(columns, relations).error();
+  }
+  // Adds the shape of `tried` (a trial of this validation in its current state) for good.
+  void add(Trial tried);
 
  private:
-  struct Fold {
-    Eigen::MatrixXd B;  // #3M×#K this fold's basis
-    Eigen::MatrixXd W;  // #F×#K its solve without the fold's markers
-    double error = 0;   // squared error at its held-out markers
-  };
   Fold solved(Eigen::MatrixXd B, int fold, const ShapeRelations& relations) const;
   static Eigen::MatrixXd widened(const Eigen::MatrixXd& B, const Eigen::VectorXd& column);
 

@@ -150,59 +150,53 @@ struct Sculpting {
   // One new shape for frame f and region r from weights W (#F×#K of out.deformed) whose marker
   // residuals are R (#3M×#F).
   void add_shape(const Eigen::MatrixXd& W, const Eigen::MatrixXd& R, int f, int r) {
-    const Positions delta =
-        o.residuals == ResidualMode::Markers && o.marker_field == MarkerField::TargetDeltas
-            ? target_delta_shape(R, f, r)
-            : sculpted_shape(W, R, f, r);
-    const Positions twin = warp_delta(m.warp, out.target.neutral.V, out.deformed.neutral.V, delta);
-    append(delta, twin, R, f, r);
+    const Positions delta = o.residuals == ResidualMode::Markers
+                                ? marker_shape(R.col(f), r, out.deformed.num_shapes(),
+                                               m.regions.markers[static_cast<size_t>(r)], -1)
+                                : dense_shape(W, f, r);
+    append(delta, warped(delta), R, f, r);
   }
 
-  // The residual's field from a mix of the region's own shapes (MarkerField::TargetDeltas).
-  Positions target_delta_shape(const Eigen::MatrixXd& R, int f, int r) const {
-    const std::vector<int>& markers = m.regions.markers[static_cast<size_t>(r)];
-    std::vector<int> vertices, shapes;
-    for (int mk : markers) vertices.push_back(m.marker_vertices[static_cast<size_t>(mk)]);
-    for (int k = 0; k < out.deformed.num_shapes(); ++k) {
-      const std::vector<int>& mine = out.shape_regions[static_cast<size_t>(k)];
-      if (std::find(mine.begin(), mine.end(), r) != mine.end()) shapes.push_back(k);
-    }
-    return target_delta_field(out.target, out.deformed, shapes, vertices,
-                              marker_rows(R.col(f), markers), o.l2);
-  }
-
-  // The residual brought back by the inverse warp and spread by the region's shell (the paper's
-  // sculpting; dense residuals too).
-  Positions sculpted_shape(const Eigen::MatrixXd& W, const Eigen::MatrixXd& R, int f, int r) {
+  // The dense residual brought back by the inverse warp and spread by the region's shell.
+  Positions dense_shape(const Eigen::MatrixXd& W, int f, int r) {
     const RegionSculptor& sculptor = sculptor_for(r);
-    Positions residual;
-    if (o.residuals == ResidualMode::Markers) {
-      residual = marker_rows(R.col(f), m.regions.markers[static_cast<size_t>(r)]);
-    } else {
-      Positions predicted = Positions::Zero(out.deformed.num_vertices(), 3);
-      // W may predate shapes added since (per_frame and clustered build every shape from the
-      // base solve): only its own columns take part.
-      for (int k = 0; k < static_cast<int>(W.cols()); ++k)
-        if (W(f, k) != 0.0) predicted += W(f, k) * out.deformed.deltas[static_cast<size_t>(k)];
-      const Positions source_delta =
-          m.source->frames[static_cast<size_t>(f)] - m.source_points.neutral_mesh;
-      residual = dense_expression_residual(dense->correspondence, source_delta, predicted,
-                                           sculptor.constrained);
-    }
-    return sculpt_supplemental_delta(sculptor, m.warp, m.swapped, residual);
+    Positions predicted = Positions::Zero(out.deformed.num_vertices(), 3);
+    // W may predate shapes added since (per_frame and clustered build every shape from the base
+    // solve): only its own columns take part.
+    for (int k = 0; k < static_cast<int>(W.cols()); ++k)
+      if (W(f, k) != 0.0) predicted += W(f, k) * out.deformed.deltas[static_cast<size_t>(k)];
+    const Positions source_delta =
+        m.source->frames[static_cast<size_t>(f)] - m.source_points.neutral_mesh;
+    return sculpt_supplemental_delta(sculptor, m.warp, m.swapped,
+                                     dense_expression_residual(dense->correspondence, source_delta,
+                                                               predicted, sculptor.constrained));
+  }
+
+  // A target delta (#V×3) on the deformed rig: its warped twin, the regions it acts in
+  // (shape_regions_of, by marker energy, as every later solve assigns them) and its masked
+  // marker column (#3M).
+  struct Warped {
+    Positions twin;
+    std::vector<int> regions;
+    Eigen::VectorXd column;
+  };
+  Warped warped(const Positions& delta) const {
+    Warped w;
+    w.twin = warp_delta(m.warp, out.target.neutral.V, out.deformed.neutral.V, delta);
+    w.regions = shape_regions_of(w.twin, m.marker_vertices, m.regions, o.shared_region_fraction);
+    w.column = marker_basis_column(w.twin, m.marker_vertices, m.regions, &w.regions);
+    return w;
   }
 
   // Appends the shape made from frame f and region r to both rigs and the record.
-  void append(const Positions& delta, const Positions& twin, const Eigen::MatrixXd& R, int f,
-              int r) {
+  void append(const Positions& delta, const Warped& twin, const Eigen::MatrixXd& R, int f, int r) {
     const int frame_number = m.frame_numbers()[static_cast<size_t>(f)];
     const std::string& region = m.regions.names[static_cast<size_t>(r)];
     const std::string base_name = o.shape_prefix + "_" + region + "_" + frame_tag(frame_number);
     std::string name = base_name;
     for (int n = 2; out.target.find_shape(name) >= 0; ++n)
       name = base_name + "_" + std::to_string(n);
-    append_to_rigs(name, delta, twin,
-                   shape_regions_of(twin, m.marker_vertices, m.regions, o.shared_region_fraction));
+    append_to_rigs(name, delta, twin.twin, twin.regions);
 
     AddedShape added;
     added.name = name;
@@ -238,9 +232,7 @@ struct Sculpting {
     const WeightSolveOptions so = weight_solve_options(o, m);
     struct Scored {
       size_t candidate;
-      Positions twin;
-      std::vector<int> regions;  // shape_regions_of the twin
-      Eigen::VectorXd column;    // #3M masked marker column
+      Warped shape;
       double error;
     };
     Eigen::MatrixXd B = marker_basis(out.deformed, m.marker_vertices, m.regions, out.shape_regions);
@@ -258,17 +250,12 @@ struct Sculpting {
     double current = held_out_error(B, names);
     std::vector<Scored> scored;
     for (size_t i = 0; i < candidates.size(); ++i) {
-      Positions twin =
-          warp_delta(m.warp, out.target.neutral.V, out.deformed.neutral.V, candidates[i].delta);
-      std::vector<int> regions =
-          shape_regions_of(twin, m.marker_vertices, m.regions, o.shared_region_fraction);
-      Eigen::VectorXd column = marker_basis_column(twin, m.marker_vertices, m.regions, &regions);
-      if (!(column.squaredNorm() > 0)) continue;  // moves no marker: nothing could judge it
+      Warped shape = warped(candidates[i].delta);
+      if (!(shape.column.squaredNorm() > 0)) continue;  // moves no marker: nothing could judge it
       std::vector<std::string> trial_names = names;
       trial_names.push_back(candidates[i].name);
-      const double error = held_out_error(with_column(B, column), trial_names);
-      if (error < current)
-        scored.push_back({i, std::move(twin), std::move(regions), std::move(column), error});
+      const double error = held_out_error(with_column(B, shape.column), trial_names);
+      if (error < current) scored.push_back({i, std::move(shape), error});
     }
     std::sort(scored.begin(), scored.end(),
               [](const Scored& a, const Scored& b) { return a.error < b.error; });
@@ -277,14 +264,14 @@ struct Sculpting {
       const MirrorCandidate& candidate = candidates[c.candidate];
       std::vector<std::string> trial_names = names;
       trial_names.push_back(candidate.name);
-      Eigen::MatrixXd trial = with_column(B, c.column);
+      Eigen::MatrixXd trial = with_column(B, c.shape.column);
       const double error = kept_any ? held_out_error(trial, trial_names) : c.error;
       if (!(error < current)) continue;
       kept_any = true;
       current = error;
       B = std::move(trial);
       names = std::move(trial_names);
-      append_to_rigs(candidate.name, candidate.delta, c.twin, c.regions);
+      append_to_rigs(candidate.name, candidate.delta, c.shape.twin, c.shape.regions);
       AddedShape added;
       added.name = candidate.name;
       added.mirror_of = out.target.shape_names[static_cast<size_t>(candidate.source_shape)];
@@ -327,7 +314,7 @@ struct Sculpting {
       const ShapeRelations wider = resolve_shape_relations(out.deformed.description, names);
       double best = validation.error();
       int best_f = -1, best_r = -1;
-      std::vector<Eigen::VectorXd> best_columns;
+      std::optional<MarkerCrossValidation::Trial> best_trial;
       for (int r = 0; r < R; ++r) {
         const int f = worst_untried_frame(Rm, r, tried, needs_shape);
         if (f < 0) continue;
@@ -336,21 +323,20 @@ struct Sculpting {
         for (int k = 0; k < validation.folds(); ++k)
           columns.push_back(
               fold_shape_column(validation.residual(k, f), r, prior_shapes, validation, k));
-        const double error = validation.error_with(columns, wider);
-        if (error < best) {
-          best = error;
+        MarkerCrossValidation::Trial trial = validation.trial(columns, wider);
+        if (trial.error() < best) {
+          best = trial.error();
           best_f = f;
           best_r = r;
-          best_columns = std::move(columns);
+          best_trial = std::move(trial);
         }
       }
       names.pop_back();
       if (best_f < 0) break;
-      validation.add(best_columns, wider);
+      validation.add(std::move(*best_trial));
       const std::vector<int>& markers = m.regions.markers[static_cast<size_t>(best_r)];
       const Positions delta = marker_shape(Rm.col(best_f), best_r, prior_shapes, markers, -1);
-      append(delta, warp_delta(m.warp, out.target.neutral.V, out.deformed.neutral.V, delta), Rm,
-             best_f, best_r);
+      append(delta, warped(delta), Rm, best_f, best_r);
       names.push_back(out.deformed.shape_names.back());
       W = solve();
       Rm = marker_residuals(m, out.deformed, W);
@@ -417,11 +403,7 @@ struct Sculpting {
     for (int mk : m.regions.markers[static_cast<size_t>(r)])
       if (!validation.held_out(mk, fold)) markers.push_back(mk);
     if (markers.empty()) return Eigen::VectorXd::Zero(3 * m.markers.size());
-    const Positions delta = marker_shape(residual, r, prior_shapes, markers, fold);
-    const Positions twin = warp_delta(m.warp, out.target.neutral.V, out.deformed.neutral.V, delta);
-    const std::vector<int> regions =
-        shape_regions_of(twin, m.marker_vertices, m.regions, o.shared_region_fraction);
-    return marker_basis_column(twin, m.marker_vertices, m.regions, &regions);
+    return warped(marker_shape(residual, r, prior_shapes, markers, fold)).column;
   }
 
   // The solve after the base one: the dense fit when asked for (from the normal equations kept up
@@ -631,8 +613,10 @@ SourceMarkers source_markers(const Animation& anim, const Mesh* source_neutral,
       if (found < 0) throw InputError("stable_markers: no marker is named '" + name + "'");
       stable.push_back(found);
     }
-    out.captured = out.frames;
-    out.stable = stable;
+    if (o.expression_stabilisation) {  // match_proportions fits the head again from these
+      out.captured = out.frames;
+      out.stable = stable;
+    }
     out.frames = remove_rigid_motion(out.frames, out.neutral, stable, {}, out.dropped);
   }
   return out;

@@ -49,8 +49,8 @@ struct SourceMarkers {
   // (indices into the marker set, increasing) without data there, which every solve leaves out
   // of that frame. Empty when every marker has data in every frame.
   std::vector<std::vector<int>> dropped;
-  // Marker captures with stable markers: the frames as captured (#F, head motion in) and the
-  // stable markers' indices; `frames` has the head motion removed.
+  // Marker captures with stable markers and expression_stabilisation: the frames as captured
+  // (#F, head motion in) and the stable markers' indices; `frames` has the head motion removed.
   std::vector<Positions> captured;
   std::vector<int> stable;
 };

@@ -77,7 +77,7 @@ TEST(MarkerCrossValidation, TheMissingShapeLowersTheHeldOutErrorAndAZeroOneChang
   const std::vector<Eigen::VectorXd> truth(5, s.B_true.col(2));
   const double with_truth = v.error_with(truth, default_relations(3));
   EXPECT_LT(with_truth, 0.01 * before);
-  v.add(truth, default_relations(3));
+  v.add(v.trial(truth, default_relations(3)));
   EXPECT_DOUBLE_EQ(v.error(), with_truth);
   // The residual of a fold's solve is then noise alone.
   EXPECT_LT(v.residual(0, 3).norm(), 0.2);
