@@ -16,6 +16,9 @@
 //   causal (ours, L frames)    the same in live mode, latency L frames
 //   expression-aware head fit  the stable markers fitted onto where the rig's expression puts
 //                              them, not onto the neutral (core/head_stabilisation.hpp)
+//   robust spacetime           Huber's penalty on the second differences (iteratively
+//                              reweighted), its scale from the marker noise: events keep their
+//                              curvature (WeightSolveOptions::robust_smoothing)
 // Columns: exclusive-pair violations (frame × pair), weights out of [0, 1] after gains, surface
 // jitter (mean RMS of the second time difference) relative to the truth's, full-face RMS (cm),
 // blink peaks (eyeBlink maxima of the truth above 0.5, worst relative error), time per frame.
@@ -303,6 +306,20 @@ void print_table() {
         }));
     for (double hz : {6.0, 8.0})
       spacetime_row("spacetime %.0f Hz, expression-aware head fit (ours)", hz, cap.D_expression);
+    // Robust smoothing: Huber's penalty on the second differences, its scale from the noise.
+    auto robust_row = [&](const char* format, double hz, const MatrixXd& D) {
+      char label[96];
+      std::snprintf(label, sizeof label, format, hz);
+      fg::WeightSolveOptions o = spacetime(hz);
+      o.robust_smoothing = true;
+      rows.push_back(timed(label, [&](fg::WeightSolveReport& rep) {
+        return fg::solve_shape_weights(cap.B, D, o, rel, &rep);
+      }));
+    };
+    for (double hz : {4.0, 6.0}) robust_row("robust spacetime %.0f Hz (ours)", hz, cap.D);
+    for (double hz : {3.0, 4.0, 6.0})
+      robust_row("robust spacetime %.0f Hz, expression-aware head fit (ours)", hz,
+                 cap.D_expression);
     // Gains: jawOpen and the blinks × 1.25 (a TD's exaggeration).
     VectorXd gain = unit;
     for (const char* name : {"jawOpen", "eyeBlink_L", "eyeBlink_R"})

@@ -91,6 +91,7 @@ struct RetargetOptions {
   // over the whole shot, solved as one bounded problem (0: frame by frame); lookahead ≥ 0 solves
   // it live with that many frames of latency (-1: offline).
   double smoothing_hz = 0.0;
+  bool robust_smoothing = false;  // Huber's penalty instead (offline; see core/shape_weights.hpp)
   int lookahead = -1;
   ResidualMode residuals = ResidualMode::Auto;
   MarkerField marker_field = MarkerField::TargetDeltas;

@@ -42,6 +42,9 @@ std::vector<RetargetOption> make_table() {
     option<&O::smoothing_hz>("smoothing_hz", Solve, {0, 1000},
       "spacetime smoothing: cutoff frequency (Hz) of a second-difference penalty over the whole "
       "shot, solved as one bounded problem (0: frame by frame)"),
+    option<&O::robust_smoothing>("robust_smoothing", Solve, {},
+      "spacetime smoothing offline: Huber's penalty on the second differences, scaled by the "
+      "marker noise, so events the noise cannot explain (a blink's onset) are not flattened"),
     option<&O::lookahead>("lookahead", Solve, {-1, 1000000},
       "spacetime smoothing live: frames of lookahead, the latency (-1: the whole shot, offline)"),
     option<&O::shared_region_fraction>("shared_region_fraction", Solve, {0, 1},

@@ -542,6 +542,7 @@ WeightSolveOptions weight_solve_options(const RetargetOptions& o, const Proporti
   w.exclusive = o.exclusive;
   w.symmetry = o.symmetry;
   w.smoothing_hz = o.smoothing_hz;
+  w.robust_smoothing = o.robust_smoothing;
   w.lookahead = o.lookahead;
   w.fps = m.source->fps;
   return w;

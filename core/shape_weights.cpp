@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "core/bounded_lsq.hpp"
@@ -184,6 +185,41 @@ int count_violations(const MatrixXd& W, const std::vector<std::vector<int>>& gro
   return count;
 }
 
+// Robust smoothing (iteratively reweighted least squares, Huber's penalty on the second
+// differences): the quadratic penalty ½·s·H_kk·z² is the prior of a weight curvature z with
+// standard deviation τ_k = σ / √(s·H_kk), σ the marker noise. Curvatures beyond 1.345·τ_k (Huber's
+// constant for 95% efficiency under Gaussian noise) are events — a blink, a jaw snap — and are
+// penalised linearly, so smoothing no longer flattens them. σ comes from the per-frame fit's
+// residual. Returns the #n thresholds 1.345·τ_k, or empty when the rows cannot estimate σ.
+VectorXd huber_scales(const LiveProblem& p, const WeightSolveOptions& o, const MatrixXd& W0) {
+  const Eigen::Index rows = p.data_rows, n = p.B.cols(), F = p.D.cols();
+  if (rows <= n || F < 3) return {};
+  const auto B = p.B.topRows(rows);
+  const double sigma2 = (B * W0 - p.D.topRows(rows)).squaredNorm() / double((rows - n) * F);
+  const VectorXd curvature = B.colwise().squaredNorm().transpose();
+  VectorXd threshold(n);
+  for (Eigen::Index k = 0; k < n; ++k)
+    threshold[k] = curvature[k] > 0 ? 1.345 * std::sqrt(sigma2 / (o.smoothing * curvature[k]))
+                                    : std::numeric_limits<double>::infinity();
+  return threshold;
+}
+
+// IRLS settles linearly; on the ICT capture 10 reweightings reach what 50 do to within 0.02 in
+// the jitter ratio and 0.002 mm in full-face RMS (bench_spacetime).
+constexpr int kMaxReweights = 10;
+
+// One reweighting of the majorise-minimise iteration for Huber's penalty (each step lowers it):
+// ω_kf = min(1, threshold_k / |Δ²w_kf|).
+void reweight_events(const MatrixXd& W, const VectorXd& threshold, MatrixXd& omega) {
+  const Eigen::Index n = W.rows(), F = W.cols();
+  if (omega.size() == 0) omega.setOnes(n, F);
+  for (Eigen::Index f = 1; f + 1 < F; ++f)
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const double z = std::abs(W(k, f - 1) - 2 * W(k, f) + W(k, f + 1));
+      omega(k, f) = z > threshold[k] ? threshold[k] / z : 1.0;
+    }
+}
+
 // The whole shot as one problem, warm-started from the per-frame solution W0 (#n×#F), with each
 // exclusive group's losing members of W0 held at 0.
 MatrixXd solve_smooth(const LiveProblem& p, const WeightSolveOptions& o, double scale,
@@ -216,22 +252,33 @@ MatrixXd solve_smooth(const LiveProblem& p, const WeightSolveOptions& o, double 
   so.second_difference = o.smoothing * scale;
   so.first_difference = o.smoothing_first * scale;
   so.tolerance = o.tolerance;
+  const bool robust = o.robust_smoothing && o.lookahead < 0 && o.smoothing > 0;
+  const VectorXd event_scale = robust ? huber_scales(p, o, W0) : VectorXd();
+  if (robust && event_scale.size() == 0) rep.robust_skipped = true;
   SpacetimeResult r;
-  MatrixXd warm = W0;
-  for (int round = 0;; ++round) {
+  MatrixXd warm = W0, previous;
+  for (int holds = 0, reweights = 0;;) {
     warm = warm.cwiseMax(sp.lower).cwiseMin(sp.upper);
     r = o.lookahead < 0 ? solve_spacetime_lsq(sp, so, &warm)
                         : solve_spacetime_causal(sp, so, o.lookahead);
     rep.newton_iterations += r.iterations;
     ++rep.smooth_rounds;
+    warm = r.W;
     // Groups the smooth solve activated twice keep their larger weight, and it runs again (each
     // round holds at least one more weight at 0; a few rounds in practice).
-    if (p.groups.empty() || count_violations(r.W, p.groups) == 0 || round > n) break;
-    hold_losers(r.W);
-    warm = r.W;
+    if (!p.groups.empty() && count_violations(r.W, p.groups) > 0 && holds++ <= n) {
+      hold_losers(r.W);
+      continue;
+    }
+    if (event_scale.size() == 0 || reweights >= kMaxReweights) break;
+    // IRLS settles linearly; it stops once no output weight moves by 1e-4 in a reweighting.
+    if (reweights > 0 && (r.W - previous).lpNorm<Eigen::Infinity>() < 1e-4) break;
+    previous = r.W;
+    reweight_events(r.W, event_scale, sp.smoothing_weight);
+    ++reweights;
+    rep.robust_reweights = reweights;
   }
   rep.kkt_residual = r.kkt_residual;
-  (void)n;
   return r.W;
 }
 

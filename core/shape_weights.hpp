@@ -26,6 +26,10 @@ struct WeightSolveOptions {
   // frame rate fps: s₂ = (2π·hz/fps)⁻⁴ (the same cutoff at any frame rate).
   double smoothing_hz = 0.0;
   double fps = 0.0;
+  // Offline smoothing with Huber's penalty on the second differences (iteratively reweighted):
+  // curvature beyond what the marker noise explains is kept (blinks keep their peaks), the rest
+  // is smoothed as before. Not applied in causal mode.
+  bool robust_smoothing = false;
   int lookahead = -1;  // < 0: offline (whole shot); ≥ 0: causal, latency of that many frames
   double tolerance = 1e-10;  // spacetime: relative KKT residual
 };
@@ -38,6 +42,8 @@ struct WeightSolveReport {
   int frames_not_proven = 0;     // frames whose exclusive branch search stopped at depth k
   double worst_gap_bound = 0.0;  // their largest optimality-gap bound
   int relaxations = 0;           // bounded solves of the exclusive search
+  int robust_reweights = 0;      // robust smoothing: reweighted spacetime solves
+  bool robust_skipped = false;  // robust smoothing asked for, but no noise estimate (rows ≤ shapes)
 };
 
 // The relative second-difference strength s₂ whose filter halves a component of frequency hz

@@ -15,29 +15,60 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-// The temporal matrix T (#F×#F, pentadiagonal) of s₂ D₂ᵀD₂ + s₁ D₁ᵀD₁ by its diagonals:
-// t0[f] = T(f, f), t1[f] = T(f, f−1), t2[f] = T(f, f−2).
+// The temporal matrices of s₂ D₂ᵀ Ω D₂ + s₁ D₁ᵀD₁, one pentadiagonal #F×#F matrix per shape k
+// (times c_k), by their diagonals: t0(k, f) = T_k(f, f), t1(k, f) = T_k(f, f−1),
+// t2(k, f) = T_k(f, f−2). Ω holds the per-shape, per-frame factors of the second-difference rows
+// (SpacetimeProblem::smoothing_weight).
 struct Temporal {
-  VectorXd t0, t1, t2;
-  VectorXd c;  // #K per-shape factors
+  MatrixXd t0, t1, t2;               // #K×#F
+  std::vector<char> has_t2, has_t1;  // #F: column f of t2 (t1) has a non-zero
 
-  Temporal(Eigen::Index F, double s2, double s1, const VectorXd& scale, Eigen::Index K)
-      : t0(VectorXd::Zero(F)),
-        t1(VectorXd::Zero(F)),
-        t2(VectorXd::Zero(F)),
-        c(scale.size() ? scale : VectorXd::Ones(K)) {
-    for (Eigen::Index r = 1; r + 1 < F; ++r) {  // rows (1, −2, 1) at r−1, r, r+1
-      t0[r - 1] += s2;
-      t0[r] += 4 * s2;
-      t0[r + 1] += s2;
-      t1[r] -= 2 * s2;
-      t1[r + 1] -= 2 * s2;
-      t2[r + 1] += s2;
+  Temporal(Eigen::Index F, double s2, double s1, const VectorXd& scale, Eigen::Index K,
+           const MatrixXd& omega = MatrixXd()) {
+    const VectorXd c = scale.size() ? scale : VectorXd::Ones(K);
+    if (omega.size() == 0) {
+      // One pentadiagonal pattern for every shape, scaled by c_k (the same arithmetic as
+      // building each shape's own, bit for bit).
+      VectorXd d0 = VectorXd::Zero(F), d1 = VectorXd::Zero(F), d2 = VectorXd::Zero(F);
+      add_rows(VectorXd::Constant(F, s2), s1, d0, d1, d2);
+      t0 = c * d0.transpose();
+      t1 = c * d1.transpose();
+      t2 = c * d2.transpose();
+    } else {
+      t0.setZero(K, F), t1.setZero(K, F), t2.setZero(K, F);
+      VectorXd d0(F), d1(F), d2(F);
+      for (Eigen::Index k = 0; k < K; ++k) {
+        d0.setZero(), d1.setZero(), d2.setZero();
+        add_rows(s2 * omega.row(k).transpose(), s1, d0, d1, d2);
+        t0.row(k) = c[k] * d0.transpose();
+        t1.row(k) = c[k] * d1.transpose();
+        t2.row(k) = c[k] * d2.transpose();
+      }
     }
-    for (Eigen::Index f = 1; f < F; ++f) {  // rows (−1, 1) at f−1, f
-      t0[f - 1] += s1;
-      t0[f] += s1;
-      t1[f] -= s1;
+    has_t1.resize(static_cast<size_t>(F)), has_t2.resize(static_cast<size_t>(F));
+    for (Eigen::Index f = 0; f < F; ++f) {
+      has_t1[static_cast<size_t>(f)] = (t1.col(f).array() != 0.0).any();
+      has_t2[static_cast<size_t>(f)] = (t2.col(f).array() != 0.0).any();
+    }
+  }
+
+  // The rows (1, −2, 1) at r−1, r, r+1 with weight s2_rows[r], and (−1, 1) at f−1, f with s1.
+  static void add_rows(const VectorXd& s2_rows, double s1, VectorXd& d0, VectorXd& d1,
+                       VectorXd& d2) {
+    const Eigen::Index F = d0.size();
+    for (Eigen::Index r = 1; r + 1 < F; ++r) {
+      const double s2 = s2_rows[r];
+      d0[r - 1] += s2;
+      d0[r] += 4 * s2;
+      d0[r + 1] += s2;
+      d1[r] -= 2 * s2;
+      d1[r + 1] -= 2 * s2;
+      d2[r + 1] += s2;
+    }
+    for (Eigen::Index f = 1; f < F; ++f) {
+      d0[f - 1] += s1;
+      d0[f] += s1;
+      d1[f] -= s1;
     }
   }
 
@@ -45,12 +76,12 @@ struct Temporal {
   void apply_add(const MatrixXd& W, MatrixXd& out) const {
     const Eigen::Index F = W.cols();
     for (Eigen::Index f = 0; f < F; ++f) {
-      VectorXd sum = t0[f] * W.col(f);
-      if (f >= 1) sum += t1[f] * W.col(f - 1);
-      if (f + 1 < F) sum += t1[f + 1] * W.col(f + 1);
-      if (f >= 2) sum += t2[f] * W.col(f - 2);
-      if (f + 2 < F) sum += t2[f + 2] * W.col(f + 2);
-      out.col(f) += c.cwiseProduct(sum);
+      VectorXd sum = t0.col(f).cwiseProduct(W.col(f));
+      if (f >= 1) sum += t1.col(f).cwiseProduct(W.col(f - 1));
+      if (f + 1 < F) sum += t1.col(f + 1).cwiseProduct(W.col(f + 1));
+      if (f >= 2) sum += t2.col(f).cwiseProduct(W.col(f - 2));
+      if (f + 2 < F) sum += t2.col(f + 2).cwiseProduct(W.col(f + 2));
+      out.col(f) += sum;
     }
   }
 };
@@ -110,16 +141,16 @@ class BandedNewton {
       S.resize(n, n);
       for (Eigen::Index i = 0; i < n; ++i)
         for (Eigen::Index j = 0; j < n; ++j) S(i, j) = H_(ff[size_t(i)], ff[size_t(j)]);
-      for (Eigen::Index i = 0; i < n; ++i) S(i, i) += t_.t0[Eigen::Index(f)] * t_.c[ff[size_t(i)]];
+      for (Eigen::Index i = 0; i < n; ++i) S(i, i) += t_.t0(ff[size_t(i)], Eigen::Index(f));
       // X = L_f,f−2 (as its transpose, q×n).
-      const bool has_x = f >= 2 && t_.t2[Eigen::Index(f)] != 0.0 && !free[f - 2].empty() && n > 0;
+      const bool has_x = f >= 2 && t_.has_t2[f] && !free[f - 2].empty() && n > 0;
       if (has_x) {
-        selection_transpose(f - 2, f, t_.t2[Eigen::Index(f)], X_t);
+        selection_transpose(f - 2, f, t_.t2, X_t);
         diag_[f - 2].triangularView<Eigen::Lower>().solveInPlace(X_t);
         S.noalias() -= X_t.transpose() * X_t;
       }
       if (f >= 1 && !free[f - 1].empty() && n > 0) {
-        selection_transpose(f - 1, f, t_.t1[Eigen::Index(f)], Y_t);
+        selection_transpose(f - 1, f, t_.t1, Y_t);
         if (has_x && !free[f - 2].empty()) Y_t.noalias() -= sub_[f - 1] * X_t;
         diag_[f - 1].triangularView<Eigen::Lower>().solveInPlace(Y_t);
         S.noalias() -= Y_t.transpose() * Y_t;
@@ -142,10 +173,10 @@ class BandedNewton {
     VectorXd scattered;
     for (size_t f = 0; f < F; ++f) {  // forward: L y = b
       if (b[f].size() == 0) continue;
-      if (f >= 2 && t_.t2[Eigen::Index(f)] != 0.0 && b[f - 2].size() > 0) {
+      if (f >= 2 && t_.has_t2[f] && b[f - 2].size() > 0) {
         // X y_{f−2} = t2 E L_{f−2}^{−T} y_{f−2}
         scattered = diag_[f - 2].transpose().triangularView<Eigen::Upper>().solve(b[f - 2]);
-        gather_add(f - 2, f, -t_.t2[Eigen::Index(f)], scattered, b[f]);
+        gather_add(f - 2, f, -1.0, t_.t2.col(Eigen::Index(f)), scattered, b[f]);
       }
       if (f >= 1 && b[f - 1].size() > 0) b[f].noalias() -= sub_[f] * b[f - 1];
       diag_[f].triangularView<Eigen::Lower>().solveInPlace(b[f]);
@@ -153,10 +184,10 @@ class BandedNewton {
     for (size_t f = F; f-- > 0;) {  // backward: Lᵀ x = y
       if (b[f].size() == 0) continue;
       if (f + 1 < F && b[f + 1].size() > 0) b[f].noalias() -= sub_[f + 1].transpose() * b[f + 1];
-      if (f + 2 < F && t_.t2[Eigen::Index(f + 2)] != 0.0 && b[f + 2].size() > 0) {
+      if (f + 2 < F && t_.has_t2[f + 2] && b[f + 2].size() > 0) {
         // X_{f+2}ᵀ x_{f+2} = L_f^{−1} t2 Eᵀ x_{f+2}
         scattered.setZero(b[f].size());
-        gather_add(f + 2, f, t_.t2[Eigen::Index(f + 2)], b[f + 2], scattered);
+        gather_add(f + 2, f, 1.0, t_.t2.col(Eigen::Index(f + 2)), b[f + 2], scattered);
         diag_[f].triangularView<Eigen::Lower>().solveInPlace(scattered);
         b[f] -= scattered;
       }
@@ -165,26 +196,28 @@ class BandedNewton {
   }
 
  private:
-  // out (n_from×n_to) = scale · Eᵀ where E(i, j) = 1 when free[to][i] == free[from][j].
-  void selection_transpose(size_t from, size_t to, double scale, MatrixXd& out) const {
+  // out (n_from×n_to) = Eᵀ scaled per shape by the temporal diagonal `coef` at frame `to`, where
+  // E(i, j) = 1 when free[to][i] == free[from][j].
+  void selection_transpose(size_t from, size_t to, const MatrixXd& coef, MatrixXd& out) const {
     const std::vector<int>& a = (*free_)[from];
     const std::vector<int>& b = (*free_)[to];
     out.setZero(static_cast<Eigen::Index>(a.size()), static_cast<Eigen::Index>(b.size()));
     const size_t K = static_cast<size_t>(H_.rows());
     for (size_t j = 0; j < b.size(); ++j) {
       const int i = position_[from * K + static_cast<size_t>(b[j])];
-      if (i >= 0) out(i, static_cast<Eigen::Index>(j)) = scale * t_.c[b[j]];
+      if (i >= 0) out(i, static_cast<Eigen::Index>(j)) = coef(b[j], Eigen::Index(to));
     }
   }
 
-  // out (over free[to]) += scale · (values over free[from]) at the shapes free in both.
-  void gather_add(size_t from, size_t to, double scale, const VectorXd& values,
+  // out (over free[to]) += sign · coef ⊙ (values over free[from]) at the shapes free in both
+  // (coef: #K, the temporal diagonal linking the two frames).
+  void gather_add(size_t from, size_t to, double sign, const VectorXd& coef, const VectorXd& values,
                   VectorXd& out) const {
     const std::vector<int>& b = (*free_)[to];
     const size_t K = static_cast<size_t>(H_.rows());
     for (size_t j = 0; j < b.size(); ++j) {
       const int i = position_[from * K + static_cast<size_t>(b[j])];
-      if (i >= 0) out[static_cast<Eigen::Index>(j)] += scale * t_.c[b[j]] * values[i];
+      if (i >= 0) out[static_cast<Eigen::Index>(j)] += sign * coef[b[j]] * values[i];
     }
   }
 
@@ -218,7 +251,7 @@ int primal_dual_active_set(const SpacetimeProblem& p, const Temporal& t, BandedN
       ff.clear();
       for (Eigen::Index k = 0; k < K; ++k) {
         const double lo = p.lower(k, f), hi = p.upper(k, f);
-        const double y = X(k, f) - g(k, f) / (p.H(k, k) + t.t0[f] * t.c[k]);
+        const double y = X(k, f) - g(k, f) / (p.H(k, k) + t.t0(k, f));
         signed char& st = status[static_cast<size_t>(f * K + k)];
         if (lo == hi || y <= lo) {
           st = -1;
@@ -274,6 +307,10 @@ void check(const SpacetimeProblem& p, const SpacetimeOptions& o, const MatrixXd*
   if (p.smoothing_scale.size() != 0 &&
       (p.smoothing_scale.size() != K || !(p.smoothing_scale.array() >= 0).all()))
     fail("smoothing_scale must be empty or #K factors >= 0");
+  if (p.smoothing_weight.size() != 0 &&
+      (p.smoothing_weight.rows() != K || p.smoothing_weight.cols() != F ||
+       !(p.smoothing_weight.array() >= 0).all() || !p.smoothing_weight.allFinite()))
+    fail("smoothing_weight must be empty or #K×#F finite factors >= 0");
 }
 
 }  // namespace
@@ -281,7 +318,7 @@ void check(const SpacetimeProblem& p, const SpacetimeOptions& o, const MatrixXd*
 double spacetime_objective(const SpacetimeProblem& p, const SpacetimeOptions& o,
                            const MatrixXd& W) {
   const Temporal t(p.G.cols(), o.second_difference, o.first_difference, p.smoothing_scale,
-                   p.H.rows());
+                   p.H.rows(), p.smoothing_weight);
   return objective_from_gradient(p, W, gradient(p, t, W));
 }
 
@@ -289,7 +326,8 @@ SpacetimeResult solve_spacetime_lsq(const SpacetimeProblem& p, const SpacetimeOp
                                     const MatrixXd* warm) {
   check(p, o, warm);
   const Eigen::Index K = p.H.rows(), F = p.G.cols();
-  const Temporal t(F, o.second_difference, o.first_difference, p.smoothing_scale, K);
+  const Temporal t(F, o.second_difference, o.first_difference, p.smoothing_scale, K,
+                   p.smoothing_weight);
   SpacetimeResult r;
   r.W = warm ? *warm : MatrixXd::Zero(K, F);
   r.W = r.W.cwiseMax(p.lower).cwiseMin(p.upper);
@@ -382,6 +420,8 @@ SpacetimeResult solve_spacetime_causal(const SpacetimeProblem& p, const Spacetim
     SpacetimeProblem window;
     window.H = p.H;
     window.smoothing_scale = p.smoothing_scale;
+    if (p.smoothing_weight.size())
+      window.smoothing_weight = p.smoothing_weight.middleCols(first, n);
     window.G = p.G.middleCols(first, n);
     window.lower = p.lower.middleCols(first, n);
     window.upper = p.upper.middleCols(first, n);

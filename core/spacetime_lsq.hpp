@@ -1,12 +1,13 @@
 // The whole shot as one bounded least-squares problem (spacetime smoothing without lag):
 //
 //   min_W  Σ_f ½ w_fᵀ H w_f − g_fᵀ w_f
-//          + ½ s₂ Σ_f ‖w_{f−1} − 2 w_f + w_{f+1}‖²_C  + ½ s₁ Σ_f ‖w_f − w_{f−1}‖²_C
+//          + ½ s₂ Σ_f ‖w_{f−1} − 2 w_f + w_{f+1}‖²_{C Ω_f}  + ½ s₁ Σ_f ‖w_f − w_{f−1}‖²_C
 //   s.t.   lo_f ≤ w_f ≤ hi_f  for every frame f
 //
 // with W = [w_0 … w_{F−1}] (#K×#F). H (#K×#K, e.g. BᵀB + λI + symmetry terms) is the same for
 // every frame, so the Hessian is block pentadiagonal: H on the diagonal blocks and multiples of
-// the diagonal C = diag(c) (per-shape smoothing factors, ‖x‖²_C = xᵀCx) off it. A few
+// the diagonal C = diag(c) (per-shape smoothing factors, ‖x‖²_C = xᵀCx) and Ω_f (per-shape,
+// per-frame factors, all 1 unless given) off it. A few
 // primal-dual active set steps (Hintermüller, Ito & Kunisch 2003: the bound set predicted by a
 // diagonally scaled gradient step, then the exact minimiser on that face) find the bound set; a
 // projected Newton method (Bertsekas 1982: ε-binding set, reduced Newton step, Armijo search along
@@ -38,6 +39,10 @@ struct SpacetimeProblem {
   // #K per-shape factors c_k on the smoothing terms, ½ s₂ c_k ‖Δ²w_k‖² (empty: all 1); e.g.
   // H_kk / mean(H_kk), so that every shape is smoothed to the same cutoff frequency.
   Eigen::VectorXd smoothing_scale;
+  // #K×#F factors ω on the second-difference rows, ½ s₂ c_k Σ_f ω_kf (w_k,f−1 − 2w_kf + w_k,f+1)²
+  // with the row centred at frame f (columns 0 and F−1 are unused); empty: all 1. A robust
+  // (iteratively reweighted) smoothing lowers them where the motion is an event, not noise.
+  Eigen::MatrixXd smoothing_weight;
   double constant = 0.0;  // added to the reported objective (e.g. ½‖D‖²)
 };
 

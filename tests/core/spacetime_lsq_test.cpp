@@ -51,8 +51,10 @@ SpacetimeProblem problem_of(const Shot& s, double l2) {
 }
 
 // The same problem as one bounded least-squares problem on #K·#F variables: the data rows of
-// every frame, then √s₂·(second differences) and √s₁·(first differences) rows.
-VectorXd stacked_solution(const Shot& s, double l2, double s2, double s1) {
+// every frame, then √(s₂·ω_kf)·(second differences) and √s₁·(first differences) rows (ω: #K×#F,
+// empty: all 1).
+VectorXd stacked_solution(const Shot& s, double l2, double s2, double s1,
+                          const MatrixXd& omega = MatrixXd()) {
   const Eigen::Index rows = s.B.rows(), K = s.B.cols(), F = s.D.cols();
   const Eigen::Index smooth_rows = (F - 2) * K + (F - 1) * K;
   MatrixXd A = MatrixXd::Zero(F * rows + smooth_rows, F * K);
@@ -64,9 +66,10 @@ VectorXd stacked_solution(const Shot& s, double l2, double s2, double s1) {
   Eigen::Index r = F * rows;
   for (Eigen::Index f = 1; f + 1 < F; ++f)
     for (Eigen::Index k = 0; k < K; ++k, ++r) {
-      A(r, (f - 1) * K + k) = std::sqrt(s2);
-      A(r, f * K + k) = -2 * std::sqrt(s2);
-      A(r, (f + 1) * K + k) = std::sqrt(s2);
+      const double root = std::sqrt(s2 * (omega.size() ? omega(k, f) : 1.0));
+      A(r, (f - 1) * K + k) = root;
+      A(r, f * K + k) = -2 * root;
+      A(r, (f + 1) * K + k) = root;
     }
   for (Eigen::Index f = 1; f < F; ++f)
     for (Eigen::Index k = 0; k < K; ++k, ++r) {
@@ -97,6 +100,36 @@ TEST(SpacetimeLsq, ReachesTheKktToleranceAndMatchesTheStackedProblem) {
     // Bounds are active somewhere, or the test would not test them.
     EXPECT_GT(((r.W.array() == 0.0) || (r.W.array() == 1.0)).count(), 10);
   }
+}
+
+TEST(SpacetimeLsq, PerFrameSmoothingWeightsMatchTheStackedProblem) {
+  const Shot s = random_shot(15, 6, 40, 5);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> uniform(0.0, 2.0);
+  SpacetimeProblem p = problem_of(s, 1e-3);
+  p.smoothing_weight.resize(6, 40);
+  for (Eigen::Index i = 0; i < p.smoothing_weight.size(); ++i)
+    p.smoothing_weight.data()[i] = uniform(rng);
+  p.smoothing_weight.col(7).setZero();  // a row switched off entirely
+  SpacetimeOptions o;
+  o.second_difference = 8.0;
+  o.first_difference = 0.5;
+  const SpacetimeResult r = solve_spacetime_lsq(p, o);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LE(r.kkt_residual, 1e-8);
+  const VectorXd expected = stacked_solution(s, 1e-3, 8.0, 0.5, p.smoothing_weight);
+  EXPECT_LE((r.W - Eigen::Map<const MatrixXd>(expected.data(), 6, 40)).lpNorm<Eigen::Infinity>(),
+            1e-7);
+  EXPECT_NEAR(r.objective, spacetime_objective(p, o, r.W), 1e-9 * std::abs(r.objective));
+  // Factors of 1 are the unweighted problem.
+  SpacetimeProblem ones = problem_of(s, 1e-3);
+  const SpacetimeResult plain = solve_spacetime_lsq(ones, o);
+  ones.smoothing_weight = MatrixXd::Ones(6, 40);
+  EXPECT_LE((solve_spacetime_lsq(ones, o).W - plain.W).lpNorm<Eigen::Infinity>(), 1e-10);
+  // The causal mode takes its windows' factors.
+  EXPECT_LE(solve_spacetime_causal(p, o, 3).kkt_residual, 1e-8);
+  p.smoothing_weight(2, 3) = -1;
+  EXPECT_THROW(solve_spacetime_lsq(p, o), InputError);
 }
 
 TEST(SpacetimeLsq, WithoutSmoothingItIsThePerFrameSolve) {
@@ -265,6 +298,51 @@ TEST(ShapeWeights, ExclusiveSymmetricSmoothSolveStaysExclusiveAndBitStable) {
   loose.symmetry = 0;
   const MatrixXd V = solve_shape_weights(s.B, s.D, loose, rel);
   EXPECT_LT((W.col(4) - W.col(5)).norm(), (V.col(4) - V.col(5)).norm());
+}
+
+// A step (an eye closing between two frames) through noise: Huber's penalty keeps more of its
+// edge than the quadratic one, and still smooths the flat parts. (A second-difference penalty,
+// even a linear one, still turns a step into a ramp of a few frames: 0.28 of the step's 0.8
+// against 0.36 here.)
+TEST(ShapeWeights, RobustSmoothingKeepsAStepThatPlainSmoothingRounds) {
+  std::mt19937 rng(21);
+  std::normal_distribution<double> normal;
+  const Eigen::Index rows = 24, K = 4, F = 120;
+  const MatrixXd B = random_matrix(rows, K, rng);
+  MatrixXd truth(K, F), D(rows, F);
+  for (Eigen::Index f = 0; f < F; ++f) {
+    truth.col(f) << (f < 60 ? 0.05 : 0.85), 0.4, 0.3 + 0.1 * std::sin(0.05 * double(f)), 0.5;
+    D.col(f) = B * truth.col(f) + 0.05 * random_matrix(rows, 1, rng);
+  }
+  const ShapeRelations rel = resolve_shape_relations({}, {"a", "b", "c", "d"});
+  WeightSolveOptions o;
+  o.smoothing = smoothing_for_cutoff(3.0, 60.0);
+  WeightSolveReport plain_report, robust_report;
+  const MatrixXd plain = solve_shape_weights(B, D, o, rel, &plain_report);
+  o.robust_smoothing = true;
+  const MatrixXd robust = solve_shape_weights(B, D, o, rel, &robust_report);
+  EXPECT_EQ(plain_report.robust_reweights, 0);
+  EXPECT_GT(robust_report.robust_reweights, 0);
+  EXPECT_LE(robust_report.kkt_residual, 1e-8);
+  auto step_error = [&](const MatrixXd& W) {  // frames 55–64 around the step, shape 0
+    return (W.col(0).segment(55, 10) - truth.row(0).segment(55, 10).transpose())
+        .lpNorm<Eigen::Infinity>();
+  };
+  EXPECT_LT(step_error(robust), 0.85 * step_error(plain));
+  auto jitter = [&](const MatrixXd& W) {  // second differences away from the step
+    double sum = 0;
+    for (Eigen::Index f = 6; f < 50; ++f)
+      sum += (W.row(f - 1) - 2 * W.row(f) + W.row(f + 1)).squaredNorm();
+    return std::sqrt(sum);
+  };
+  const MatrixXd per_frame = solve_shape_weights(B, D, {}, rel);
+  EXPECT_LT(jitter(robust), 0.25 * jitter(per_frame));
+  EXPECT_EQ(robust, solve_shape_weights(B, D, o, rel));  // bit-stable
+  // Live (causal) solves ignore it: the reweighting needs the whole shot.
+  o.lookahead = 4;
+  WeightSolveReport live;
+  solve_shape_weights(B, D, o, rel, &live);
+  EXPECT_EQ(live.robust_reweights, 0);
 }
 
 }  // namespace
