@@ -65,6 +65,8 @@ GroupNode::GroupNode(std::unique_ptr<Graph> inner) : inner_(std::move(inner)) {
     add_param(std::move(spec));
   }
   structure_ = inner_->structure_hash();
+  for (NodeId id : inner_->nodes())
+    writes_files_ = writes_files_ || inner_->node(id)->writes_files();
 }
 
 void GroupNode::compute(ComputeContext& ctx) const {
@@ -74,6 +76,7 @@ void GroupNode::compute(ComputeContext& ctx) const {
     inner_->set_external_value(input_nodes_[i], ctx.has_input(port) ? ctx.input(port) : nullptr);
   }
   for (const ParamSpec& p : params()) inner_->set_exposed(p.name, ctx.param(p.name));
+  inner_->set_output_dir(ctx.output_dir());
   Evaluator evaluator(*inner_, ctx.cache(), ctx.executor());
   const auto results = evaluator.evaluate(output_plugs_, ctx.cancel_token());
   for (std::size_t o = 0; o < results.size(); ++o) {

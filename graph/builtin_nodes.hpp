@@ -38,19 +38,21 @@ class OutputNode final : public Node {
 // A node holding a graph: the inner Input nodes are its inputs, the inner Output nodes its
 // outputs, the inner exposed parameters its parameters. The inner graph is fixed once the group
 // is made (its structure is part of every output key); compute() evaluates it with the outer
-// cache, executor and cancellation.
+// cache, executor, cancellation and output folder.
 class GroupNode : public Node {
  public:
   explicit GroupNode(std::unique_ptr<Graph> inner);
   const Graph& inner() const { return *inner_; }
   void compute(ComputeContext& ctx) const override;
   void hash_instance(Hasher& h) const override { h.hash(structure_); }
+  bool writes_files() const override { return writes_files_; }
 
  private:
   std::unique_ptr<Graph> inner_;
   std::vector<NodeId> input_nodes_;
   std::vector<Plug> output_plugs_;
   Hash128 structure_;
+  bool writes_files_ = false;
   mutable std::mutex mutex_;  // one compute at a time drives the inner graph
 };
 

@@ -25,6 +25,7 @@ struct Task {
   std::vector<ParamValue> params;
   bool enabled = true;
   ValuePtr external;
+  std::string output_dir;                  // the graph's, for nodes that write files
   std::vector<std::optional<Link>> links;  // per declared input
   std::vector<int> dependents;
   std::atomic<int> pending{0};
@@ -226,6 +227,7 @@ class Evaluation {
       }
       t->enabled = r.enabled;
       t->external = r.external;
+      if (r.node->writes_files()) t->output_dir = locked.impl().output_dir;
       t->links.resize(r.inputs.size());
       to_expand_.push_back(static_cast<int>(tasks_.size()));
     }
@@ -323,6 +325,7 @@ class Evaluation {
         if (spec.kind == ParamKind::Path && spec.stamp_file) hash_file_stamp(h, t.params[p]);
       }
       node.hash_instance(h);
+      if (node.writes_files()) h.string(t.output_dir);
       if (t.external) h.hash(t.external->hash());
     }
     for (const ValuePtr& in : inputs) in ? h.hash(in->hash()) : h.u64(0);
@@ -382,6 +385,7 @@ class Evaluation {
     b.cache = &cache_;
     b.executor = &executor_;
     b.upstream_cooks = [this, id = t.id] { return upstream_cooks(id); };
+    b.output_dir = &t.output_dir;
     ComputeContext ctx(std::move(b));
     const auto start = std::chrono::steady_clock::now();
     try {

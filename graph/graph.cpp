@@ -384,14 +384,8 @@ void Graph::set_output_dir(std::string dir) {
   edit(*impl_, [&](Notes& notes) {
     if (impl_->output_dir == dir) return false;
     impl_->output_dir = std::move(dir);
-    for (NodeId id : impl_->order) {
-      const NodeRecord& r = impl_->record(id);
-      for (const ParamSpec& p : r.node->params())
-        if (p.output_file) {
-          mark_dirty(*impl_, id, notes);
-          break;
-        }
-    }
+    for (NodeId id : impl_->order)
+      if (impl_->record(id).node->writes_files()) mark_dirty(*impl_, id, notes);
     return true;
   });
 }

@@ -22,6 +22,12 @@ int Node::param_index(std::string_view name) const {
   return index_of(params_, name);
 }
 
+bool Node::writes_files() const {
+  for (const ParamSpec& p : params_)
+    if (p.output_file) return true;
+  return false;
+}
+
 PortSpec& Node::add_input(std::string name, std::string type, std::string doc) {
   return inputs_.emplace_back(PortSpec{std::move(name), std::move(type), std::move(doc), false});
 }
@@ -57,6 +63,11 @@ const ParamValue& ComputeContext::param(std::string_view name) const {
   const int i = b_.node->param_index(name);
   if (i < 0) throw PortError(std::string(name), "no such parameter");
   return (*b_.params)[i];
+}
+
+const std::string& ComputeContext::output_dir() const {
+  static const std::string none;
+  return b_.output_dir ? *b_.output_dir : none;
 }
 
 void ComputeContext::set_output(std::string_view port, ValuePtr value) {

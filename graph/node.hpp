@@ -69,6 +69,11 @@ class Node {
   // Instance state other than parameters that changes the outputs (a group's inner graph).
   virtual void hash_instance(Hasher&) const {}
 
+  // Whether the node writes files under the graph's output folder: by default, whether it has an
+  // output parameter (ParamSpec::writes_file); a group, whether anything inside it does. Such a
+  // node is dirtied by Graph::set_output_dir and keyed by the folder.
+  virtual bool writes_files() const;
+
   const NodeTypeInfo& type_info() const { return *type_; }
   bool has_type() const { return type_ != nullptr; }  // set by Registry::create / adopt
   const std::vector<PortSpec>& inputs() const { return inputs_; }
@@ -119,6 +124,7 @@ class ComputeContext {
     Cache* cache = nullptr;
     Executor* executor = nullptr;
     std::function<std::vector<NodeCook>()> upstream_cooks;
+    const std::string* output_dir = nullptr;  // the graph's (Graph::set_output_dir)
   };
   explicit ComputeContext(Bindings b) : b_(std::move(b)) {}
 
@@ -167,6 +173,9 @@ class ComputeContext {
   Cache& cache() const { return *b_.cache; }
   Executor& executor() const { return *b_.executor; }
   const CancelToken& cancel_token() const { return b_.cancel; }
+  // The output folder of the graph this node is evaluated in ("" if none): a nested graph
+  // resolves its output parameters against it too.
+  const std::string& output_dir() const;
 
   // The recorded cook of every node upstream of this one (its inputs' sources, theirs, ...), in
   // the graph's node order: what a report writer lists as the timings of what fed it.
