@@ -1,5 +1,6 @@
 #include "graph/builtin_nodes.hpp"
 
+#include "graph/error.hpp"
 #include "graph/evaluator.hpp"
 #include "graph/registry.hpp"
 
@@ -88,6 +89,22 @@ void GroupNode::compute(ComputeContext& ctx) const {
               (results[o].cause != results[o].error ? " (" + results[o].cause + ")" : ""));
     ctx.set_output(outputs()[o].name, results[o].value);
   }
+}
+
+void edit_group(Graph& outer, NodeId id, const std::function<void(Graph& inner)>& change) {
+  const std::shared_ptr<const Node> node = outer.node(id);
+  if (const auto* ref = dynamic_cast<const ReferenceNode*>(node.get()))
+    throw EditError("'" + outer.name(id) + "' is a Reference to '" + ref->path() +
+                    "': its graph is the preset file's and cannot be edited here");
+  const auto* group = dynamic_cast<const GroupNode*>(node.get());
+  if (!group)
+    throw EditError("'" + outer.name(id) + "' (" + node->type_info().name + ") is not a Group");
+  std::unique_ptr<Graph> copy = group->inner().clone();
+  for (const ParamSpec& p : group->params()) copy->set_exposed(p.name, outer.param(id, p.name));
+  change(*copy);
+  auto edited = std::make_unique<GroupNode>(std::move(copy));
+  outer.registry().adopt(*edited, kGroupType);
+  outer.replace_node(id, std::move(edited));
 }
 
 void register_builtin_nodes(Registry& registry) {

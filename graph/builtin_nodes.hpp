@@ -2,6 +2,7 @@
 // (a graph inside a node) and Reference (a preset file used as one node, see preset.hpp).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <mutex>
 
@@ -38,7 +39,8 @@ class OutputNode final : public Node {
 // A node holding a graph: the inner Input nodes are its inputs, the inner Output nodes its
 // outputs, the inner exposed parameters its parameters. The inner graph is fixed once the group
 // is made (its structure is part of every output key); compute() evaluates it with the outer
-// cache, executor, cancellation and output folder.
+// cache, executor, cancellation and output folder. Editing a group makes a new one
+// (edit_group).
 class GroupNode : public Node {
  public:
   explicit GroupNode(std::unique_ptr<Graph> inner);
@@ -66,5 +68,14 @@ class ReferenceNode final : public GroupNode {
  private:
   std::string path_;
 };
+
+// Edits the graph inside Group `id` of `outer`. A group's graph is never changed in place (an
+// evaluation may be using it): `change` edits a copy (Graph::clone, with the group's current
+// parameter values set on the exposed parameters they drive), and a new group made from the copy
+// replaces the node (Graph::replace_node: same name and place, the wires on the ports that are
+// still there, the parameters as the copy exposes them; the node and its downstream are dirtied
+// unless nothing that affects values changed). `change` throwing leaves `outer` unchanged. A
+// Reference's graph is its preset file's: EditError "'R' is a Reference to 'sub.json'...".
+void edit_group(Graph& outer, NodeId id, const std::function<void(Graph& inner)>& change);
 
 }  // namespace fg::graph

@@ -99,6 +99,78 @@ std::string dotted(const NodeRecord& r, const std::string& port) {
   return r.name + "." + port;
 }
 
+bool compatible(const std::string& from_type, const std::string& to_type) {
+  return from_type == to_type || from_type == kAnyType || to_type == kAnyType;
+}
+
+bool same_ports(const std::vector<PortSpec>& a, const std::vector<PortSpec>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const auto& x, const auto& y) {
+    return x.name == y.name && x.type == y.type;
+  });
+}
+
+// Whether replacing `a` by `b` (with parameters `b_params`) can change no value.
+bool evaluates_alike(const NodeRecord& a, const Node& b, const std::vector<ParamValue>& b_params) {
+  const Node& n = *a.node;
+  if (n.type_info().name != b.type_info().name || n.type_info().version != b.type_info().version)
+    return false;
+  if (!same_ports(n.inputs(), b.inputs()) || !same_ports(n.outputs(), b.outputs())) return false;
+  if (a.params != b_params || n.params().size() != b.params().size()) return false;
+  for (std::size_t p = 0; p < b.params().size(); ++p)
+    if (n.params()[p].name != b.params()[p].name) return false;
+  Hasher ha, hb;
+  n.hash_instance(ha);
+  b.hash_instance(hb);
+  return ha.finish() == hb.finish();
+}
+
+// replace_node's wires into `r` for the new node `fresh`: kept on inputs of the same name and a
+// compatible type (renumbered), else removed.
+std::vector<std::optional<SourceRef>> rewire_inputs(Graph::Impl& impl, NodeRecord& r,
+                                                    const Node& fresh, Notes& notes) {
+  std::vector<std::optional<SourceRef>> inputs(fresh.inputs().size());
+  for (std::size_t i = 0; i < r.inputs.size(); ++i) {
+    if (!r.inputs[i]) continue;
+    NodeRecord& src = impl.record(r.inputs[i]->node);
+    const std::string& port = r.node->inputs()[i].name;
+    const int j = fresh.input_index(port);
+    const std::string& from_type = src.node->outputs()[r.inputs[i]->output].type;
+    for (auto c = src.consumers.begin(); c != src.consumers.end(); ++c) {
+      if (c->node != r.id || c->input != static_cast<int>(i)) continue;
+      if (j >= 0 && compatible(from_type, fresh.inputs()[j].type)) {
+        c->input = j;
+        inputs[j] = r.inputs[i];
+      } else {
+        Wire w{{src.id, src.node->outputs()[c->output].name}, {r.id, port}};
+        notes.push_back([w](GraphObserver& o) { o.wire_changed(w, false); });
+        src.consumers.erase(c);
+      }
+      break;
+    }
+  }
+  return inputs;
+}
+
+// replace_node's wires out of `r`: kept from outputs of the same name and a compatible type.
+void rewire_outputs(Graph::Impl& impl, NodeRecord& r, const Node& fresh, Notes& notes) {
+  std::vector<ConsumerRef> kept;
+  for (const ConsumerRef& c : r.consumers) {
+    NodeRecord& dst = impl.record(c.node);
+    const std::string& port = r.node->outputs()[c.output].name;
+    const int o = fresh.output_index(port);
+    if (o >= 0 && compatible(fresh.outputs()[o].type, dst.node->inputs()[c.input].type)) {
+      kept.push_back(ConsumerRef{c.node, c.input, o});
+      dst.inputs[c.input]->output = o;
+      continue;
+    }
+    dst.inputs[c.input].reset();
+    mark_dirty(impl, dst.id, notes);
+    Wire w{{r.id, port}, {dst.id, dst.node->inputs()[c.input].name}};
+    notes.push_back([w](GraphObserver& o) { o.wire_changed(w, false); });
+  }
+  r.consumers = std::move(kept);
+}
+
 }  // namespace
 
 Graph::Graph(const Registry& registry) : registry_(registry), impl_(std::make_unique<Impl>()) {}
@@ -164,6 +236,45 @@ void Graph::remove_node(NodeId id) {
   });
 }
 
+void Graph::replace_node(NodeId id, std::unique_ptr<Node> node) {
+  if (!node || !node->has_type()) throw EditError("replace_node: a node of a registered type");
+  const std::shared_ptr<const Node> fresh = std::move(node);
+  edit(*impl_, [&](Notes& notes) {
+    NodeRecord& r = impl_->record(id);
+    std::vector<ParamValue> params;
+    for (const ParamSpec& p : fresh->params()) params.push_back(p.default_value);
+    const bool alike = evaluates_alike(r, *fresh, params) && (r.enabled || fresh->pass_through());
+    r.inputs = rewire_inputs(*impl_, r, *fresh, notes);
+    rewire_outputs(*impl_, r, *fresh, notes);
+    std::erase_if(impl_->exposed, [&](const ExposedParam& e) {
+      return e.node == id && fresh->param_index(e.param) < 0;
+    });
+    r.node = fresh;
+    r.params = std::move(params);
+    if (!fresh->pass_through()) r.enabled = true;
+    if (!alike) mark_dirty(*impl_, id, notes);
+    notes.push_back([id](GraphObserver& o) { o.node_replaced(id); });
+    return !alike;
+  });
+}
+
+std::unique_ptr<Graph> Graph::clone() const {
+  auto copy = std::make_unique<Graph>(registry_);
+  Impl& c = *copy->impl_;
+  std::lock_guard lock(impl_->mutex);
+  c.records = impl_->records;
+  for (auto& [id, r] : c.records)
+    if (r.state == NodeState::Computing) r.state = NodeState::Dirty;  // not computing in the copy
+  c.order = impl_->order;
+  c.by_name = impl_->by_name;
+  c.exposed = impl_->exposed;
+  c.base_dir = impl_->base_dir;
+  c.output_dir = impl_->output_dir;
+  c.ui_settings = impl_->ui_settings;
+  c.next_id = impl_->next_id;
+  return copy;
+}
+
 void Graph::rename_node(NodeId id, std::string name) {
   edit(*impl_, [&](Notes& notes) {
     NodeRecord& r = impl_->record(id);
@@ -193,7 +304,7 @@ void Graph::connect(const Plug& from, const Plug& to) {
     }
     const std::string& from_type = src.node->outputs()[out].type;
     const std::string& to_type = dst.node->inputs()[in].type;
-    if (from_type != to_type && from_type != kAnyType && to_type != kAnyType)
+    if (!compatible(from_type, to_type))
       throw EditError("cannot connect '" + dotted(src, from.port) + "' (" + from_type + ") to '" +
                       dotted(dst, to.port) + "' (" + to_type + ")");
     // A cycle exists if src is reachable downstream of dst: find that path to name it.
@@ -548,12 +659,12 @@ Plug Graph::plug(std::string_view text) const {
   return Plug{id(text.substr(0, dot)), std::string(text.substr(dot + 1))};
 }
 
-void Graph::add_observer(GraphObserver* observer) {
+void Graph::add_observer(GraphObserver* observer) const {
   std::lock_guard lock(impl_->observers_mutex);
   impl_->observers.push_back(observer);
 }
 
-void Graph::remove_observer(GraphObserver* observer) {
+void Graph::remove_observer(GraphObserver* observer) const {
   std::lock_guard lock(impl_->observers_mutex);
   std::erase(impl_->observers, observer);
 }

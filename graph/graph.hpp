@@ -55,6 +55,9 @@ class GraphObserver {
   virtual void node_added(NodeId) {}
   virtual void node_removed(NodeId, const std::string& /*name*/) {}
   virtual void node_renamed(NodeId, const std::string& /*old_name*/) {}
+  // replace_node(): the node has a new object, maybe other ports and parameters (the wires it
+  // lost were reported as disconnected first).
+  virtual void node_replaced(NodeId) {}
   virtual void wire_changed(const Wire&, bool /*connected*/) {}
   virtual void param_changed(NodeId, const std::string& /*param*/) {}
   virtual void evaluation_state_changed(NodeId, NodeState) {}
@@ -69,6 +72,10 @@ class Graph {
   Graph& operator=(const Graph&) = delete;
 
   const Registry& registry() const { return registry_; }
+  // A copy with the same node ids, names, parameters, wires, positions, exposures, folders, ui
+  // settings and evaluation memo (clean nodes stay clean); nodes are shared, being immutable.
+  // Not its observers.
+  std::unique_ptr<Graph> clone() const;
 
   // --- editing (each throws EditError naming what is wrong, and then changes nothing) ---
   // An empty name becomes the type name plus a number ("Blur1"). Names are unique.
@@ -76,6 +83,12 @@ class Graph {
   // A node built by the caller (e.g. a Group); it must carry a registered type.
   NodeId add_node(std::unique_ptr<Node> node, std::string name = "");
   void remove_node(NodeId id);  // and its wires and exposures
+  // Puts `node` (of a registered type) in place of node `id`, which keeps its id, name, position
+  // and bypass flag (where the new node can be bypassed). Wires stay on ports of the same name
+  // and a compatible type, the others are removed; the parameters become the new node's
+  // defaults; exposures of parameters it lacks go. The node and its downstream become dirty
+  // unless the two nodes evaluate alike (same type, ports, parameters and instance hash).
+  void replace_node(NodeId id, std::unique_ptr<Node> node);
   void rename_node(NodeId id, std::string name);
   // from must be an output, to an input with no wire yet, types equal (or either "Any"), and the
   // wire may not close a cycle ("cycle: A -> B -> A").
@@ -140,8 +153,9 @@ class Graph {
   // Plug from "Node.port" text; EditError if the node is unknown.
   Plug plug(std::string_view dotted) const;
 
-  void add_observer(GraphObserver* observer);
-  void remove_observer(GraphObserver* observer);
+  // Observing changes nothing, so a const graph (a group's) can be observed too.
+  void add_observer(GraphObserver* observer) const;
+  void remove_observer(GraphObserver* observer) const;
 
   // Requests cancellation of every evaluation running on this graph (edits do this first).
   void cancel_evaluations();

@@ -141,5 +141,124 @@ TEST_F(GraphSubgraphTest, ReferenceCycleIsRefused) {
   }
 }
 
+// --- editing a group: a copy of its graph edited, a new group in its place ---
+
+TEST_F(GraphSubgraphTest, EditGroupReplacesTheGroupAndRecomputesDownstream) {
+  const NodeId g = add_group("G", 3.0);
+  graph.set_param(graph.add_node("Const", "C"), "value", 2.0);
+  graph.connect(graph.plug("C.out"), graph.plug("G.x"));
+  const NodeId down = graph.add_node("Scale", "Down");
+  graph.connect(graph.plug("G.y"), graph.plug("Down.in"));
+  graph.set_position(g, 10, 20);
+  EXPECT_EQ(value("Down.out"), 6.0);
+  const auto before = graph.node(g);
+  const Graph& old_inner = dynamic_cast<const GroupNode&>(*before).inner();
+  const NodeId s = old_inner.id("S");
+
+  compute_log().clear();
+  edit_group(graph, g, [&](Graph& inner) {
+    EXPECT_NE(&inner, &old_inner);  // a copy, same ids
+    EXPECT_EQ(inner.id("S"), s);
+    EXPECT_EQ(inner.state(s), NodeState::Clean);  // the memo comes along
+    inner.set_param(s, "factor", 4.0);
+  });
+  EXPECT_NE(graph.node(g), before);
+  EXPECT_EQ(dynamic_cast<const GroupNode&>(*before).inner().param(s, "factor"), ParamValue(3.0));
+  EXPECT_EQ(graph.param(g, "gain"), ParamValue(4.0));  // the edited value is the group's now
+  EXPECT_EQ(graph.state(g), NodeState::Dirty);
+  EXPECT_EQ(graph.state(down), NodeState::Dirty);
+  EXPECT_EQ(graph.name(g), "G");
+  EXPECT_EQ(graph.position(g), (std::array{10.0, 20.0}));
+  EXPECT_EQ(graph.wires().size(), 2u);  // both wires kept
+  EXPECT_EQ(value("Down.out"), 8.0);
+  EXPECT_EQ(compute_log().names(), (std::vector<std::string>{"S", "Down"}));
+}
+
+TEST_F(GraphSubgraphTest, EditGroupStartsFromTheGroupsParameterValues) {
+  const NodeId g = add_group("G", 3.0);
+  graph.set_param(graph.add_node("Const", "C"), "value", 2.0);
+  graph.connect(graph.plug("C.out"), graph.plug("G.x"));
+  graph.set_param(g, "gain", 5.0);  // not yet in the inner graph: no evaluation since
+  edit_group(graph, g, [](Graph& inner) {
+    EXPECT_EQ(inner.param(inner.id("S"), "factor"), ParamValue(5.0));
+    inner.set_position(inner.id("S"), 1, 2);
+  });
+  EXPECT_EQ(graph.param(g, "gain"), ParamValue(5.0));
+  EXPECT_EQ(value("G.y"), 10.0);
+}
+
+TEST_F(GraphSubgraphTest, EditGroupThatChangesNoValueDirtiesNothing) {
+  const NodeId g = add_group("G", 3.0);
+  graph.set_param(graph.add_node("Const", "C"), "value", 2.0);
+  graph.connect(graph.plug("C.out"), graph.plug("G.x"));
+  EXPECT_EQ(value("G.y"), 6.0);
+  edit_group(graph, g, [](Graph& inner) { inner.set_position(inner.id("S"), 100, 0); });
+  EXPECT_EQ(graph.state(g), NodeState::Clean);
+  compute_log().clear();
+  EXPECT_EQ(value("G.y"), 6.0);
+  EXPECT_EQ(compute_log().total(), 0);
+}
+
+TEST_F(GraphSubgraphTest, EditGroupChangesItsPortsAndKeepsTheWiresThatFit) {
+  const NodeId g = add_group("G", 3.0);
+  graph.set_param(graph.add_node("Const", "C"), "value", 2.0);
+  graph.connect(graph.plug("C.out"), graph.plug("G.x"));
+  graph.connect(graph.plug("G.y"), graph.plug(graph.name(graph.add_node("Scale", "Down")) + ".in"));
+  edit_group(graph, g, [](Graph& inner) {
+    inner.set_param(inner.add_node(kInputType, "z"), "type", std::string("Double"));
+    inner.rename_node(inner.id("y"), "result");
+  });
+  const auto node = graph.node(g);
+  ASSERT_EQ(node->inputs().size(), 2u);
+  EXPECT_EQ(node->inputs()[1].name, "z");
+  EXPECT_EQ(node->outputs()[0].name, "result");
+  ASSERT_EQ(graph.wires().size(), 1u);  // G.y is gone, and its wire with it
+  EXPECT_EQ(graph.wires()[0].to, graph.plug("G.x"));
+}
+
+TEST_F(GraphSubgraphTest, EditGroupThatThrowsChangesNothing) {
+  const NodeId g = add_group("G", 3.0);
+  const auto before = graph.node(g);
+  EXPECT_THROW(edit_group(graph, g,
+                          [](Graph& inner) {
+                            inner.set_param(inner.id("S"), "factor", 9.0);
+                            inner.id("nothing");
+                          }),
+               EditError);
+  EXPECT_EQ(graph.node(g), before);
+  EXPECT_EQ(graph.param(g, "gain"), ParamValue(3.0));
+}
+
+TEST_F(GraphSubgraphTest, EditGroupRefusesAReferenceNamingItsFile) {
+  const std::string dir = ::testing::TempDir();
+  save_preset_file(*scale_subgraph(registry, 2.0), dir + "/graph_edit_ref.json");
+  const NodeId r = graph.add_node(make_reference_node(registry, "graph_edit_ref.json", dir), "Rig");
+  try {
+    edit_group(graph, r, [](Graph&) {});
+    FAIL() << "no error";
+  } catch (const EditError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'Rig' is a Reference to 'graph_edit_ref.json'"));
+  }
+  EXPECT_THROW(edit_group(graph, graph.add_node("Const", "C"), [](Graph&) {}), EditError);
+}
+
+TEST_F(GraphSubgraphTest, CloneKeepsIdsWiresExposuresAndFolders) {
+  auto inner = scale_subgraph(registry, 2.0);
+  inner->set_base_dir("/presets");
+  inner->set_output_dir("/renders");
+  inner->set_position(inner->id("S"), 3, 4);
+  const auto copy = inner->clone();
+  EXPECT_EQ(copy->nodes(), inner->nodes());
+  EXPECT_EQ(copy->wires(), inner->wires());
+  EXPECT_EQ(copy->structure_hash(), inner->structure_hash());
+  EXPECT_EQ(copy->exposed_value("gain"), ParamValue(2.0));
+  EXPECT_EQ(copy->base_dir(), "/presets");
+  EXPECT_EQ(copy->output_dir(), "/renders");
+  EXPECT_EQ(copy->position(copy->id("S")), (std::array{3.0, 4.0}));
+  copy->set_param(copy->id("S"), "factor", 7.0);  // the copy alone
+  EXPECT_EQ(inner->param(inner->id("S"), "factor"), ParamValue(2.0));
+  EXPECT_EQ(copy->add_node("Scale"), inner->add_node("Scale"));  // numbered on from the same id
+}
+
 }  // namespace
 }  // namespace fg::graph
