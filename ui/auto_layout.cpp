@@ -10,7 +10,8 @@ namespace {
 constexpr double kColumn = NodeItem::kWidth + 90, kGap = 40, kHeader = 34, kRow = 20;
 }
 
-int place_unpositioned_nodes(graph::Graph& graph) {
+std::map<graph::NodeId, std::array<double, 2>> unpositioned_layout(const graph::Graph& graph) {
+  std::map<graph::NodeId, std::array<double, 2>> layout;
   const std::vector<graph::NodeId> nodes = graph.nodes();
   std::vector<graph::NodeId> unplaced;
   double below = 0;  // new nodes go under the ones already placed
@@ -23,7 +24,7 @@ int place_unpositioned_nodes(graph::Graph& graph) {
       unplaced.push_back(id);
     }
   }
-  if (unplaced.empty()) return 0;
+  if (unplaced.empty()) return layout;
   if (!any_placed) below = 0;
 
   // Longest-path depth; the graph is acyclic, so |nodes| relaxation rounds suffice.
@@ -44,10 +45,16 @@ int place_unpositioned_nodes(graph::Graph& graph) {
     const auto node = graph.node(id);
     const double height = kHeader + kRow * static_cast<double>(std::max(node->inputs().size(),
                                                                         node->outputs().size()));
-    graph.set_position(id, column * kColumn, below + column_height[column]);
+    layout[id] = {column * kColumn, below + column_height[column]};
     column_height[column] += height + kGap;
   }
-  return static_cast<int>(unplaced.size());
+  return layout;
+}
+
+int place_unpositioned_nodes(graph::Graph& graph) {
+  const auto layout = unpositioned_layout(graph);
+  for (const auto& [id, xy] : layout) graph.set_position(id, xy[0], xy[1]);
+  return static_cast<int>(layout.size());
 }
 
 }  // namespace fg::ui

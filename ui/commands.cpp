@@ -10,7 +10,10 @@
 namespace fg::ui {
 
 GraphCommand::GraphCommand(GraphDocument& document, const QString& text) : document_(document) {
-  setText(text);
+  for (const QString& name : document.view_path()) level_.push_back(name.toStdString());
+  setText(level_.empty()
+              ? text
+              : text + " in " + document.view_path().join(QString::fromUtf8(" \u203a ")));
 }
 
 void GraphCommand::redo() {
@@ -18,11 +21,37 @@ void GraphCommand::redo() {
     applied_ = false;  // the document applied it before the push
     return;
   }
-  apply();
+  perform();
+}
+
+void GraphCommand::at_level(void (GraphCommand::*step)()) {
+  document_.edit_at(level_, [this, step](graph::Graph& g) {
+    editing_ = &g;
+    try {
+      (this->*step)();
+    } catch (...) {
+      editing_ = nullptr;
+      throw;
+    }
+    editing_ = nullptr;
+  });
+}
+
+void GraphCommand::perform() {
+  at_level(&GraphCommand::apply);
+}
+
+void GraphCommand::unperform() {
+  at_level(&GraphCommand::revert);
 }
 
 graph::Graph& GraphCommand::graph() const {
-  return document_.graph();
+  if (!editing_) throw graph::EditError("internal: a command read its graph outside its edit");
+  return *editing_;
+}
+
+const graph::Graph& GraphCommand::level_graph() const {
+  return document_.graph_at(level_);
 }
 
 graph::Plug GraphCommand::plug(const NamedPlug& p) const {
@@ -44,7 +73,7 @@ void AddNodeCommand::apply() {
   const graph::NodeId id = graph().add_node(type_, name_);
   name_ = graph().name(id);
   graph().set_position(id, position_.x(), position_.y());
-  document_.notify_moved(id);
+  document_.notify_moved(graph(), id);
 }
 
 void AddNodeCommand::revert() {
@@ -68,22 +97,22 @@ void AddReferenceCommand::apply() {
   const graph::NodeId id = graph().add_node(std::move(node), name_);
   name_ = graph().name(id);
   graph().set_position(id, position_.x(), position_.y());
-  document_.notify_moved(id);
+  document_.notify_moved(graph(), id);
 }
 
 void AddReferenceCommand::revert() {
   graph().remove_node(graph().id(name_));
 }
 
-void SnapshotCommand::apply() {
+void SnapshotCommand::perform() {
   before_ = document_.preset_text();
-  const graph::Hash128 structure = graph().structure_hash();
+  const graph::Hash128 structure = document_.graph().structure_hash();
   try {
-    change();
+    GraphCommand::perform();
   } catch (...) {
     // Validation comes before any change; should a later step still fail, nothing stays half
-    // done.
-    if (graph().structure_hash() != structure) document_.restore(before_);
+    // done (inside a group, the edited copy is dropped anyway).
+    if (document_.graph().structure_hash() != structure) document_.restore(before_);
     throw;
   }
 }
@@ -109,7 +138,7 @@ GroupCommand::GroupCommand(GraphDocument& document, std::vector<std::string> nam
 
 void GroupCommand::change() {
   group_name_ = group_nodes(graph(), names_, group_name_);
-  document_.notify_moved(graph().id(group_name_));
+  document_.notify_moved(graph(), graph().id(group_name_));
 }
 
 ConnectCommand::ConnectCommand(GraphDocument& document, NamedPlug from, NamedPlug to)
@@ -166,7 +195,7 @@ MoveNodesCommand::MoveNodesCommand(GraphDocument& document,
                                  : QString("Move %1 nodes").arg(positions.size())),
       after_(std::move(positions)) {
   for (const auto& [name, xy] : after_) {
-    const auto old = graph().position(graph().id(name));
+    const auto old = level_graph().position(level_graph().id(name));
     before_[name] = old ? QPointF((*old)[0], (*old)[1]) : xy;
   }
 }
@@ -177,7 +206,7 @@ void MoveNodesCommand::place(const std::map<std::string, QPointF>& positions) {
   auto id = ids.begin();
   for (const auto& [name, xy] : positions) {
     graph().set_position(*id, xy.x(), xy.y());
-    document_.notify_moved(*id++);
+    document_.notify_moved(graph(), *id++);
   }
 }
 
@@ -210,7 +239,7 @@ SetParamCommand::SetParamCommand(GraphDocument& document, std::string node, std:
       param_(std::move(param)),
       after_(std::move(value)),
       merge_(merge) {
-  before_ = graph().param(graph().id(node_), param_);
+  before_ = document_.param_at(level_, level_graph().id(node_), param_);
 }
 
 void SetParamCommand::apply() {
@@ -228,7 +257,9 @@ void SetParamCommand::revert() {
 
 bool SetParamCommand::mergeWith(const QUndoCommand* other) {
   const auto* next = dynamic_cast<const SetParamCommand*>(other);
-  if (!next || !next->merge_ || next->node_ != node_ || next->param_ != param_) return false;
+  if (!next || !next->merge_ || next->level_ != level_ || next->node_ != node_ ||
+      next->param_ != param_)
+    return false;
   after_ = next->after_;
   return true;
 }
@@ -308,8 +339,10 @@ void RenameExposedCommand::change() {
 }
 
 SetOutputFolderCommand::SetOutputFolderCommand(GraphDocument& document, std::string folder)
-    : GraphCommand(document, "Set output folder " + in_quotes(folder)),
-      folder_(std::move(folder)) {}
+    : GraphCommand(document, "Set output folder " + in_quotes(folder)), folder_(std::move(folder)) {
+  level_.clear();  // a setting of the document: the root graph's, whatever is shown
+  setText("Set output folder " + in_quotes(folder_));
+}
 
 void SetOutputFolderCommand::apply() {
   before_ = graph().ui_setting(GraphDocument::kOutputFolderSetting);
@@ -328,7 +361,7 @@ PasteCommand::PasteCommand(GraphDocument& document, std::string fragment, QPoint
 
 void PasteCommand::apply() {
   pasted_ = paste_fragment(graph(), fragment_, offset_.x(), offset_.y());
-  for (const std::string& name : pasted_) document_.notify_moved(graph().id(name));
+  for (const std::string& name : pasted_) document_.notify_moved(graph(), graph().id(name));
 }
 
 void PasteCommand::revert() {

@@ -24,24 +24,37 @@ struct NamedPlug {
   std::string node, port;
 };
 
+// A command edits the level of the document shown when it was made (GraphDocument::view_path):
+// the root graph, or the graph inside a group, which is then replaced by the edited group
+// (GraphDocument::edit_at). Undo and redo edit that level whatever is shown then.
 class GraphCommand : public QUndoCommand {
  public:
   GraphCommand(GraphDocument& document, const QString& text);
-  // Applies the edit, throwing (and changing nothing) if the engine refuses it. The document
-  // calls this once before pushing; QUndoStack's first redo() then does nothing.
-  virtual void apply() = 0;
-  virtual void revert() = 0;
+  // Applies the edit at its level, throwing (and changing nothing) if the engine refuses it.
+  // The document calls this once before pushing; QUndoStack's first redo() then does nothing.
+  virtual void perform();
+  virtual void unperform();  // undo
   void mark_applied() { applied_ = true; }
   void redo() final;
-  void undo() final { revert(); }
+  void undo() final { unperform(); }
+
+  // The edit and its inverse on graph() (called by perform / unperform).
+  virtual void apply() = 0;
+  virtual void revert() = 0;
 
  protected:
+  // The graph being edited (inside apply / revert; a copy when the level is a group's).
   graph::Graph& graph() const;
+  // The level's graph as it is, for reading before the edit (constructors).
+  const graph::Graph& level_graph() const;
   graph::Plug plug(const NamedPlug& p) const;
+  void at_level(void (GraphCommand::*step)());
   GraphDocument& document_;
+  std::vector<std::string> level_;  // GraphDocument::view_path when made
 
  private:
   bool applied_ = false;
+  graph::Graph* editing_ = nullptr;
 };
 
 class AddNodeCommand : public GraphCommand {
@@ -69,11 +82,14 @@ class AddReferenceCommand : public GraphCommand {
   QPointF position_;
 };
 
-// Undone by restoring the preset text from before (see the file comment).
+// Undone by restoring the preset text of the whole document from before (see the file
+// comment), whatever level is shown.
 class SnapshotCommand : public GraphCommand {
  public:
   using GraphCommand::GraphCommand;
-  void apply() final;
+  void perform() final;
+  void unperform() final { revert(); }
+  void apply() final { change(); }
   void revert() final;
 
  protected:

@@ -4,8 +4,10 @@
 #include <QFileInfo>
 #include <QMetaObject>
 #include <QThread>
+#include <algorithm>
 
 #include "core/io/atomic_file.hpp"
+#include "graph/builtin_nodes.hpp"
 #include "graph/error.hpp"
 #include "graph/preset.hpp"
 #include "ui/auto_layout.hpp"
@@ -26,13 +28,14 @@ std::vector<std::string> to_std(const QStringList& names) {
 }
 }  // namespace
 
-// Forwards the engine's callbacks as the document's signals, on the document's thread. Edits
-// made on the GUI thread notify synchronously (views update before the edit call returns);
-// evaluation callbacks from workers are queued and dropped if the graph was replaced since.
+// Forwards the engine's callbacks as the document's signals, on the document's thread, while
+// its graph is the one shown. Edits made on the GUI thread notify synchronously (views update
+// before the edit call returns); evaluation callbacks from workers are queued and dropped if
+// another graph is shown by then.
 class GraphDocument::Observer final : public graph::GraphObserver {
  public:
-  Observer(GraphDocument& document, std::uint64_t generation)
-      : document_(document), generation_(generation) {}
+  Observer(GraphDocument& document, std::uint64_t serial) : document_(document), serial_(serial) {}
+  std::uint64_t serial() const { return serial_; }
   void node_added(graph::NodeId id) override {
     post([id](GraphDocument& d) { emit d.node_added(id); });
   }
@@ -41,6 +44,9 @@ class GraphDocument::Observer final : public graph::GraphObserver {
   }
   void node_renamed(graph::NodeId id, const std::string&) override {
     post([id](GraphDocument& d) { emit d.node_renamed(id); });
+  }
+  void node_replaced(graph::NodeId id) override {
+    post([id](GraphDocument& d) { emit d.node_replaced(id); });
   }
   void wire_changed(const graph::Wire& w, bool connected) override {
     post([w, connected](GraphDocument& d) {
@@ -63,18 +69,18 @@ class GraphDocument::Observer final : public graph::GraphObserver {
   template <class Emit>
   void post(Emit emit_signal) {
     if (QThread::currentThread() == document_.thread()) {
-      emit_signal(document_);
+      if (document_.view_serial_ == serial_) emit_signal(document_);
       return;
     }
     QMetaObject::invokeMethod(
         &document_,
-        [d = &document_, generation = generation_, emit_signal] {
-          if (d->generation_ == generation) emit_signal(*d);
+        [d = &document_, serial = serial_, emit_signal] {
+          if (d->view_serial_ == serial) emit_signal(*d);
         },
         Qt::QueuedConnection);
   }
   GraphDocument& document_;
-  std::uint64_t generation_;
+  std::uint64_t serial_;
 };
 
 // The graph with its observer: destroyed together, graph first, when the last user (the
@@ -114,13 +120,170 @@ std::shared_ptr<graph::Graph> GraphDocument::shared_graph() const {
 
 void GraphDocument::install(std::unique_ptr<graph::Graph> graph) {
   if (holder_) holder_->graph->cancel_evaluations();
+  if (view_chain_.empty()) {  // the root shown goes with its holder (an inner view is kept)
+    view_graph_ = nullptr;
+    view_observer_ = nullptr;
+  }
   auto holder = std::make_shared<Holder>();
-  holder->observer = std::make_unique<Observer>(*this, ++generation_);
+  holder->observer = std::make_unique<Observer>(*this, ++serial_);
   holder->graph = std::move(graph);
   holder->graph->add_observer(holder->observer.get());
   holder_ = std::move(holder);
   apply_output_folder();
-  emit graph_reset();
+  resolve_view(true);
+}
+
+// --- the level shown ---
+
+std::shared_ptr<const graph::Graph> GraphDocument::shared_view() const {
+  if (view_chain_.empty()) return shared_graph();
+  return std::shared_ptr<const graph::Graph>(view_chain_.back(), view_graph_);
+}
+
+QStringList GraphDocument::view_path() const {
+  QStringList path;
+  for (const std::string& name : view_path_) path.push_back(QString::fromStdString(name));
+  return path;
+}
+
+bool GraphDocument::dive(const QString& node) {
+  const graph::NodeId id = view().find(node.toStdString());
+  const auto inner = id == graph::kNoNode ? nullptr : view().node(id);
+  if (!dynamic_cast<const graph::GroupNode*>(inner.get())) {
+    emit edit_failed("cannot dive into '" + node + "': only a Group or a Reference has a graph");
+    return false;
+  }
+  view_path_.push_back(node.toStdString());
+  resolve_view(true);
+  return true;
+}
+
+bool GraphDocument::go_to_level(int depth) {
+  if (depth < 0 || static_cast<std::size_t>(depth) >= view_path_.size()) return false;
+  view_path_.resize(static_cast<std::size_t>(depth));
+  resolve_view(true);
+  return true;
+}
+
+bool GraphDocument::go_up() {
+  return go_to_level(static_cast<int>(view_path_.size()) - 1);
+}
+
+QString GraphDocument::view_read_only() const {
+  for (std::size_t i = 0; i < view_chain_.size(); ++i)
+    if (const auto* ref = dynamic_cast<const graph::ReferenceNode*>(view_chain_[i].get()))
+      return QString::fromStdString("'" + view_path_[i] + "' is a Reference to '" + ref->path() +
+                                    "': its graph is the preset file's and cannot be edited here");
+  return {};
+}
+
+const graph::Graph& GraphDocument::graph_at(const std::vector<std::string>& path) const {
+  const graph::Graph* g = &graph();
+  for (const std::string& name : path) {
+    const auto* group = dynamic_cast<const graph::GroupNode*>(g->node(g->id(name)).get());
+    if (!group) throw graph::EditError("'" + name + "' is not a Group");
+    g = &group->inner();
+  }
+  return *g;
+}
+
+graph::ParamValue GraphDocument::param_at(const std::vector<std::string>& path, graph::NodeId id,
+                                          const std::string& param) const {
+  std::vector<std::string> level = path;
+  const graph::Graph* g = &graph_at(level);
+  std::string name = param;
+  while (!level.empty()) {
+    const std::vector<graph::ExposedParam> exposed = g->exposed();
+    const auto e = std::find_if(exposed.begin(), exposed.end(), [&](const graph::ExposedParam& x) {
+      return x.node == id && x.param == name;
+    });
+    if (e == exposed.end()) break;
+    const std::string group = level.back();
+    level.pop_back();
+    g = &graph_at(level);
+    id = g->id(group);
+    name = e->name;
+  }
+  return g->param(id, name);
+}
+
+// Moves the view's observer to `graph` (the root's own, or a level observer). A level keeps its
+// observer while its graph is swapped for an edited copy; another level gets a new one, so
+// that callbacks the last one left queued are dropped.
+void GraphDocument::observe_view(const graph::Graph& graph, bool same_level) {
+  const bool was_level = view_graph_ && !view_chain_.empty();
+  if (was_level) view_graph_->remove_observer(view_observer_);
+  if (&graph == holder_->graph.get()) {
+    view_observer_ = holder_->observer.get();
+  } else {
+    if (!same_level || !was_level) {
+      level_observers_.push_back(std::make_unique<Observer>(*this, ++serial_));
+      view_observer_ = level_observers_.back().get();
+    }
+    graph.add_observer(view_observer_);
+  }
+  view_serial_ = view_observer_->serial();
+  view_graph_ = &graph;
+}
+
+void GraphDocument::resolve_view(bool reset) {
+  std::vector<std::shared_ptr<const graph::Node>> chain;
+  const graph::Graph* g = holder_->graph.get();
+  std::size_t depth = 0;
+  for (; depth < view_path_.size(); ++depth) {
+    const graph::NodeId id = g->find(view_path_[depth]);
+    auto node = id == graph::kNoNode ? nullptr : g->node(id);
+    const auto* group = dynamic_cast<const graph::GroupNode*>(node.get());
+    if (!group) break;
+    g = &group->inner();
+    chain.push_back(std::move(node));
+  }
+  const bool moved = g != view_graph_ || depth != view_path_.size();
+  if (g != view_graph_) observe_view(*g, false);
+  view_path_.resize(depth);
+  view_chain_ = std::move(chain);  // after observe_view: the old view lives until here
+  if (moved || reset) {
+    emit graph_reset();
+    emit view_changed();
+  }
+}
+
+void GraphDocument::edit_at(const std::vector<std::string>& path,
+                            const std::function<void(graph::Graph&)>& change) {
+  if (path.empty()) {
+    change(graph());
+    if (!view_path_.empty()) resolve_view(false);  // the group shown may be gone
+    return;
+  }
+  try {
+    edit_level(graph(), path, 0, change);
+  } catch (...) {
+    resolve_view(true);  // the view may have heard of changes to a copy now discarded
+    throw;
+  }
+  resolve_view(false);
+}
+
+void GraphDocument::edit_level(graph::Graph& outer, const std::vector<std::string>& path,
+                               std::size_t depth,
+                               const std::function<void(graph::Graph&)>& change) {
+  graph::edit_group(outer, outer.id(path[depth]), [&](graph::Graph& inner) {
+    // The copy of the graph shown is shown while it is edited: the views follow the edit as at
+    // the root, and the copy is the new group's graph afterwards.
+    const bool shown = view_path_.size() == depth + 1 &&
+                       std::equal(view_path_.begin(), view_path_.end(), path.begin());
+    const graph::Graph* before = view_graph_;
+    if (shown) observe_view(inner, true);
+    try {
+      if (depth + 1 == path.size())
+        change(inner);
+      else
+        edit_level(inner, path, depth + 1, change);
+    } catch (...) {
+      if (shown) observe_view(*before, true);
+      throw;
+    }
+  });
 }
 
 void GraphDocument::set_file_path(const QString& path) {
@@ -131,6 +294,7 @@ void GraphDocument::set_file_path(const QString& path) {
 }
 
 void GraphDocument::new_document() {
+  view_path_.clear();
   install(std::make_unique<graph::Graph>(registry_));
   undo_stack_->clear();
   set_file_path({});
@@ -140,6 +304,7 @@ void GraphDocument::new_document() {
 void GraphDocument::open(const QString& path) {
   auto graph = graph::load_preset_file(registry_, path.toStdString());
   place_unpositioned_nodes(*graph);  // not an edit: only where the editor draws the nodes
+  view_path_.clear();
   install(std::move(graph));
   undo_stack_->clear();
   set_file_path(QFileInfo(path).absoluteFilePath());
@@ -197,6 +362,7 @@ void GraphDocument::recover(const QString& path) {
   const QString recovery = recovery_file(path);
   const std::string base_dir =
       path.isEmpty() ? std::string() : QFileInfo(path).absolutePath().toStdString();
+  view_path_.clear();
   install(graph::load_preset(registry_, read_file(recovery.toStdString()), recovery.toStdString(),
                              base_dir));
   undo_stack_->clear();
@@ -217,7 +383,7 @@ void GraphDocument::discard_recovery_of(const QString& path) {
 template <class Command>
 bool GraphDocument::push(std::unique_ptr<Command> command) {
   try {
-    command->apply();
+    command->perform();
   } catch (const std::exception& e) {
     emit edit_failed(QString::fromUtf8(e.what()));
     return false;

@@ -10,6 +10,7 @@
 #include <QStringList>
 #include <QTimer>
 #include <QUndoStack>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -83,10 +84,45 @@ class GraphDocument : public QObject {
   bool unexpose_param(const QString& public_name);
   bool rename_exposed(const QString& public_name, const QString& new_name);
 
+  // --- the level the node editor shows: the root graph, or the graph inside a Group or
+  // Reference node dived into, named by the nodes' names from the root. The scene, the attribute
+  // editor and the Performance panel show view(), and the per-node signals below are about it.
+  // An edit is made at the level shown when it is made (and undone there, whatever is shown
+  // then): inside a group, graph::edit_group replaces the group by the edited one, so the edit
+  // dirties it and everything downstream. ---
+  const graph::Graph& view() const { return *view_graph_; }
+  // The view, kept alive for work on other threads (the groups dived into hold it).
+  std::shared_ptr<const graph::Graph> shared_view() const;
+  QStringList view_path() const;
+  // Shows the graph inside the Group or Reference `node` of the view; false, with edit_failed,
+  // for any other node.
+  bool dive(const QString& node);
+  // Shows the level `depth` nodes deep (0: the root); false if already there.
+  bool go_to_level(int depth);
+  bool go_up();  // one level; false at the root
+  // Why the view cannot be edited, or "": it is (inside) a Reference, whose graph is its preset
+  // file's. Edits there are refused with this message.
+  QString view_read_only() const;
+  // The graph `path` levels deep (EditError naming the missing level).
+  const graph::Graph& graph_at(const std::vector<std::string>& path) const;
+  // A parameter's value at that level. Inside a group, an exposed parameter's value is the
+  // group's (the group's compute sets it; its graph holds it only once evaluated or edited).
+  graph::ParamValue param_at(const std::vector<std::string>& path, graph::NodeId id,
+                             const std::string& param) const;
+  graph::ParamValue view_param(graph::NodeId id, const std::string& param) const {
+    return param_at(view_path_, id, param);
+  }
+  // For commands: runs `change` on the graph `path` levels deep, through graph::edit_group at
+  // every level, as one edit of the root graph; throwing changes nothing.
+  void edit_at(const std::vector<std::string>& path,
+               const std::function<void(graph::Graph&)>& change);
+
   // For commands: replaces the graph by one loaded from preset text (same file and base folder).
   void restore(const std::string& preset_text);
-  // For commands: tells the views a node moved (positions are not engine edits).
-  void notify_moved(graph::NodeId id) { emit node_moved(id); }
+  // For commands: tells the views a node of `graph` moved (positions are not engine edits).
+  void notify_moved(const graph::Graph& graph, graph::NodeId id) {
+    if (&graph == view_graph_) emit node_moved(id);
+  }
   // For commands: the exposed set changed (the engine has no notification for it).
   void notify_exposed() { emit exposed_changed(); }
 
@@ -107,7 +143,9 @@ class GraphDocument : public QObject {
   void apply_output_folder();
 
  signals:
-  void graph_reset();  // a new graph object: views rebuild
+  void graph_reset();              // a new graph object (or another level shown): views rebuild
+  void view_changed();             // the level shown changed (after graph_reset)
+  void node_replaced(quint64 id);  // a new node object, maybe with other ports (a group edited)
   void node_added(quint64 id);
   void node_removed(quint64 id);
   void node_renamed(quint64 id);
@@ -128,6 +166,12 @@ class GraphDocument : public QObject {
   struct Holder;
   class Observer;
   void install(std::unique_ptr<graph::Graph> graph);
+  // Walks view_path_ from the root again (levels that are gone are left) and moves the view's
+  // observer; views rebuild if the graph shown changed or `reset`.
+  void resolve_view(bool reset);
+  void observe_view(const graph::Graph& graph, bool same_level);
+  void edit_level(graph::Graph& outer, const std::vector<std::string>& path, std::size_t depth,
+                  const std::function<void(graph::Graph&)>& change);
   template <class Command>
   bool push(std::unique_ptr<Command> command);
   template <class Command, class... Args>
@@ -137,8 +181,19 @@ class GraphDocument : public QObject {
 
   const graph::Registry& registry_;
   graph::Cache cache_;
+  // Observers of the inner graphs shown (the root's is in holder_), kept until the document
+  // goes: a worker may still be calling one after the view moved on. Before holder_: the graphs
+  // go first.
+  std::vector<std::unique_ptr<Observer>> level_observers_;
   std::shared_ptr<Holder> holder_;
-  std::uint64_t generation_ = 0;  // of holder_: late callbacks of a replaced graph are dropped
+  std::uint64_t serial_ = 0;  // of the last observer made
+  // Of the observer of the graph shown: callbacks of any other (a replaced graph, another
+  // level) are dropped.
+  std::uint64_t view_serial_ = 0;
+  std::vector<std::string> view_path_;
+  std::vector<std::shared_ptr<const graph::Node>> view_chain_;  // the groups dived into
+  const graph::Graph* view_graph_ = nullptr;
+  Observer* view_observer_ = nullptr;
   QUndoStack* undo_stack_;
   QString file_path_;
   QTimer autosave_timer_;

@@ -9,6 +9,7 @@
 #include <QUndoStack>
 #include <limits>
 
+#include "ui/auto_layout.hpp"
 #include "ui/evaluation_worker.hpp"
 #include "ui/graph_document.hpp"
 #include "ui/node_item.hpp"
@@ -24,18 +25,29 @@ GraphScene::GraphScene(GraphDocument& document, QObject* parent)
   connect(&document_, &GraphDocument::graph_reset, this, &GraphScene::rebuild);
   connect(&document_, &GraphDocument::node_added, this, [this](quint64 id) { add_node(id); });
   connect(&document_, &GraphDocument::node_removed, this, [this](quint64 id) { remove_node(id); });
+  // A replaced node (an edited group) may have other ports: its box and wires are made anew.
+  connect(&document_, &GraphDocument::node_replaced, this, [this](quint64 id) {
+    const bool selected = node_item(id) && node_item(id)->isSelected();
+    remove_node(id);
+    add_node(id);
+    for (const graph::Wire& w : document_.view().wires())
+      if (w.from.node == id || w.to.node == id)
+        wire_changed(w.from.node, QString::fromStdString(w.from.port), w.to.node,
+                     QString::fromStdString(w.to.port), true);
+    if (selected) node_item(id)->setSelected(true);
+  });
   connect(&document_, &GraphDocument::node_renamed, this, [this](quint64 id) {
     if (NodeItem* item = node_item(id))
-      item->set_name(QString::fromStdString(document_.graph().name(id)));
+      item->set_name(QString::fromStdString(document_.view().name(id)));
   });
   connect(&document_, &GraphDocument::node_moved, this, [this](quint64 id) {
     if (NodeItem* item = node_item(id))
-      if (auto xy = document_.graph().position(id)) item->setPos((*xy)[0], (*xy)[1]);
+      if (auto xy = document_.view().position(id)) item->setPos((*xy)[0], (*xy)[1]);
   });
   connect(&document_, &GraphDocument::wire_changed, this, &GraphScene::wire_changed);
   connect(&document_, &GraphDocument::param_changed, this, [this](quint64 id, const QString& p) {
     if (NodeItem* item = node_item(id); item && p == "enabled")
-      item->set_enabled(document_.graph().enabled(id));
+      item->set_enabled(document_.view().enabled(id));
   });
   connect(&document_, &GraphDocument::state_changed, this, [this](quint64 id, int state) {
     // Only the notification says Computing (Graph::state() never does); the other states are
@@ -43,9 +55,9 @@ GraphScene::GraphScene(GraphDocument& document, QObject* parent)
     if (NodeItem* item = node_item(id)) {
       item->set_state(state == static_cast<int>(graph::NodeState::Computing)
                           ? graph::NodeState::Computing
-                          : document_.graph().state(id),
-                      QString::fromStdString(document_.graph().error(id)));
-      item->set_cook(document_.graph().cook_stats(id));
+                          : document_.view().state(id),
+                      QString::fromStdString(document_.view().error(id)));
+      item->set_cook(document_.view().cook_stats(id));
     }
   });
   // A cancelled node is not always notified back to Dirty: once the worker is idle, nothing
@@ -78,7 +90,8 @@ void GraphScene::rebuild() {
     const QSignalBlocker block(this);
     clear();
   }
-  const graph::Graph& g = document_.graph();
+  const graph::Graph& g = document_.view();
+  layout_ = unpositioned_layout(g);
   for (graph::NodeId id : g.nodes()) add_node(id);
   for (const graph::Wire& w : g.wires())
     wire_changed(w.from.node, QString::fromStdString(w.from.port), w.to.node,
@@ -88,9 +101,16 @@ void GraphScene::rebuild() {
 
 void GraphScene::add_node(graph::NodeId id) {
   if (nodes_.count(id)) return;
-  auto* item = new NodeItem(document_.graph(), id);
+  auto* item = new NodeItem(document_.view(), id);
+  item->setPos(model_position(id));
   addItem(item);
   nodes_[id] = item;
+}
+
+QPointF GraphScene::model_position(graph::NodeId id) const {
+  if (const auto xy = document_.view().position(id)) return {(*xy)[0], (*xy)[1]};
+  const auto it = layout_.find(id);
+  return it == layout_.end() ? QPointF() : QPointF(it->second[0], it->second[1]);
 }
 
 void GraphScene::remove_node(graph::NodeId id) {
@@ -140,7 +160,7 @@ void GraphScene::remove_wire(WireItem* wire) {
 }
 
 void GraphScene::sync_states() {
-  const graph::Graph& g = document_.graph();
+  const graph::Graph& g = document_.view();
   for (const auto& [id, item] : nodes_) {
     item->set_state(g.state(id), QString::fromStdString(g.error(id)));
     item->set_cook(g.cook_stats(id));
@@ -153,12 +173,12 @@ NodeItem* GraphScene::node_item(graph::NodeId id) const {
 }
 
 NodeItem* GraphScene::node_item(const QString& name) const {
-  return node_item(document_.graph().find(name.toStdString()));
+  return node_item(document_.view().find(name.toStdString()));
 }
 
 std::vector<NodeItem*> GraphScene::node_items() const {
   std::vector<NodeItem*> items;
-  for (graph::NodeId id : document_.graph().nodes())
+  for (graph::NodeId id : document_.view().nodes())
     if (NodeItem* item = node_item(id)) items.push_back(item);
   return items;
 }
@@ -170,7 +190,7 @@ std::vector<WireItem*> GraphScene::wire_items() const {
 }
 
 WireItem* GraphScene::wire_into(const QString& node, const QString& input) const {
-  auto it = wires_.find({document_.graph().find(node.toStdString()), input.toStdString()});
+  auto it = wires_.find({document_.view().find(node.toStdString()), input.toStdString()});
   return it == wires_.end() ? nullptr : it->second;
 }
 
@@ -331,11 +351,9 @@ void GraphScene::mouseReleaseEvent(QGraphicsSceneMouseEvent* event) {
 void GraphScene::commit_moves() {
   // Dragging moved the items; the document learns the new positions as one undoable move.
   std::map<QString, QPointF> moved;
-  const graph::Graph& g = document_.graph();
   for (NodeItem* item : node_items()) {
     if (!item->isSelected()) continue;  // only selected items move
-    const auto xy = g.position(item->id());
-    if (!xy || QPointF((*xy)[0], (*xy)[1]) != item->pos()) moved[item->name()] = item->pos();
+    if (model_position(item->id()) != item->pos()) moved[item->name()] = item->pos();
   }
   if (!moved.empty()) document_.move_nodes(moved);
 }

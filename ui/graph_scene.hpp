@@ -6,6 +6,7 @@
 
 #include <QGraphicsScene>
 #include <QStringList>
+#include <array>
 #include <map>
 #include <utility>
 #include <vector>
@@ -70,6 +71,10 @@ class GraphScene : public QGraphicsScene {
   PortItem* port_at(QPointF scene_pos) const;
 
   GraphDocument& document_;
+  // Where the nodes of the graph shown that have no position are drawn (a group's graph
+  // written without them, which the scene cannot edit).
+  QPointF model_position(graph::NodeId id) const;
+  std::map<graph::NodeId, std::array<double, 2>> layout_;
   std::map<graph::NodeId, NodeItem*> nodes_;
   std::map<std::pair<graph::NodeId, std::string>, WireItem*> wires_;  // by input
   PortItem* drag_from_ = nullptr;

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "graph/builtin_nodes.hpp"
 #include "ui/file_drop.hpp"
 #include "ui/graph_document.hpp"
 #include "ui/graph_scene.hpp"
@@ -56,6 +57,8 @@ GraphView::GraphView(GraphScene* scene, QWidget* parent)
   group_ = make_action("Group Selection", QKeySequence(Qt::CTRL | Qt::Key_G));
   frame_selected_ = make_action("Frame Selected", QKeySequence(Qt::Key_F));
   frame_all_ = make_action("Frame All", QKeySequence(Qt::Key_A));
+  dive_ = make_action("Dive In", QKeySequence(Qt::Key_I));
+  up_ = make_action("Up One Level", QKeySequence(Qt::Key_U));  // and Esc, see event()
   connect(delete_, &QAction::triggered, scene_, &GraphScene::delete_selection);
   connect(duplicate_, &QAction::triggered, scene_, &GraphScene::duplicate_selection);
   connect(copy_, &QAction::triggered, scene_, &GraphScene::copy_selection);
@@ -65,6 +68,9 @@ GraphView::GraphView(GraphScene* scene, QWidget* parent)
   connect(group_, &QAction::triggered, scene_, &GraphScene::group_selection);
   connect(frame_selected_, &QAction::triggered, this, &GraphView::frame_selected);
   connect(frame_all_, &QAction::triggered, this, &GraphView::frame_all);
+  connect(dive_, &QAction::triggered, this, &GraphView::dive_into_selection);
+  connect(up_, &QAction::triggered, this, [this] { scene_->document().go_up(); });
+  connect(&scene_->document(), &GraphDocument::view_changed, this, &GraphView::level_changed);
   connect(search_, &NodeSearch::type_chosen, this, [this](const QString& type) {
     QString created;
     if (scene_->document().add_node(type, search_at_, &created)) scene_->select_nodes({created});
@@ -151,6 +157,16 @@ void GraphView::open_node_search(QPoint view_pos) {
 }
 
 bool GraphView::event(QEvent* event) {
+  // Inside a group Esc goes up a level: taken before the window's shortcuts (Evaluate > Cancel,
+  // still in its menu and beside the progress bar).
+  const bool key = event->type() == QEvent::KeyPress || event->type() == QEvent::ShortcutOverride;
+  if (key && static_cast<QKeyEvent*>(event)->key() == Qt::Key_Escape &&
+      static_cast<QKeyEvent*>(event)->modifiers() == Qt::NoModifier &&
+      !scene_->document().view_path().isEmpty()) {
+    event->accept();
+    if (event->type() == QEvent::KeyPress) scene_->document().go_up();
+    return true;
+  }
   if (event->type() == QEvent::KeyPress && static_cast<QKeyEvent*>(event)->key() == Qt::Key_Tab) {
     const QPoint local = mapFromGlobal(QCursor::pos());
     open_node_search(rect().contains(local) ? local : viewport()->rect().center());
@@ -200,6 +216,52 @@ void GraphView::mouseReleaseEvent(QMouseEvent* event) {
   QGraphicsView::mouseReleaseEvent(event);
 }
 
+void GraphView::mouseDoubleClickEvent(QMouseEvent* event) {
+  QGraphicsItem* item = itemAt(event->pos());
+  while (item && item->type() != NodeItem::Type) item = item->parentItem();
+  if (item && event->button() == Qt::LeftButton) {
+    scene_->select_nodes({static_cast<NodeItem*>(item)->name()});
+    if (dive_into_selection()) {
+      event->accept();
+      return;
+    }
+  }
+  QGraphicsView::mouseDoubleClickEvent(event);
+}
+
+bool GraphView::dive_into_selection() {
+  const QStringList names = scene_->selected_names();
+  if (names.size() != 1) return false;
+  const graph::Graph& g = scene_->document().view();
+  if (!dynamic_cast<const graph::GroupNode*>(g.node(g.id(names[0].toStdString())).get()))
+    return false;
+  return scene_->document().dive(names[0]);
+}
+
+void GraphView::level_changed() {
+  const QStringList path = scene_->document().view_path();
+  if (path == shown_path_) return;
+  const auto depth = static_cast<std::size_t>(path.size());
+  const bool deeper = path.size() > shown_path_.size() &&
+                      path.mid(0, static_cast<int>(shown_path_.size())) == shown_path_;
+  if (deeper) {
+    for (std::size_t d = level_views_.size(); d < depth; ++d)
+      level_views_.emplace_back(transform(), mapToScene(viewport()->rect().center()));
+    frame_for_reading();
+  } else if (depth < level_views_.size()) {
+    // Back up: the view as it was there, with the group just left selected.
+    reframe_on_resize_ = false;
+    setTransform(level_views_[depth].first);
+    centerOn(level_views_[depth].second);
+    level_views_.resize(depth);
+    scene_->select_nodes({shown_path_[static_cast<int>(depth)]});
+  } else {
+    level_views_.resize(depth);
+    frame_for_reading();
+  }
+  shown_path_ = path;
+}
+
 void GraphView::drawBackground(QPainter* painter, const QRectF& rect) {
   QGraphicsView::drawBackground(painter, rect);
   if (zoom_level() < 0.35) return;  // a grid too fine to see only costs time
@@ -240,6 +302,11 @@ QMenu* GraphView::context_menu(QPoint view_pos) {
   if (item) {
     auto* node = static_cast<NodeItem*>(item);
     if (!node->isSelected()) scene_->select_nodes({node->name()});
+    const graph::Graph& g = document.view();
+    if (dynamic_cast<const graph::GroupNode*>(g.node(node->id()).get())) {
+      menu->addAction(dive_);
+      menu->addSeparator();
+    }
     for (QAction* a : {delete_, bypass_, duplicate_, copy_}) menu->addAction(a);
     if (scene_->selected_names().size() > 1) menu->addAction(group_);
     menu->addSeparator();
@@ -251,6 +318,7 @@ QMenu* GraphView::context_menu(QPoint view_pos) {
                   [this, at] { scene_->paste(QApplication::clipboard()->text(), at); });
   menu->addSeparator();
   menu->addAction(frame_all_);
+  if (!document.view_path().isEmpty()) menu->addAction(up_);
   return menu;
 }
 

@@ -1,10 +1,16 @@
 // The node editor's view: zoom (wheel, around the cursor), pan (middle button or Alt+drag),
 // rubber-band selection, F / A to frame the selection / everything, Tab for the node search at
 // the cursor, and the editing actions (delete, duplicate, copy, paste, bypass, group), which
-// the main window also puts in its menus.
+// the main window also puts in its menus. A double-click on a Group or Reference node (or I,
+// or its menu's Dive In) shows the graph inside it; Esc or U goes back up a level, where the
+// view is as it was left.
 #pragma once
 
 #include <QGraphicsView>
+#include <QStringList>
+#include <QTransform>
+#include <utility>
+#include <vector>
 
 class QAction;
 class QMenu;
@@ -43,11 +49,16 @@ class GraphView : public QGraphicsView {
   QAction* group_action() const { return group_; }
   QAction* frame_selected_action() const { return frame_selected_; }
   QAction* frame_all_action() const { return frame_all_; }
+  QAction* dive_action() const { return dive_; }
+  QAction* up_action() const { return up_; }
 
-  // The right-click menu at `view_pos`, for what lies there: a node (delete, bypass, duplicate,
-  // copy, group the selection), a wire or a wired input port (disconnect), or the canvas (add a
-  // node, paste, frame all). Every entry is a document edit (undoable) or a view action. The
-  // caller owns the menu.
+  // Shows the graph inside the selected node, if it is a Group or Reference (one selected).
+  bool dive_into_selection();
+
+  // The right-click menu at `view_pos`, for what lies there: a node (dive in for a group;
+  // delete, bypass, duplicate, copy, group the selection), a wire or a wired input port
+  // (disconnect), or the canvas (add a node, paste, frame all; up a level inside a group). Every
+  // entry is a document edit (undoable) or a view action. The caller owns the menu.
   QMenu* context_menu(QPoint view_pos);
   // Loads for dropped files (file_drop.hpp): one Load node per file at `view_pos`, each with its
   // path set, as one undo step, then selected. A preset becomes a Reference node when
@@ -64,6 +75,7 @@ class GraphView : public QGraphicsView {
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
   void mouseReleaseEvent(QMouseEvent* event) override;
+  void mouseDoubleClickEvent(QMouseEvent* event) override;
   void contextMenuEvent(QContextMenuEvent* event) override;
   void dragEnterEvent(QDragEnterEvent* event) override;
   void dragMoveEvent(QDragMoveEvent* event) override;
@@ -76,6 +88,7 @@ class GraphView : public QGraphicsView {
   void frame(const QRectF& rect, double min_zoom = 0);
   QRectF nodes_rect() const;
   QPointF cursor_scene_pos() const;
+  void level_changed();  // the document shows another level: frame it, or restore the view
 
   GraphScene* scene_;
   NodeSearch* search_;
@@ -84,6 +97,10 @@ class GraphView : public QGraphicsView {
   bool panning_ = false;
   bool reframe_on_resize_ = false;  // frame_for_reading() until the user moves the view
   QAction *delete_, *duplicate_, *copy_, *paste_, *bypass_, *group_, *frame_selected_, *frame_all_;
+  QAction *dive_, *up_;
+  QStringList shown_path_;  // the level shown, as last seen
+  // The view of each level above the one shown (transform, centre), to come back to.
+  std::vector<std::pair<QTransform, QPointF>> level_views_;
 };
 
 }  // namespace fg::ui

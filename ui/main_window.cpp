@@ -17,6 +17,7 @@
 #include <QStatusBar>
 #include <QToolBar>
 #include <QUndoStack>
+#include <QVBoxLayout>
 #include <memory>
 #include <set>
 
@@ -24,6 +25,7 @@
 #include "nodes/face_nodes.hpp"
 #include "ui/attribute_editor.hpp"
 #include "ui/autosave.hpp"
+#include "ui/breadcrumb_bar.hpp"
 #include "ui/evaluation_worker.hpp"
 #include "ui/graph_document.hpp"
 #include "ui/graph_scene.hpp"
@@ -75,7 +77,14 @@ MainWindow::MainWindow(const graph::Registry& registry, QWidget* parent)
   document_ = new GraphDocument(registry_, this);
   scene_ = new GraphScene(*document_, this);
   view_ = new GraphView(scene_, this);
-  setCentralWidget(view_);
+  breadcrumb_ = new BreadcrumbBar(*document_, this);
+  auto* canvas = new QWidget(this);
+  auto* canvas_layout = new QVBoxLayout(canvas);
+  canvas_layout->setContentsMargins(0, 0, 0, 0);
+  canvas_layout->setSpacing(0);
+  canvas_layout->addWidget(breadcrumb_);
+  canvas_layout->addWidget(view_, 1);
+  setCentralWidget(canvas);
   attributes_ = new AttributeEditor(*document_, this);
   log_ = new QPlainTextEdit(this);
   log_->setReadOnly(true);
@@ -104,8 +113,10 @@ MainWindow::MainWindow(const graph::Registry& registry, QWidget* parent)
   cancel_button_->hide();
   connect(cancel_button_, &QPushButton::clicked, this, &MainWindow::cancel_evaluation);
 
-  connect(document_, &GraphDocument::edit_failed, this,
-          [this](const QString& message) { log("error: " + message); });
+  connect(document_, &GraphDocument::edit_failed, this, [this](const QString& message) {
+    log("error: " + message);
+    statusBar()->showMessage(message, 8000);  // a refused edit says why where the user looks
+  });
   connect(document_, &GraphDocument::modified_changed, this, &MainWindow::update_title);
   const auto show_output_folder = [this](const QString& folder) {
     output_label_->setText("Output: " + (folder.isEmpty() ? QString("(none: untitled)") : folder));
@@ -182,6 +193,8 @@ void MainWindow::build_menus() {
   QMenu* view = menuBar()->addMenu("&View");
   view->addAction(view_->frame_selected_action());
   view->addAction(view_->frame_all_action());
+  view->addAction(view_->dive_action());
+  view->addAction(view_->up_action());
   view->addSeparator();
   for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
 
@@ -412,12 +425,12 @@ void MainWindow::update_progress() {
   double done = 0;
   const graph::Graph& g = document_->graph();
   for (std::uint64_t id : evaluated_nodes_) {
-    NodeItem* item = scene_->node_item(id);
-    if (!item) continue;
+    // The root's nodes; their boxes (with the progress of a running one) when the root is shown.
+    NodeItem* item = document_->view_path().isEmpty() ? scene_->node_item(id) : nullptr;
     const graph::NodeState s = g.state(id);
     if (s == graph::NodeState::Clean || s == graph::NodeState::Failed)
       done += 1;
-    else if (s == graph::NodeState::Computing)
+    else if (s == graph::NodeState::Computing && item)
       done += item->progress();
   }
   progress_->setValue(static_cast<int>(1000 * done / static_cast<double>(evaluated_nodes_.size())));
@@ -439,7 +452,10 @@ void MainWindow::request_inspection() {
 #endif
     return;
   }
-  const std::shared_ptr<graph::Graph> graph = document_->shared_graph();
+  // The level shown: inside a group, its graph is evaluated as the group's compute() does it
+  // (the evaluator keeps its records there), for values already cached.
+  const std::shared_ptr<graph::Graph> graph =
+      std::const_pointer_cast<graph::Graph>(document_->shared_view());
   const graph::NodeId id = graph->find(names[0].toStdString());
   if (id == graph::kNoNode) return;
   const auto node = graph->node(id);

@@ -25,6 +25,7 @@ namespace fg::ui {
 class AttributeEditor;
 class GraphDocument;
 class GraphScene;
+class BreadcrumbBar;
 class GraphView;
 class InspectorPanel;
 class PerformancePanel;
@@ -54,6 +55,7 @@ class MainWindow : public QMainWindow {
   GraphDocument* document() const;
   GraphScene* scene() const { return scene_; }
   GraphView* view() const { return view_; }
+  BreadcrumbBar* breadcrumb() const { return breadcrumb_; }
   AttributeEditor* attribute_editor() const { return attributes_; }
   PerformancePanel* performance_panel() const { return performance_; }
   QPlainTextEdit* log_panel() const { return log_; }
@@ -95,6 +97,7 @@ class MainWindow : public QMainWindow {
   GraphDocument* document_;
   GraphScene* scene_;
   GraphView* view_;
+  BreadcrumbBar* breadcrumb_;
   AttributeEditor* attributes_;
   InspectorPanel* inspector_ = nullptr;
   PerformancePanel* performance_;

@@ -80,6 +80,7 @@ PerformancePanel::PerformancePanel(GraphDocument& document, QWidget* parent)
   connect(&document_, &GraphDocument::node_added, this, later);
   connect(&document_, &GraphDocument::node_removed, this, later);
   connect(&document_, &GraphDocument::node_renamed, this, later);
+  connect(&document_, &GraphDocument::node_replaced, this, later);
   connect(&document_, &GraphDocument::graph_reset, this, &PerformancePanel::refresh);
   connect(table_, &QTableWidget::cellActivated, this, [this](int row, int) {
     if (QTableWidgetItem* item = table_->item(row, kNode)) emit node_activated(item->text());
@@ -91,7 +92,7 @@ PerformancePanel::PerformancePanel(GraphDocument& document, QWidget* parent)
 }
 
 void PerformancePanel::refresh() {
-  const graph::Graph& g = document_.graph();
+  const graph::Graph& g = document_.view();
   const std::vector<graph::NodeId> ids = g.nodes();
   table_->setSortingEnabled(false);  // rows filled in place, sorted once at the end
   table_->setRowCount(static_cast<int>(ids.size()));

@@ -337,5 +337,85 @@ TEST(UiDocument, AnEditCancelsARunningEvaluation) {
   EXPECT_EQ(doc.graph().state(slow), graph::NodeState::Dirty);
 }
 
+// --- inside groups ---
+
+// Edits made while a group's graph is shown are undo steps like any other: undo restores the
+// whole document exactly (also from the root, after going back up), and the group is dirtied
+// and evaluates with the edit.
+TEST(UiDocumentGroups, EditsInsideAGroupAreUndoableAndRecompute) {
+  GraphDocument doc(test_registry());
+  ASSERT_TRUE(doc.add_node("Number", {0, 0}));
+  ASSERT_TRUE(doc.add_node("Add", {200, 0}));
+  ASSERT_TRUE(doc.connect_ports("Number1", "out", "Add1", "a"));
+  QString group, out, two;
+  ASSERT_TRUE(doc.group({"Add1"}, &group));
+  ASSERT_TRUE(doc.dive(group));
+  ASSERT_TRUE(doc.add_node("Output", {400, 0}, &out));
+  ASSERT_TRUE(doc.connect_ports("Add1", "sum", out, "value"));
+  ASSERT_TRUE(doc.go_up());
+  const std::string result = group.toStdString() + "." + out.toStdString();
+  EXPECT_EQ(evaluate_number(doc, result), 1.0);
+
+  ASSERT_TRUE(doc.dive(group));
+  expect_undoable(doc, [&] { return doc.add_node("Number", {0, 200}); });
+  ASSERT_TRUE(doc.add_node("Number", {0, 200}, &two));
+  expect_undoable(doc, [&] { return doc.set_param(two, "value", 2.0); });
+  ASSERT_TRUE(doc.set_param(two, "value", 2.0));
+  expect_undoable(doc, [&] { return doc.connect_ports(two, "out", "Add1", "b"); });
+  ASSERT_TRUE(doc.connect_ports(two, "out", "Add1", "b"));
+  expect_undoable(doc, [&] { return doc.move_nodes({{two, QPointF(50, 250)}}); });
+  expect_undoable(doc, [&] { return doc.rename_node(two, "Two"); });
+  expect_undoable(doc, [&] { return doc.remove_nodes({two}); });
+  EXPECT_TRUE(doc.undo_stack()->undoText().endsWith(" in " + group))
+      << doc.undo_stack()->undoText().toStdString();
+  ASSERT_TRUE(doc.go_up());
+  EXPECT_EQ(doc.graph().state(doc.graph().id(group.toStdString())), graph::NodeState::Dirty);
+  EXPECT_EQ(evaluate_number(doc, result), 3.0);
+  doc.undo_stack()->undo();  // the wire into Add1.b, undone from the root
+  EXPECT_TRUE(doc.view_path().isEmpty());
+  EXPECT_EQ(evaluate_number(doc, result), 1.0);
+  doc.undo_stack()->redo();
+  EXPECT_EQ(evaluate_number(doc, result), 3.0);
+}
+
+// A parameter exposed by the group shows, inside, the group's value (set at the root, not yet
+// evaluated), and an edit of it inside is undone back to that value.
+TEST(UiDocumentGroups, ExposedParametersInsideShowAndRestoreTheGroupsValue) {
+  GraphDocument doc(test_registry());
+  ASSERT_TRUE(doc.add_node("Knobs", {0, 0}));
+  QString group;
+  ASSERT_TRUE(doc.group({"Knobs1"}, &group));
+  ASSERT_TRUE(doc.dive(group));
+  ASSERT_TRUE(doc.expose_param("Knobs1", "gain", "level"));
+  ASSERT_TRUE(doc.go_up());
+  const auto level = [&] {
+    return doc.graph().param(doc.graph().id(group.toStdString()), "level");
+  };
+  ASSERT_TRUE(doc.set_param(group, "level", 1.5));
+  ASSERT_TRUE(doc.dive(group));
+  const graph::NodeId knobs = doc.view().id("Knobs1");
+  EXPECT_EQ(doc.view_param(knobs, "gain"), graph::ParamValue(1.5));
+  ASSERT_TRUE(doc.set_param("Knobs1", "gain", 0.7));
+  EXPECT_EQ(level(), graph::ParamValue(0.7));
+  doc.undo_stack()->undo();
+  EXPECT_EQ(level(), graph::ParamValue(1.5));
+  EXPECT_EQ(doc.view_param(doc.view().id("Knobs1"), "gain"), graph::ParamValue(1.5));
+}
+
+// Leaving the levels that are gone: undoing the group's creation while inside it shows the root.
+TEST(UiDocumentGroups, UndoingTheGroupShownGoesToTheRoot) {
+  GraphDocument doc(test_registry());
+  build_chain(doc);
+  QString group;
+  ASSERT_TRUE(doc.group({"Add1", "Slow1"}, &group));
+  ASSERT_TRUE(doc.dive(group));
+  QSignalSpy changed(&doc, &GraphDocument::view_changed);
+  doc.undo_stack()->undo();
+  EXPECT_TRUE(doc.view_path().isEmpty());
+  EXPECT_EQ(&doc.view(), &doc.graph());
+  EXPECT_GE(changed.count(), 1);
+  EXPECT_FALSE(doc.dive("Number1"));  // not a group
+}
+
 }  // namespace
 }  // namespace fg::ui

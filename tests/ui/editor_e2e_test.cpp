@@ -20,6 +20,7 @@
 #include <QScatterSeries>
 #include <QSignalSpy>
 #include <QTest>
+#include <QToolButton>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -27,9 +28,12 @@
 
 #include "core/io/atomic_file.hpp"
 #include "tests/support/temp_folder.hpp"
+#include "ui/breadcrumb_bar.hpp"
 #include "ui/graph_document.hpp"
+#include "ui/graph_scene.hpp"
 #include "ui/graph_view.hpp"
 #include "ui/main_window.hpp"
+#include "ui/node_item.hpp"
 #include "ui/node_search.hpp"
 #include "ui/views/error_heat.hpp"
 #include "ui/views/error_plot_widget.hpp"
@@ -305,6 +309,75 @@ TEST(EditorEndToEnd, EvaluatesTheSupplementalPresetAndDrawsMeshesAndTheFig4Plot)
     QTest::keyClick(window.view()->node_search()->filter(), Qt::Key_Escape);
     EXPECT_FALSE(window.view()->node_search()->isVisible());
   }
+}
+
+// Diving into groups with real mouse and key events on the shown window (the supplemental
+// preset, not evaluated): Ctrl+G groups two nodes, a double-click on the group shows its graph
+// and the breadcrumb says where, Delete removes a node inside, Esc is back at the root, Ctrl+Z
+// undoes the inner edit there; I dives in, U goes up; inside a nested group a click on the
+// breadcrumb's Root jumps up two levels.
+TEST(EditorEndToEnd, DivesIntoGroupsWithTheMouseAndKeys) {
+  MainWindow window;
+  window.resize(1280, 960);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(window.open_preset(FACEGRAPH_SOURCE_DIR "/samples/supplemental_retarget.json"));
+  window.activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&window));
+  GraphView* view = window.view();
+  GraphScene* scene = view->graph_scene();
+  GraphDocument* doc = window.document();
+  const auto header = [&](const QString& node) {
+    window.select_node(node);  // scrolled into sight
+    return view->mapFromScene(scene->node_item(node)->pos() + QPointF(60, 12));
+  };
+  const QString root = "Root";
+  const QString sep = QString::fromUtf8(" \u203a ");
+
+  scene->select_nodes({"Compare", "BaseSolve"});
+  view->setFocus();
+  QTest::keyClick(view, Qt::Key_G, Qt::ControlModifier);
+  ASSERT_EQ(scene->selected_names().size(), 1);
+  const QString group = scene->selected_names()[0];
+  QTest::mouseDClick(view->viewport(), Qt::LeftButton, {}, header(group));
+  ASSERT_EQ(doc->view_path(), QStringList{group});
+  EXPECT_EQ(window.breadcrumb()->text(), root + sep + group);
+  ASSERT_NE(scene->node_item(QString("BaseSolve")), nullptr);
+
+  window.select_node("BaseSolve");
+  view->setFocus();
+  QTest::keyClick(view, Qt::Key_Delete);
+  EXPECT_EQ(doc->view().find("BaseSolve"), graph::kNoNode);
+  QTest::keyClick(view, Qt::Key_Escape);
+  EXPECT_TRUE(doc->view_path().isEmpty());
+  EXPECT_EQ(window.breadcrumb()->text(), root);
+  EXPECT_EQ(doc->graph_at({group.toStdString()}).find("BaseSolve"), graph::kNoNode);
+  QTest::keyClick(view, Qt::Key_Z, Qt::ControlModifier);
+  EXPECT_NE(doc->graph_at({group.toStdString()}).find("BaseSolve"), graph::kNoNode);
+  EXPECT_TRUE(doc->view_path().isEmpty());
+
+  window.select_node(group);
+  view->setFocus();
+  QTest::keyClick(view, Qt::Key_I);
+  ASSERT_EQ(doc->view_path(), QStringList{group});
+  QTest::keyClick(view, Qt::Key_U);
+  EXPECT_TRUE(doc->view_path().isEmpty());
+
+  // A group in the group: two levels down, then Root on the breadcrumb.
+  QTest::mouseDClick(view->viewport(), Qt::LeftButton, {}, header(group));
+  ASSERT_EQ(doc->view_path(), QStringList{group});
+  scene->select_nodes({"Compare"});
+  view->setFocus();
+  QTest::keyClick(view, Qt::Key_G, Qt::ControlModifier);
+  const QString inner = scene->selected_names().value(0);
+  ASSERT_FALSE(inner.isEmpty());
+  QTest::mouseDClick(view->viewport(), Qt::LeftButton, {}, header(inner));
+  ASSERT_EQ(doc->view_path(), (QStringList{group, inner}));
+  EXPECT_EQ(window.breadcrumb()->text(), root + sep + group + sep + inner);
+  EXPECT_NE(scene->node_item(QString("Compare")), nullptr);
+  QTest::mouseClick(window.breadcrumb()->segments().front(), Qt::LeftButton);
+  EXPECT_TRUE(doc->view_path().isEmpty());
+  EXPECT_EQ(scene->selected_names(), QStringList{group});
 }
 
 }  // namespace

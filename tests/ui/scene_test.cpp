@@ -9,12 +9,14 @@
 #include <QClipboard>
 #include <QContextMenuEvent>
 #include <QDropEvent>
+#include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
 #include <QMimeData>
 #include <QMouseEvent>
 #include <QSignalSpy>
 #include <QTest>
+#include <QToolButton>
 #include <QUndoStack>
 #include <QUrl>
 #include <QWheelEvent>
@@ -27,6 +29,7 @@
 #include "nodes/face_nodes.hpp"
 #include "test_nodes.hpp"
 #include "tests/support/temp_folder.hpp"
+#include "ui/breadcrumb_bar.hpp"
 #include "ui/evaluation_worker.hpp"
 #include "ui/graph_document.hpp"
 #include "ui/graph_scene.hpp"
@@ -332,6 +335,149 @@ TEST_F(UiScene, ContextMenusActOnWhatIsUnderTheCursor) {
   action(*menu, "Add Node")->trigger();
   EXPECT_TRUE(view.node_search()->isVisible());
   QTest::keyClick(view.node_search()->filter(), Qt::Key_Escape);
+}
+
+// --- diving into groups ---
+
+// The viewport position of a node's header (its name), where a double-click lands.
+QPoint header_of(GraphView& view, NodeItem* node) {
+  return view.mapFromScene(node->pos() + QPointF(60, 12));
+}
+
+TEST_F(UiScene, DoubleClickDivesIntoAGroupAndEscGoesBackUp) {
+  QString group;
+  ASSERT_TRUE(doc.group({"Number1", "Add1"}, &group));
+  QTest::mouseDClick(view.viewport(), Qt::LeftButton, {}, header_of(view, scene.node_item(group)));
+  ASSERT_EQ(doc.view_path(), QStringList{group});
+  EXPECT_NE(scene.node_item(QString("Number1")), nullptr);  // the inner graph is shown
+  EXPECT_EQ(scene.node_item(QString("Knobs1")), nullptr);
+  EXPECT_EQ(scene.node_items().size(), doc.view().nodes().size());
+
+  // An edit inside with the mouse: Number1 dragged. One undo step, made at the group's level.
+  NodeItem* number = scene.node_item(QString("Number1"));
+  const QPointF was = number->pos();
+  view.setFocus();
+  drag(header_of(view, number), header_of(view, number) + QPoint(80, 40));
+  const graph::Graph& inside = doc.view();
+  ASSERT_NE(inside.position(inside.id("Number1")), (std::array{was.x(), was.y()}));
+  // And a parameter: the group is dirtied and recomputes with it.
+  ASSERT_TRUE(doc.set_param("Number1", "value", 5.0));
+  const graph::NodeId g = doc.graph().id(group.toStdString());
+  EXPECT_EQ(doc.graph().state(g), graph::NodeState::Dirty);
+
+  QTest::keyClick(&view, Qt::Key_Escape);
+  EXPECT_TRUE(doc.view_path().isEmpty());
+  EXPECT_EQ(scene.selected_names(), QStringList{group});  // the group just left
+  expect_scene_matches_model();
+  const auto inner_value = [&] {
+    const graph::Graph& in = doc.graph_at({group.toStdString()});
+    return in.param(in.id("Number1"), "value");
+  };
+  EXPECT_EQ(inner_value(), graph::ParamValue(5.0));
+  doc.undo_stack()->undo();  // the inner edit, undone from the root
+  EXPECT_EQ(inner_value(), graph::ParamValue(1.0));
+  EXPECT_TRUE(doc.view_path().isEmpty());
+  doc.undo_stack()->undo();  // the move inside
+  const graph::Graph& in = doc.graph_at({group.toStdString()});
+  EXPECT_EQ(in.position(in.id("Number1")), (std::array{was.x(), was.y()}));
+
+  // The menu's Dive In, and U back up.
+  std::unique_ptr<QMenu> menu(view.context_menu(header_of(view, scene.node_item(group))));
+  ASSERT_NE(action(*menu, "Dive In"), nullptr) << action_texts(*menu).join(", ").toStdString();
+  action(*menu, "Dive In")->trigger();
+  EXPECT_EQ(doc.view_path(), QStringList{group});
+  menu.reset(view.context_menu(QPoint(5, 5)));
+  EXPECT_NE(action(*menu, "Up One Level"), nullptr);
+  QTest::keyClick(&view, Qt::Key_U);
+  EXPECT_TRUE(doc.view_path().isEmpty());
+  expect_scene_matches_model();
+}
+
+TEST_F(UiScene, EditsInsideAGroupAddConnectDeleteAndChangeItsPorts) {
+  QString group;
+  ASSERT_TRUE(doc.group({"Add1"}, &group));
+  ASSERT_TRUE(doc.dive(group));
+  const std::size_t inner_nodes = doc.view().nodes().size();
+  QString added;
+  ASSERT_TRUE(doc.add_node("Number", {0, 300}, &added));
+  EXPECT_NE(scene.node_item(added), nullptr);
+  ASSERT_TRUE(doc.connect_ports(added, "out", "Add1", "b"));
+  EXPECT_NE(scene.wire_into("Add1", "b"), nullptr);
+  // A new Output inside is a new output of the group.
+  QString output;
+  ASSERT_TRUE(doc.add_node("Output", {400, 0}, &output));
+  ASSERT_TRUE(doc.connect_ports("Add1", "sum", output, "value"));
+  scene.select_nodes({added});
+  QTest::keyClick(&view, Qt::Key_Delete);
+  EXPECT_EQ(scene.node_item(added), nullptr);
+  EXPECT_EQ(doc.view().nodes().size(), inner_nodes + 1);
+  ASSERT_TRUE(doc.go_up());
+  const auto group_node = doc.graph().node(doc.graph().id(group.toStdString()));
+  bool has_output = false;
+  for (const graph::PortSpec& p : group_node->outputs())
+    has_output |= p.name == output.toStdString();
+  EXPECT_TRUE(has_output);
+  EXPECT_EQ(scene.node_item(group)->outputs().size(), group_node->outputs().size());
+  ASSERT_EQ(group_node->inputs().size(), 1u);
+  EXPECT_EQ(doc.graph().source({doc.graph().id(group.toStdString()), group_node->inputs()[0].name}),
+            doc.graph().plug("Number1.out"));  // the wire into the group stays
+  for (int i = 0; i < 5; ++i) doc.undo_stack()->undo();
+  EXPECT_EQ(doc.graph_at({group.toStdString()}).nodes().size(), inner_nodes);
+  expect_scene_matches_model();
+}
+
+TEST_F(UiScene, BreadcrumbShowsTheLevelAndItsSegmentsGoUp) {
+  BreadcrumbBar bar(doc);
+  bar.show();
+  QString inner, outer;
+  ASSERT_TRUE(doc.group({"Number1", "Add1"}, &inner));
+  ASSERT_TRUE(doc.group({inner, "Knobs1"}, &outer));
+  EXPECT_EQ(bar.text(), "Root");
+  ASSERT_TRUE(doc.dive(outer));
+  ASSERT_TRUE(doc.dive(inner));
+  EXPECT_EQ(bar.text(),
+            QString::fromUtf8("Root \u203a ") + outer + QString::fromUtf8(" \u203a ") + inner);
+  EXPECT_FALSE(bar.read_only_badge()->isVisible());
+  ASSERT_EQ(bar.segments().size(), 3u);
+  ASSERT_TRUE(doc.set_param("Number1", "value", 7.0));  // two levels down
+  QTest::mouseClick(bar.segments()[1], Qt::LeftButton);
+  EXPECT_EQ(doc.view_path(), QStringList{outer});
+  QTest::mouseClick(bar.segments()[0], Qt::LeftButton);
+  EXPECT_TRUE(doc.view_path().isEmpty());
+  EXPECT_EQ(bar.text(), "Root");
+  const graph::Graph& deep = doc.graph_at({outer.toStdString(), inner.toStdString()});
+  EXPECT_EQ(deep.param(deep.id("Number1"), "value"), graph::ParamValue(7.0));
+  doc.undo_stack()->undo();
+  const graph::Graph& undone = doc.graph_at({outer.toStdString(), inner.toStdString()});
+  EXPECT_EQ(undone.param(undone.id("Number1"), "value"), graph::ParamValue(1.0));
+}
+
+TEST_F(UiScene, InsideAReferenceEditsAreRefusedAndTheBadgeSaysWhy) {
+  fg::testing::TempFolder dir;
+  std::ofstream(dir / "linked.json") << R"({"format_version": 1, "nodes": [
+      {"name": "N", "type": "Number", "type_version": 1, "params": {"value": 2.0}},
+      {"name": "result", "type": "Output", "type_version": 1, "params": {}}],
+      "wires": [{"from": "N.out", "to": "result.value"}]})";
+  BreadcrumbBar bar(doc);
+  bar.show();
+  QString ref;
+  ASSERT_TRUE(
+      doc.add_reference(QString::fromStdString((dir / "linked.json").string()), {600, 0}, &ref));
+  const int steps = doc.undo_stack()->count();
+  QTest::mouseDClick(view.viewport(), Qt::LeftButton, {}, header_of(view, scene.node_item(ref)));
+  ASSERT_EQ(doc.view_path(), QStringList{ref});
+  EXPECT_TRUE(bar.read_only_badge()->isVisible());
+  EXPECT_TRUE(bar.read_only_badge()->toolTip().contains("is a Reference to"));
+  QSignalSpy failed(&doc, &GraphDocument::edit_failed);
+  EXPECT_FALSE(doc.set_param("N", "value", 3.0));
+  ASSERT_EQ(failed.count(), 1);
+  EXPECT_TRUE(failed[0][0].toString().contains("'" + ref + "' is a Reference to"));
+  NodeItem* n = scene.node_item(QString("N"));
+  const QPointF was = n->pos();
+  drag(header_of(view, n), header_of(view, n) + QPoint(60, 60));
+  EXPECT_EQ(scene.node_item(QString("N"))->pos(), was);  // refused: back where it was
+  EXPECT_EQ(doc.undo_stack()->count(), steps);
+  EXPECT_EQ(doc.view().param(doc.view().id("N"), "value"), graph::ParamValue(2.0));
 }
 
 // Files dropped on the canvas become the Load node that reads them, path set, as one undo
