@@ -3,7 +3,6 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
-#include <QFileDialog>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QInputDialog>
@@ -21,6 +20,7 @@
 #include <limits>
 
 #include "graph/error.hpp"
+#include "ui/file_params.hpp"
 #include "ui/graph_document.hpp"
 
 namespace fg::ui {
@@ -76,24 +76,8 @@ double from_slider(const graph::ParamSpec& spec, int position) {
   return *spec.min + (*spec.max - *spec.min) * position / kSliderSteps;
 }
 
-QString file_filter(const graph::ParamSpec& spec) {
-  // "file:*.obj" or "file:*.glb *.csv|folder": the patterns before any '|'.
-  QString hint = QString::fromStdString(spec.ui_hint);
-  if (!hint.startsWith("file:")) return {};
-  hint = hint.mid(5).section('|', 0, 0);
-  if (hint.isEmpty() || hint == "save") return {};
-  return QString::fromStdString(spec.name) + " (" + hint + ");;All files (*)";
-}
-
 QString default_prompt_name(const QString& question, const QString& current) {
   return QInputDialog::getText(nullptr, "Exposed parameter", question, QLineEdit::Normal, current);
-}
-
-QString default_choose_path(const graph::ParamSpec& spec, const QString& current, bool folder) {
-  const QString title = "Choose " + QString::fromStdString(spec.name);
-  if (folder) return QFileDialog::getExistingDirectory(nullptr, title, current);
-  if (spec.ui_hint == "file:save") return QFileDialog::getSaveFileName(nullptr, title, current);
-  return QFileDialog::getOpenFileName(nullptr, title, current, file_filter(spec));
 }
 
 }  // namespace
@@ -101,7 +85,7 @@ QString default_choose_path(const graph::ParamSpec& spec, const QString& current
 AttributeEditor::AttributeEditor(GraphDocument& document, QWidget* parent)
     : QWidget(parent),
       document_(document),
-      choose_path_(default_choose_path),
+      choose_path_(choose_path_with_dialog),
       prompt_name_(default_prompt_name) {
   auto* outer = new QVBoxLayout(this);
   outer->setContentsMargins(0, 0, 0, 0);
@@ -117,13 +101,16 @@ AttributeEditor::AttributeEditor(GraphDocument& document, QWidget* parent)
 
   connect(&document_, &GraphDocument::graph_reset, this, [this] { rebuild(); });
   connect(&document_, &GraphDocument::exposed_changed, this, [this] { rebuild(); });
+  connect(&document_, &GraphDocument::node_replaced, this, [this](quint64 id) {
+    if (id == current_id()) rebuild();  // an edited group: maybe other parameters
+  });
   connect(&document_, &GraphDocument::node_removed, this, [this] {
     if (!node_.isEmpty() && current_id() == graph::kNoNode) show_node({});
   });
   connect(&document_, &GraphDocument::node_renamed, this, [this](quint64 id) {
     // The shown node is known by name: if that name is gone, the renamed node was ours.
     if (!name_edit_ || current_id() != graph::kNoNode) return;
-    node_ = QString::fromStdString(document_.graph().name(id));
+    node_ = QString::fromStdString(document_.view().name(id));
     refreshing_ = true;
     name_edit_->setText(node_);
     refreshing_ = false;
@@ -132,7 +119,7 @@ AttributeEditor::AttributeEditor(GraphDocument& document, QWidget* parent)
     if (id != current_id()) return;
     if (p == "enabled" && enabled_check_) {
       refreshing_ = true;
-      enabled_check_->setChecked(document_.graph().enabled(id));
+      enabled_check_->setChecked(document_.view().enabled(id));
       refreshing_ = false;
     } else {
       refresh(p);
@@ -144,7 +131,7 @@ AttributeEditor::AttributeEditor(GraphDocument& document, QWidget* parent)
 AttributeEditor::~AttributeEditor() = default;
 
 graph::NodeId AttributeEditor::current_id() const {
-  return node_.isEmpty() ? graph::kNoNode : document_.graph().find(node_.toStdString());
+  return node_.isEmpty() ? graph::kNoNode : document_.view().find(node_.toStdString());
 }
 
 const AttributeEditor::Row* AttributeEditor::row(const QString& param) const {
@@ -168,7 +155,7 @@ void AttributeEditor::rebuild() {
     node_.clear();
     return;
   }
-  const graph::Graph& g = document_.graph();
+  const graph::Graph& g = document_.view();
   const auto node = g.node(id);
 
   name_edit_ = new QLineEdit(node_, body_);
@@ -310,7 +297,7 @@ void AttributeEditor::build_row(const graph::ParamSpec& spec, const QString& exp
       row.browse = new QToolButton(box);
       row.browse->setText(QString::fromUtf8("\u2026"));
       row.browse->setToolTip("Browse");
-      const bool folder_too = QString::fromStdString(spec.ui_hint).contains("|folder");
+      const bool folder_too = allows_folder(spec);
       if (folder_too) {
         auto* menu = new QMenu(row.browse);
         menu->addAction("File...", this, [this, param] { browse(param, false); });
@@ -335,10 +322,10 @@ void AttributeEditor::refresh(const QString& param) {
   const graph::NodeId id = current_id();
   if (id == graph::kNoNode) return;
   refreshing_ = true;
-  if (param.isEmpty() && enabled_check_) enabled_check_->setChecked(document_.graph().enabled(id));
+  if (param.isEmpty() && enabled_check_) enabled_check_->setChecked(document_.view().enabled(id));
   for (auto& [name, row] : rows_) {
     if (!param.isEmpty() && name != param) continue;
-    const graph::ParamValue value = document_.graph().param(id, row.spec.name);
+    const graph::ParamValue value = document_.view_param(id, row.spec.name);
     switch (row.spec.kind) {
       case graph::ParamKind::Bool:
         row.check->setChecked(std::get<bool>(value));
@@ -376,7 +363,7 @@ void AttributeEditor::commit(const QString& param, const graph::ParamValue& valu
   if (refreshing_ || node_.isEmpty()) return;
   const graph::NodeId id = current_id();
   if (id == graph::kNoNode) return;
-  if (document_.graph().param(id, param.toStdString()) == value) return;
+  if (document_.view_param(id, param.toStdString()) == value) return;
   // A refused value (the document logs why) snaps the widget back to the model.
   if (!document_.set_param(node_, param, value, merge)) refresh(param);
 }

@@ -15,6 +15,7 @@
 
 #include "graph/graph.hpp"
 #include "graph/param.hpp"
+#include "ui/file_params.hpp"
 
 class QCheckBox;
 class QComboBox;
@@ -34,9 +35,7 @@ class GraphDocument;
 class AttributeEditor : public QWidget {
   Q_OBJECT
  public:
-  // Picks a path for a Path parameter (`folder`: a directory is wanted); "" keeps the value.
-  using PathChooser =
-      std::function<QString(const graph::ParamSpec& spec, const QString& current, bool folder)>;
+  using PathChooser = ui::PathChooser;  // file_params.hpp
 
   explicit AttributeEditor(GraphDocument& document, QWidget* parent = nullptr);
   ~AttributeEditor() override;

@@ -4,6 +4,7 @@
 #include <QApplication>
 #include <QClipboard>
 #include <QContextMenuEvent>
+#include <QDesktopServices>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileInfo>
@@ -59,6 +60,8 @@ GraphView::GraphView(GraphScene* scene, QWidget* parent)
   frame_all_ = make_action("Frame All", QKeySequence(Qt::Key_A));
   dive_ = make_action("Dive In", QKeySequence(Qt::Key_I));
   up_ = make_action("Up One Level", QKeySequence(Qt::Key_U));  // and Esc, see event()
+  choose_path_ = choose_path_with_dialog;
+  open_url_ = [](const QUrl& url) { return QDesktopServices::openUrl(url); };
   connect(delete_, &QAction::triggered, scene_, &GraphScene::delete_selection);
   connect(duplicate_, &QAction::triggered, scene_, &GraphScene::duplicate_selection);
   connect(copy_, &QAction::triggered, scene_, &GraphScene::copy_selection);
@@ -262,6 +265,33 @@ void GraphView::level_changed() {
   shown_path_ = path;
 }
 
+void GraphView::add_file_actions(QMenu* menu, const QString& node) {
+  GraphDocument& document = scene_->document();
+  const graph::Graph& g = document.view();
+  const graph::NodeId id = g.id(node.toStdString());
+  const std::vector<graph::ParamSpec> params = file_params(*g.node(id));
+  if (params.empty()) return;
+  menu->addSeparator();
+  for (const graph::ParamSpec& spec : params) {
+    const QString param = QString::fromStdString(spec.name);
+    const QString what = params.size() == 1 ? QString("File") : "File (" + param + ")";
+    const QString path = resolved_path(document, g, id, spec);
+    const auto choose = [this, &document, node, param, spec, path](bool folder) {
+      const QString chosen = choose_path_(spec, path, folder);
+      if (!chosen.isEmpty()) document.set_param(node, param, chosen.toStdString());
+    };
+    menu->addAction("Choose " + what + "...", this, [choose] { choose(false); });
+    if (allows_folder(spec))
+      menu->addAction("Choose Folder (" + param + ")...", this, [choose] { choose(true); });
+    QAction* reveal = menu->addAction("Reveal " + what, this, [this, path] {
+      if (!open_url_(reveal_url(path)))
+        emit scene_->document().edit_failed("cannot open the folder of '" + path + "'");
+    });
+    reveal->setEnabled(!path.isEmpty());
+    reveal->setToolTip(path);
+  }
+}
+
 void GraphView::drawBackground(QPainter* painter, const QRectF& rect) {
   QGraphicsView::drawBackground(painter, rect);
   if (zoom_level() < 0.35) return;  // a grid too fine to see only costs time
@@ -309,6 +339,7 @@ QMenu* GraphView::context_menu(QPoint view_pos) {
     }
     for (QAction* a : {delete_, bypass_, duplicate_, copy_}) menu->addAction(a);
     if (scene_->selected_names().size() > 1) menu->addAction(group_);
+    add_file_actions(menu, node->name());
     menu->addSeparator();
     menu->addAction(frame_selected_);
     return menu;

@@ -9,8 +9,11 @@
 #include <QGraphicsView>
 #include <QStringList>
 #include <QTransform>
+#include <functional>
 #include <utility>
 #include <vector>
+
+#include "ui/file_params.hpp"
 
 class QAction;
 class QMenu;
@@ -55,10 +58,17 @@ class GraphView : public QGraphicsView {
   // Shows the graph inside the selected node, if it is a Group or Reference (one selected).
   bool dive_into_selection();
 
+  // The file dialog of Choose File... (tests substitute their own), and what Reveal File does
+  // with the folder's URL (QDesktopServices::openUrl by default).
+  void set_path_chooser(PathChooser chooser) { choose_path_ = std::move(chooser); }
+  using UrlOpener = std::function<bool(const QUrl&)>;
+  void set_url_opener(UrlOpener opener) { open_url_ = std::move(opener); }
+
   // The right-click menu at `view_pos`, for what lies there: a node (dive in for a group;
-  // delete, bypass, duplicate, copy, group the selection), a wire or a wired input port
-  // (disconnect), or the canvas (add a node, paste, frame all; up a level inside a group). Every
-  // entry is a document edit (undoable) or a view action. The caller owns the menu.
+  // delete, bypass, duplicate, copy, group the selection; for each file parameter, Choose
+  // File... and Reveal File), a wire or a wired input port (disconnect), or the canvas (add a
+  // node, paste, frame all; up a level inside a group). Every entry is a document edit
+  // (undoable) or a view action. The caller owns the menu.
   QMenu* context_menu(QPoint view_pos);
   // Loads for dropped files (file_drop.hpp): one Load node per file at `view_pos`, each with its
   // path set, as one undo step, then selected. A preset becomes a Reference node when
@@ -88,6 +98,7 @@ class GraphView : public QGraphicsView {
   void frame(const QRectF& rect, double min_zoom = 0);
   QRectF nodes_rect() const;
   QPointF cursor_scene_pos() const;
+  void add_file_actions(QMenu* menu, const QString& node);
   void level_changed();  // the document shows another level: frame it, or restore the view
 
   GraphScene* scene_;
@@ -98,6 +109,8 @@ class GraphView : public QGraphicsView {
   bool reframe_on_resize_ = false;  // frame_for_reading() until the user moves the view
   QAction *delete_, *duplicate_, *copy_, *paste_, *bypass_, *group_, *frame_selected_, *frame_all_;
   QAction *dive_, *up_;
+  PathChooser choose_path_;
+  UrlOpener open_url_;
   QStringList shown_path_;  // the level shown, as last seen
   // The view of each level above the one shown (transform, centre), to come back to.
   std::vector<std::pair<QTransform, QPointF>> level_views_;

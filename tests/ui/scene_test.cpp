@@ -419,7 +419,8 @@ TEST_F(UiScene, EditsInsideAGroupAddConnectDeleteAndChangeItsPorts) {
   EXPECT_TRUE(has_output);
   EXPECT_EQ(scene.node_item(group)->outputs().size(), group_node->outputs().size());
   ASSERT_EQ(group_node->inputs().size(), 1u);
-  EXPECT_EQ(doc.graph().source({doc.graph().id(group.toStdString()), group_node->inputs()[0].name}),
+  EXPECT_EQ(doc.graph().source(
+                {doc.graph().id(group.toStdString()), group_node->inputs()[0].name}),
             doc.graph().plug("Number1.out"));  // the wire into the group stays
   for (int i = 0; i < 5; ++i) doc.undo_stack()->undo();
   EXPECT_EQ(doc.graph_at({group.toStdString()}).nodes().size(), inner_nodes);
@@ -478,6 +479,55 @@ TEST_F(UiScene, InsideAReferenceEditsAreRefusedAndTheBadgeSaysWhy) {
   EXPECT_EQ(scene.node_item(QString("N"))->pos(), was);  // refused: back where it was
   EXPECT_EQ(doc.undo_stack()->count(), steps);
   EXPECT_EQ(doc.view().param(doc.view().id("N"), "value"), graph::ParamValue(2.0));
+}
+
+// Nodes with a file parameter: Choose File... sets it through a dialog (here a stand-in), as an
+// undo step; Reveal File opens the folder it is in (here the URL is caught).
+TEST_F(UiScene, ChooseAndRevealFileFromANodesMenu) {
+  fg::testing::TempFolder dir;
+  std::filesystem::create_directories(dir / "meshes");
+  const QString mesh = QString::fromStdString((dir / "meshes" / "face.obj").string());
+  std::ofstream(mesh.toStdString()) << "\n";
+  QStringList asked;
+  view.set_path_chooser([&](const graph::ParamSpec& spec, const QString&, bool folder) {
+    asked.push_back(QString::fromStdString(spec.name) + (folder ? " folder" : ""));
+    return mesh;
+  });
+  std::vector<QUrl> opened;
+  view.set_url_opener([&](const QUrl& url) {
+    opened.push_back(url);
+    return true;
+  });
+  const QPoint on_knobs = header_of(view, scene.node_item(QString("Knobs1")));
+  std::unique_ptr<QMenu> menu(view.context_menu(on_knobs));
+  ASSERT_NE(action(*menu, "Choose File..."), nullptr)
+      << action_texts(*menu).join(", ").toStdString();
+  action(*menu, "Choose File...")->trigger();
+  EXPECT_EQ(asked, QStringList{"file"});
+  const graph::NodeId knobs = doc.graph().id("Knobs1");
+  EXPECT_EQ(doc.graph().param(knobs, "file"), graph::ParamValue(mesh.toStdString()));
+  menu.reset(view.context_menu(on_knobs));
+  action(*menu, "Reveal File")->trigger();
+  ASSERT_EQ(opened.size(), 1u);
+  EXPECT_EQ(opened[0], QUrl::fromLocalFile(QString::fromStdString((dir / "meshes").string())));
+  doc.undo_stack()->undo();
+  EXPECT_EQ(doc.graph().param(knobs, "file"), graph::ParamValue(std::string("in.obj")));
+
+  // An output: its relative path lies under the document's output folder.
+  QString writer;
+  ASSERT_TRUE(doc.add_node("Write", {600, 300}, &writer));
+  ASSERT_TRUE(doc.set_output_folder(QString::fromStdString((dir / "renders").string())));
+  menu.reset(view.context_menu(header_of(view, scene.node_item(writer))));
+  QAction* reveal = action(*menu, "Reveal File");
+  ASSERT_NE(reveal, nullptr);
+  EXPECT_EQ(reveal->toolTip(), QString::fromStdString((dir / "renders" / "number.txt").string()));
+  reveal->trigger();
+  ASSERT_EQ(opened.size(), 2u);
+  EXPECT_EQ(opened[1], QUrl::fromLocalFile(QString::fromStdString((dir / "renders").string())));
+  // Nodes without one have neither.
+  menu.reset(view.context_menu(header_of(view, scene.node_item(QString("Add1")))));
+  EXPECT_EQ(action(*menu, "Choose File"), nullptr);
+  EXPECT_EQ(action(*menu, "Reveal File"), nullptr);
 }
 
 // Files dropped on the canvas become the Load node that reads them, path set, as one undo
