@@ -67,6 +67,32 @@ TEST_F(UiMainWindow, OpensEvaluatesSelectsAndInspects) {
   EXPECT_EQ(window.recent_files().value(0), QFileInfo(preset).absoluteFilePath());
 }
 
+// Inside a group after an evaluation: the inner nodes' badges say cached with their cook times
+// (the group's compute evaluated them), the Performance panel lists them, and selecting one
+// inspects it from the cache.
+TEST_F(UiMainWindow, InsideAGroupTheInnerNodesShowTheirCooks) {
+  MainWindow window(test_registry());
+  ASSERT_TRUE(window.open_preset(preset));
+  QString group;
+  ASSERT_TRUE(window.document()->group({"Number1", "Add1"}, &group));
+  QSignalSpy finished(&window, &MainWindow::evaluation_finished);
+  window.evaluate();
+  ASSERT_TRUE(finished.wait(10000));
+  ASSERT_TRUE(finished[0][0].toBool());
+  ASSERT_TRUE(window.document()->dive(group));
+  ASSERT_NE(window.scene()->node_item(QString("Add1")), nullptr);
+  for (const char* name : {"Number1", "Add1"}) {
+    NodeItem* item = window.scene()->node_item(QString(name));
+    EXPECT_EQ(item->state(), graph::NodeState::Clean) << name;
+    EXPECT_EQ(item->cook().cooks, 1u) << name;
+  }
+  QSignalSpy shown(&window, &MainWindow::inspection_shown);
+  window.select_node("Add1");
+  ASSERT_TRUE(shown.wait(10000));
+  EXPECT_EQ(window.attribute_editor()->node(), "Add1");
+  EXPECT_TRUE(window.document()->view_read_only().isEmpty());
+}
+
 TEST_F(UiMainWindow, ErrorsGoToTheLogPanel) {
   MainWindow window(test_registry());
   EXPECT_FALSE(window.open_preset(QString::fromStdString((dir / "missing.json").string())));
