@@ -45,6 +45,7 @@ void BreadcrumbBar::rebuild() {
     if (level > 0) {
       auto* separator = new QLabel(kSeparator, this);
       layout_->insertWidget(static_cast<int>(parts_.size()), separator);
+      separator->show();  // now, not when the layout next gets to it
       parts_.push_back(separator);
     }
     auto* segment = new QToolButton(this);
@@ -55,6 +56,7 @@ void BreadcrumbBar::rebuild() {
     segment->setToolTip(shown ? QString("the level shown") : "Go up to " + segment->text());
     connect(segment, &QToolButton::clicked, this, [this, level] { document_.go_to_level(level); });
     layout_->insertWidget(static_cast<int>(parts_.size()), segment);
+    segment->show();
     parts_.push_back(segment);
     segments_.push_back(segment);
   }

@@ -419,8 +419,7 @@ TEST_F(UiScene, EditsInsideAGroupAddConnectDeleteAndChangeItsPorts) {
   EXPECT_TRUE(has_output);
   EXPECT_EQ(scene.node_item(group)->outputs().size(), group_node->outputs().size());
   ASSERT_EQ(group_node->inputs().size(), 1u);
-  EXPECT_EQ(doc.graph().source(
-                {doc.graph().id(group.toStdString()), group_node->inputs()[0].name}),
+  EXPECT_EQ(doc.graph().source({doc.graph().id(group.toStdString()), group_node->inputs()[0].name}),
             doc.graph().plug("Number1.out"));  // the wire into the group stays
   for (int i = 0; i < 5; ++i) doc.undo_stack()->undo();
   EXPECT_EQ(doc.graph_at({group.toStdString()}).nodes().size(), inner_nodes);
@@ -440,6 +439,7 @@ TEST_F(UiScene, BreadcrumbShowsTheLevelAndItsSegmentsGoUp) {
             QString::fromUtf8("Root \u203a ") + outer + QString::fromUtf8(" \u203a ") + inner);
   EXPECT_FALSE(bar.read_only_badge()->isVisible());
   ASSERT_EQ(bar.segments().size(), 3u);
+  for (QToolButton* segment : bar.segments()) EXPECT_TRUE(segment->isVisible());
   ASSERT_TRUE(doc.set_param("Number1", "value", 7.0));  // two levels down
   QTest::mouseClick(bar.segments()[1], Qt::LeftButton);
   EXPECT_EQ(doc.view_path(), QStringList{outer});
