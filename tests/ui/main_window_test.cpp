@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <QPlainTextEdit>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTest>
@@ -27,7 +28,11 @@ using ui::testing::test_registry;
 class UiMainWindow : public ::testing::Test {
  protected:
   UiMainWindow() {
-    QStandardPaths::setTestModeEnabled(true);  // recent files go to a test settings file
+    QStandardPaths::setTestModeEnabled(true);  // recent files go to a test settings file,
+    // one per test: CTest runs this file's tests side by side, and each checks its own.
+    QSettings::setDefaultFormat(QSettings::IniFormat);
+    QSettings::setPath(QSettings::IniFormat, QSettings::UserScope,
+                       QString::fromStdString((dir / "settings").string()));
     qputenv("FACEGRAPH_EDITOR_RECOVERY_DIR",
             QByteArray::fromStdString((dir / "recovery").string()));
     // Number1 -> Add1.a -> Slow1 (instant), written as a preset.
@@ -72,7 +77,9 @@ TEST_F(UiMainWindow, OpensEvaluatesSelectsAndInspects) {
 // inspects it from the cache.
 TEST_F(UiMainWindow, InsideAGroupTheInnerNodesShowTheirCooks) {
   MainWindow window(test_registry());
-  ASSERT_TRUE(window.open_preset(preset));
+  // Through the document: the window's recent files (shared by the tests running beside this
+  // one) stay as they are.
+  window.document()->open(preset);
   QString group;
   ASSERT_TRUE(window.document()->group({"Number1", "Add1"}, &group));
   QSignalSpy finished(&window, &MainWindow::evaluation_finished);
