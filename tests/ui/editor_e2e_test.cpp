@@ -4,8 +4,8 @@
 // framebuffer must hold shaded meshes inside their projected bounds, source | target — then
 // Report selected — the per-frame error chart; Compare selected — the Fig. 4 plot must show red
 // problematic points.
-// With FACEGRAPH_SCREENSHOT_DIR set it also writes editor.png and pca_plot.png there (how
-// docs/images/ is made: see docs/images/README.md).
+// With FACEGRAPH_SCREENSHOT_DIR set it also writes editor.png, heat_map.png, pca_plot.png and
+// (diving into groups) group.png there (how docs/images/ is made: see docs/images/README.md).
 #include <gtest/gtest.h>
 
 #include <QBuffer>
@@ -375,6 +375,11 @@ TEST(EditorEndToEnd, DivesIntoGroupsWithTheMouseAndKeys) {
   ASSERT_EQ(doc->view_path(), (QStringList{group, inner}));
   EXPECT_EQ(window.breadcrumb()->text(), root + sep + group + sep + inner);
   EXPECT_NE(scene->node_item(QString("Compare")), nullptr);
+  if (const char* dir = std::getenv("FACEGRAPH_SCREENSHOT_DIR")) {
+    window.select_node("Compare");
+    QTest::qWait(200);  // the attribute editor's new rows are shown by the event loop
+    save_png(window.grab().toImage(), std::filesystem::path(dir) / "group.png");
+  }
   QTest::mouseClick(window.breadcrumb()->segments().front(), Qt::LeftButton);
   EXPECT_TRUE(doc->view_path().isEmpty());
   EXPECT_EQ(scene->selected_names(), QStringList{group});
