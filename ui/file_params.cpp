@@ -42,6 +42,14 @@ std::vector<graph::ParamSpec> file_params(const graph::Node& node) {
   return out;
 }
 
+namespace {
+// The folder a relative value of `spec` lies in: the output folder, or the graph's base folder.
+QString base_folder(const GraphDocument& document, const graph::Graph& graph,
+                    const graph::ParamSpec& spec) {
+  return spec.output_file ? document.output_folder() : QString::fromStdString(graph.base_dir());
+}
+}  // namespace
+
 QString resolved_path(const GraphDocument& document, const graph::Graph& graph, graph::NodeId id,
                       const graph::ParamSpec& spec) {
   const graph::ParamValue value = graph.param(id, spec.name);
@@ -49,10 +57,18 @@ QString resolved_path(const GraphDocument& document, const graph::Graph& graph, 
   if (!text || text->empty()) return {};
   const QString path = QString::fromStdString(*text);
   if (QDir::isAbsolutePath(path)) return QDir::cleanPath(path);
-  const QString base =
-      spec.output_file ? document.output_folder() : QString::fromStdString(graph.base_dir());
+  const QString base = base_folder(document, graph, spec);
   if (base.isEmpty()) return spec.output_file ? QString() : QFileInfo(path).absoluteFilePath();
   return QDir::cleanPath(QDir(base).filePath(path));
+}
+
+QString stored_path(const GraphDocument& document, const graph::Graph& graph,
+                    const graph::ParamSpec& spec, const QString& path) {
+  const QString base = base_folder(document, graph, spec);
+  if (base.isEmpty() || !QDir::isAbsolutePath(path)) return path;
+  const QString relative = QDir(base).relativeFilePath(path);
+  if (relative.startsWith("..") || QDir::isAbsolutePath(relative)) return path;
+  return relative;
 }
 
 QUrl reveal_url(const QString& path) {

@@ -29,6 +29,11 @@ std::vector<graph::ParamSpec> file_params(const graph::Node& node);
 // the value is empty or cannot be placed (a relative output of an untitled document).
 QString resolved_path(const GraphDocument& document, const graph::Graph& graph, graph::NodeId id,
                       const graph::ParamSpec& spec);
+// What a chosen absolute `path` is stored as: relative to the folder resolved_path() would
+// resolve it against when it lies inside it (so the preset and its outputs can move), else as
+// chosen.
+QString stored_path(const GraphDocument& document, const graph::Graph& graph,
+                    const graph::ParamSpec& spec, const QString& path);
 // The folder "Reveal" opens for `path`: the folder itself when it is one, else the folder the
 // file is (or will be) in.
 QUrl reveal_url(const QString& path);

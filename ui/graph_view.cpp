@@ -278,7 +278,9 @@ void GraphView::add_file_actions(QMenu* menu, const QString& node) {
     const QString path = resolved_path(document, g, id, spec);
     const auto choose = [this, &document, node, param, spec, path](bool folder) {
       const QString chosen = choose_path_(spec, path, folder);
-      if (!chosen.isEmpty()) document.set_param(node, param, chosen.toStdString());
+      if (chosen.isEmpty()) return;
+      const QString stored = stored_path(document, document.view(), spec, chosen);
+      document.set_param(node, param, stored.toStdString());
     };
     menu->addAction("Choose " + what + "...", this, [choose] { choose(false); });
     if (allows_folder(spec))

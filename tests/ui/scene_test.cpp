@@ -524,6 +524,13 @@ TEST_F(UiScene, ChooseAndRevealFileFromANodesMenu) {
   reveal->trigger();
   ASSERT_EQ(opened.size(), 2u);
   EXPECT_EQ(opened[1], QUrl::fromLocalFile(QString::fromStdString((dir / "renders").string())));
+  // A file chosen inside the output folder is stored relative to it (the outputs can move).
+  view.set_path_chooser([&](const graph::ParamSpec&, const QString&, bool) {
+    return QString::fromStdString((dir / "renders" / "shots" / "n.txt").string());
+  });
+  action(*menu, "Choose File...")->trigger();
+  EXPECT_EQ(doc.graph().param(doc.graph().id(writer.toStdString()), "path"),
+            graph::ParamValue(std::string("shots/n.txt")));
   // Nodes without one have neither.
   menu.reset(view.context_menu(header_of(view, scene.node_item(QString("Add1")))));
   EXPECT_EQ(action(*menu, "Choose File"), nullptr);
