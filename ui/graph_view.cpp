@@ -4,6 +4,7 @@
 #include <QApplication>
 #include <QClipboard>
 #include <QContextMenuEvent>
+#include <QDesktopServices>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileInfo>
@@ -20,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "graph/builtin_nodes.hpp"
 #include "ui/file_drop.hpp"
 #include "ui/graph_document.hpp"
 #include "ui/graph_scene.hpp"
@@ -56,6 +58,10 @@ GraphView::GraphView(GraphScene* scene, QWidget* parent)
   group_ = make_action("Group Selection", QKeySequence(Qt::CTRL | Qt::Key_G));
   frame_selected_ = make_action("Frame Selected", QKeySequence(Qt::Key_F));
   frame_all_ = make_action("Frame All", QKeySequence(Qt::Key_A));
+  dive_ = make_action("Dive In", QKeySequence(Qt::Key_I));
+  up_ = make_action("Up One Level", QKeySequence(Qt::Key_U));  // and Esc, see event()
+  choose_path_ = choose_path_with_dialog;
+  open_url_ = [](const QUrl& url) { return QDesktopServices::openUrl(url); };
   connect(delete_, &QAction::triggered, scene_, &GraphScene::delete_selection);
   connect(duplicate_, &QAction::triggered, scene_, &GraphScene::duplicate_selection);
   connect(copy_, &QAction::triggered, scene_, &GraphScene::copy_selection);
@@ -65,6 +71,9 @@ GraphView::GraphView(GraphScene* scene, QWidget* parent)
   connect(group_, &QAction::triggered, scene_, &GraphScene::group_selection);
   connect(frame_selected_, &QAction::triggered, this, &GraphView::frame_selected);
   connect(frame_all_, &QAction::triggered, this, &GraphView::frame_all);
+  connect(dive_, &QAction::triggered, this, &GraphView::dive_into_selection);
+  connect(up_, &QAction::triggered, this, [this] { scene_->document().go_up(); });
+  connect(&scene_->document(), &GraphDocument::view_changed, this, &GraphView::level_changed);
   connect(search_, &NodeSearch::type_chosen, this, [this](const QString& type) {
     QString created;
     if (scene_->document().add_node(type, search_at_, &created)) scene_->select_nodes({created});
@@ -151,6 +160,16 @@ void GraphView::open_node_search(QPoint view_pos) {
 }
 
 bool GraphView::event(QEvent* event) {
+  // Inside a group Esc goes up a level: taken before the window's shortcuts (Evaluate > Cancel,
+  // still in its menu and beside the progress bar).
+  const bool key = event->type() == QEvent::KeyPress || event->type() == QEvent::ShortcutOverride;
+  if (key && static_cast<QKeyEvent*>(event)->key() == Qt::Key_Escape &&
+      static_cast<QKeyEvent*>(event)->modifiers() == Qt::NoModifier &&
+      !scene_->document().view_path().isEmpty()) {
+    event->accept();
+    if (event->type() == QEvent::KeyPress) scene_->document().go_up();
+    return true;
+  }
   if (event->type() == QEvent::KeyPress && static_cast<QKeyEvent*>(event)->key() == Qt::Key_Tab) {
     const QPoint local = mapFromGlobal(QCursor::pos());
     open_node_search(rect().contains(local) ? local : viewport()->rect().center());
@@ -200,6 +219,81 @@ void GraphView::mouseReleaseEvent(QMouseEvent* event) {
   QGraphicsView::mouseReleaseEvent(event);
 }
 
+void GraphView::mouseDoubleClickEvent(QMouseEvent* event) {
+  QGraphicsItem* item = itemAt(event->pos());
+  while (item && item->type() != NodeItem::Type) item = item->parentItem();
+  if (item && event->button() == Qt::LeftButton) {
+    scene_->select_nodes({static_cast<NodeItem*>(item)->name()});
+    if (dive_into_selection()) {
+      event->accept();
+      return;
+    }
+  }
+  QGraphicsView::mouseDoubleClickEvent(event);
+}
+
+bool GraphView::dive_into_selection() {
+  const QStringList names = scene_->selected_names();
+  if (names.size() != 1) return false;
+  const graph::Graph& g = scene_->document().view();
+  if (!dynamic_cast<const graph::GroupNode*>(g.node(g.id(names[0].toStdString())).get()))
+    return false;
+  return scene_->document().dive(names[0]);
+}
+
+void GraphView::level_changed() {
+  const QStringList path = scene_->document().view_path();
+  if (path == shown_path_) return;
+  const auto depth = static_cast<std::size_t>(path.size());
+  const bool deeper = path.size() > shown_path_.size() &&
+                      path.mid(0, static_cast<int>(shown_path_.size())) == shown_path_;
+  if (deeper) {
+    for (std::size_t d = level_views_.size(); d < depth; ++d)
+      level_views_.emplace_back(transform(), mapToScene(viewport()->rect().center()));
+    frame_for_reading();
+  } else if (depth < level_views_.size()) {
+    // Back up: the view as it was there, with the group just left selected.
+    reframe_on_resize_ = false;
+    setTransform(level_views_[depth].first);
+    centerOn(level_views_[depth].second);
+    level_views_.resize(depth);
+    scene_->select_nodes({shown_path_[static_cast<int>(depth)]});
+  } else {
+    level_views_.resize(depth);
+    frame_for_reading();
+  }
+  shown_path_ = path;
+}
+
+void GraphView::add_file_actions(QMenu* menu, const QString& node) {
+  GraphDocument& document = scene_->document();
+  const graph::Graph& g = document.view();
+  const graph::NodeId id = g.id(node.toStdString());
+  const std::vector<graph::ParamSpec> params = file_params(*g.node(id));
+  if (params.empty()) return;
+  menu->addSeparator();
+  for (const graph::ParamSpec& spec : params) {
+    const QString param = QString::fromStdString(spec.name);
+    const QString what = params.size() == 1 ? QString("File") : "File (" + param + ")";
+    const QString path = resolved_path(document, g, id, spec);
+    const auto choose = [this, &document, node, param, spec, path](bool folder) {
+      const QString chosen = choose_path_(spec, path, folder);
+      if (chosen.isEmpty()) return;
+      const QString stored = stored_path(document, document.view(), spec, chosen);
+      document.set_param(node, param, stored.toStdString());
+    };
+    menu->addAction("Choose " + what + "...", this, [choose] { choose(false); });
+    if (allows_folder(spec))
+      menu->addAction("Choose Folder (" + param + ")...", this, [choose] { choose(true); });
+    QAction* reveal = menu->addAction("Reveal " + what, this, [this, path] {
+      if (!open_url_(reveal_url(path)))
+        emit scene_->document().edit_failed("cannot open the folder of '" + path + "'");
+    });
+    reveal->setEnabled(!path.isEmpty());
+    reveal->setToolTip(path);
+  }
+}
+
 void GraphView::drawBackground(QPainter* painter, const QRectF& rect) {
   QGraphicsView::drawBackground(painter, rect);
   if (zoom_level() < 0.35) return;  // a grid too fine to see only costs time
@@ -240,8 +334,14 @@ QMenu* GraphView::context_menu(QPoint view_pos) {
   if (item) {
     auto* node = static_cast<NodeItem*>(item);
     if (!node->isSelected()) scene_->select_nodes({node->name()});
+    const graph::Graph& g = document.view();
+    if (dynamic_cast<const graph::GroupNode*>(g.node(node->id()).get())) {
+      menu->addAction(dive_);
+      menu->addSeparator();
+    }
     for (QAction* a : {delete_, bypass_, duplicate_, copy_}) menu->addAction(a);
     if (scene_->selected_names().size() > 1) menu->addAction(group_);
+    add_file_actions(menu, node->name());
     menu->addSeparator();
     menu->addAction(frame_selected_);
     return menu;
@@ -251,6 +351,7 @@ QMenu* GraphView::context_menu(QPoint view_pos) {
                   [this, at] { scene_->paste(QApplication::clipboard()->text(), at); });
   menu->addSeparator();
   menu->addAction(frame_all_);
+  if (!document.view_path().isEmpty()) menu->addAction(up_);
   return menu;
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <QPlainTextEdit>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTest>
@@ -27,7 +28,11 @@ using ui::testing::test_registry;
 class UiMainWindow : public ::testing::Test {
  protected:
   UiMainWindow() {
-    QStandardPaths::setTestModeEnabled(true);  // recent files go to a test settings file
+    QStandardPaths::setTestModeEnabled(true);  // recent files go to a test settings file,
+    // one per test: CTest runs this file's tests side by side, and each checks its own.
+    QSettings::setDefaultFormat(QSettings::IniFormat);
+    QSettings::setPath(QSettings::IniFormat, QSettings::UserScope,
+                       QString::fromStdString((dir / "settings").string()));
     qputenv("FACEGRAPH_EDITOR_RECOVERY_DIR",
             QByteArray::fromStdString((dir / "recovery").string()));
     // Number1 -> Add1.a -> Slow1 (instant), written as a preset.
@@ -65,6 +70,34 @@ TEST_F(UiMainWindow, OpensEvaluatesSelectsAndInspects) {
   EXPECT_EQ(window.scene()->selected_names(), QStringList{"Add1"});
   EXPECT_EQ(window.attribute_editor()->node(), "Add1");
   EXPECT_EQ(window.recent_files().value(0), QFileInfo(preset).absoluteFilePath());
+}
+
+// Inside a group after an evaluation: the inner nodes' badges say cached with their cook times
+// (the group's compute evaluated them), the Performance panel lists them, and selecting one
+// inspects it from the cache.
+TEST_F(UiMainWindow, InsideAGroupTheInnerNodesShowTheirCooks) {
+  MainWindow window(test_registry());
+  // Through the document: the window's recent files (shared by the tests running beside this
+  // one) stay as they are.
+  window.document()->open(preset);
+  QString group;
+  ASSERT_TRUE(window.document()->group({"Number1", "Add1"}, &group));
+  QSignalSpy finished(&window, &MainWindow::evaluation_finished);
+  window.evaluate();
+  ASSERT_TRUE(finished.wait(10000));
+  ASSERT_TRUE(finished[0][0].toBool());
+  ASSERT_TRUE(window.document()->dive(group));
+  ASSERT_NE(window.scene()->node_item(QString("Add1")), nullptr);
+  for (const char* name : {"Number1", "Add1"}) {
+    NodeItem* item = window.scene()->node_item(QString(name));
+    EXPECT_EQ(item->state(), graph::NodeState::Clean) << name;
+    EXPECT_EQ(item->cook().cooks, 1u) << name;
+  }
+  QSignalSpy shown(&window, &MainWindow::inspection_shown);
+  window.select_node("Add1");
+  ASSERT_TRUE(shown.wait(10000));
+  EXPECT_EQ(window.attribute_editor()->node(), "Add1");
+  EXPECT_TRUE(window.document()->view_read_only().isEmpty());
 }
 
 TEST_F(UiMainWindow, ErrorsGoToTheLogPanel) {
