@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <random>
@@ -56,6 +57,40 @@ TEST(ParseDouble, EqualsFromCharsBitForBit) {
       }
     }
     expect_same_as_from_chars(buf);
+  }
+}
+
+// 16 to 19 significant digits (past Clinger's 2^53, the extended-precision path) and exponents
+// around its ±27 limit, bit for bit; and decimals exactly halfway between two doubles, which that
+// path hands to from_chars (2^53 + odd, scaled by powers of ten it can still hold exactly).
+TEST(ParseDouble, LongSignificandsAndHalfwayCasesEqualFromChars) {
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<std::uint64_t> significand(1, 9999999999999999999ull);
+  std::uniform_int_distribution<int> exponent(-32, 32), precision(16, 19);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  char buf[80];
+  for (int i = 0; i < 300000; ++i) {
+    switch (i % 3) {
+      case 0:
+        std::snprintf(buf, sizeof buf, "%llue%d", static_cast<unsigned long long>(significand(rng)),
+                      exponent(rng));
+        break;
+      case 1:
+        std::snprintf(buf, sizeof buf, "%.*g", precision(rng),
+                      unit(rng) * std::pow(10.0, exponent(rng) / 2));
+        break;
+      default:
+        std::snprintf(buf, sizeof buf, "%.*e", precision(rng) - 1,
+                      unit(rng) * std::pow(10.0, exponent(rng) / 2));
+    }
+    expect_same_as_from_chars(buf);
+  }
+  for (std::uint64_t odd = 1; odd < 2000000; odd += 2 * 997) {
+    const std::uint64_t halfway = (std::uint64_t{1} << 53) + odd;
+    for (const char* suffix : {"", "0", "00", "e3", "e-5", "e-20"}) {
+      std::snprintf(buf, sizeof buf, "%llu%s", static_cast<unsigned long long>(halfway), suffix);
+      expect_same_as_from_chars(buf);
+    }
   }
 }
 
