@@ -116,7 +116,7 @@ Animation read_obj_sequence(const fs::path& pattern_or_folder, double fps) {
   animation.fps = fps;
   animation.frames.resize(files.size());
   tbb::parallel_for(size_t{0}, files.size(),
-                    [&](size_t i) { animation.frames[i] = read_obj(files[i].path).V; });
+                    [&](size_t i) { animation.frames[i] = read_obj_positions(files[i].path); });
   for (size_t i = 0; i < files.size(); ++i) {
     animation.frame_numbers.push_back(files[i].frame);
     if (animation.frames[i].rows() != animation.frames[0].rows()) {

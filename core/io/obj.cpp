@@ -15,6 +15,22 @@ bool is_blank(char c) {
   return c == ' ' || c == '\t' || c == '\r';
 }
 
+// A face corner's vertex index, [first, last): up to 9 plain digits read here (what writers
+// emit), anything else (a sign, more digits) by parse_int.
+bool parse_index(const char* first, const char* last, int& value) {
+  if (first == last || last - first > 9)
+    return parse_int(std::string_view(first, last - first), value);
+  int v = 0;
+  for (const char* q = first; q < last; ++q) {
+    const unsigned d = static_cast<unsigned>(*q - '0');
+    if (d >= 10u)
+      return parse_int(std::string_view(first, static_cast<size_t>(last - first)), value);
+    v = 10 * v + static_cast<int>(d);
+  }
+  value = v;
+  return true;
+}
+
 // One pass over the text: positions parsed correctly rounded with from_chars (so max_digits10
 // text round-trips), faces as written (a corner's vertex index is the number before its first
 // '/'; negative indices count back from the vertices read so far), and the line of every face so
@@ -85,7 +101,7 @@ void scan_obj_text(std::string_view text, const std::filesystem::path& path, Obj
         while (digits_end < end && *digits_end != '/' && !is_blank(*digits_end) &&
                *digits_end != '\n')
           ++digits_end;
-        if (!parse_int(std::string_view(p, static_cast<size_t>(digits_end - p)), raw) || raw == 0) {
+        if (!parse_index(p, digits_end, raw) || raw == 0) {
           throw InputError(file_line(path, line_number) +
                            ": unparsable face (a vertex index is 0 or not a number)");
         }
@@ -107,8 +123,6 @@ void scan_obj_text(std::string_view text, const std::filesystem::path& path, Obj
   }
 }
 
-}  // namespace
-
 // The text and the scan of the last file this thread read, kept for the next one: the memory a
 // read takes is then only the mesh's own, where fresh buffers every time cost more in page faults
 // than the parsing itself (an ICT frame: 4.7 ms against 0.75 ms). Buffers past kKeptBytes are
@@ -121,9 +135,12 @@ struct ObjScratch {
     if (text.capacity() > kKeptBytes) *this = ObjScratch{};
   }
 };
+thread_local ObjScratch scratch;
 
-Mesh read_obj(const std::filesystem::path& path) {
-  thread_local ObjScratch scratch;
+// Reads and checks `path` into this thread's scratch (read_obj's checks) and returns what
+// `build` makes of the scan, whose corners are then 0-based, and the vertex count.
+template <class Build>
+auto read_checked(const std::filesystem::path& path, Build build) {
   struct Release {
     ~Release() { scratch.release_if_large(); }
   } release;
@@ -151,12 +168,27 @@ Mesh read_obj(const std::filesystem::path& path) {
       }
       scan.corners[corner] = v;
     }
+  return build(static_cast<const ObjScan&>(scan), vertex_count);
+}
 
-  Mesh mesh;
-  mesh.V = Eigen::Map<const Positions>(scan.coordinates.data(), vertex_count, 3);
-  mesh.face_sizes = scan.face_sizes;
-  mesh.face_vertices = scan.corners;
-  return mesh;
+Positions positions_of(const ObjScan& scan, int vertex_count) {
+  return Eigen::Map<const Positions>(scan.coordinates.data(), vertex_count, 3);
+}
+
+}  // namespace
+
+Mesh read_obj(const std::filesystem::path& path) {
+  return read_checked(path, [](const ObjScan& scan, int vertex_count) {
+    Mesh mesh;
+    mesh.V = positions_of(scan, vertex_count);
+    mesh.face_sizes = scan.face_sizes;
+    mesh.face_vertices = scan.corners;
+    return mesh;
+  });
+}
+
+Positions read_obj_positions(const std::filesystem::path& path) {
+  return read_checked(path, positions_of);
 }
 
 std::string obj_text(const Mesh& mesh) {

@@ -14,6 +14,9 @@ namespace fg {
 // where there is one) on a missing or unparsable file, an empty mesh, a face index out of range
 // or a NaN/inf coordinate.
 Mesh read_obj(const std::filesystem::path& path);
+// The positions of read_obj(path) alone, after the same checks (faces are read and checked but
+// not kept): what a frame of an OBJ sequence needs.
+Positions read_obj_positions(const std::filesystem::path& path);
 
 // The OBJ text of `mesh`: every coordinate in the shortest form that reads back exactly (at most
 // max_digits10 significant digits), faces 1-based.
