@@ -5,6 +5,8 @@
 #include <map>
 #include <set>
 
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
@@ -14,6 +16,7 @@
 #include "core/error.hpp"
 #include "core/error_stats.hpp"
 #include "core/head_stabilisation.hpp"
+#include "core/huge_pages.hpp"
 #include "core/limit_marker_error.hpp"
 #include "core/marker_basis.hpp"
 #include "core/marker_validation.hpp"
@@ -740,11 +743,13 @@ DenseSource dense_source(const ProportionMatch& m, const Rig& target, const Rig&
   const Eigen::Index rows = 3 * static_cast<Eigen::Index>(target.num_vertices());
   const int F = m.num_frames();
   out.D.resize(rows, F);
-  for (int f = 0; f < F; ++f) {
-    const Positions sampled = out.correspondence.interpolate(
-        m.source->frames[static_cast<size_t>(f)] - m.source_points.neutral_mesh);
-    out.D.col(f) = Eigen::Map<const Eigen::VectorXd>(sampled.data(), rows);
-  }
+  // Each column written in place, frames in parallel, into huge pages: no per-frame temporaries
+  // (fresh memory costs a page fault per 4 KB page, more than the interpolation).
+  advise_huge_pages(out.D.data(), static_cast<size_t>(out.D.size()) * sizeof(double));
+  tbb::parallel_for(0, F, [&](int f) {
+    out.correspondence.interpolate_difference(m.source->frames[static_cast<size_t>(f)],
+                                              m.source_points.neutral_mesh, out.D.col(f).data());
+  });
   return out;
 }
 

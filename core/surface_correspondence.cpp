@@ -148,14 +148,31 @@ class TriangleGrid {
   std::vector<std::vector<int>> cells_;
 };
 
+namespace {
+
+// Row q of the interpolation of value(v, d) (source vertex v, coordinate d) into out[3q, 3q+3).
+template <class Value>
+void interpolate_rows(const SurfaceCorrespondence& c, const Value& value, double* out) {
+  for (int q = 0; q < c.size(); ++q)
+    for (int d = 0; d < 3; ++d)
+      out[3 * q + d] = c.barycentric(q, 0) * value(c.corners(q, 0), d) +
+                       c.barycentric(q, 1) * value(c.corners(q, 1), d) +
+                       c.barycentric(q, 2) * value(c.corners(q, 2), d);
+}
+
+}  // namespace
+
 Positions SurfaceCorrespondence::interpolate(const Positions& source_values) const {
   Positions out(size(), 3);
-  for (int q = 0; q < size(); ++q) {
-    out.row(q) = barycentric(q, 0) * source_values.row(corners(q, 0)) +
-                 barycentric(q, 1) * source_values.row(corners(q, 1)) +
-                 barycentric(q, 2) * source_values.row(corners(q, 2));
-  }
+  interpolate_rows(
+      *this, [&](int v, int d) { return source_values(v, d); }, out.data());
   return out;
+}
+
+void SurfaceCorrespondence::interpolate_difference(const Positions& values, const Positions& minus,
+                                                   double* out) const {
+  interpolate_rows(
+      *this, [&](int v, int d) { return values(v, d) - minus(v, d); }, out);
 }
 
 SurfaceCorrespondence identity_correspondence(int num_vertices) {

@@ -19,6 +19,9 @@ struct SurfaceCorrespondence {
   int size() const { return static_cast<int>(corners.rows()); }
   // Per-vertex source values (#Vs×3, e.g. frame − neutral) sampled at the #Q points → #Q×3.
   Positions interpolate(const Positions& source_values) const;
+  // interpolate(values − minus), bit for bit, written to out (#Q×3 row-major: 3·#Q doubles)
+  // without the difference or the result as temporaries.
+  void interpolate_difference(const Positions& values, const Positions& minus, double* out) const;
 };
 
 // Vertex q ↔ source vertex q, for `num_vertices` vertices.
