@@ -1,5 +1,6 @@
 // Reading and writing faces: the ICT neutral (9409 vertices, 9230 quads) and its 57-shape rig
-// from 58 OBJs, and the same rig as a .glb. Needs ../shared/data/ict-face (skips otherwise).
+// from 58 OBJs, and the same rig as a .glb (these need ../shared/data/ict-face and skip
+// otherwise); OBJ sequences of the ICT face and of the procedural sample.
 //
 //   bench_io                          all timings
 //   bench_io --benchmark_filter=Rig   the rig loads only
@@ -12,6 +13,7 @@
 #include "core/io/gltf.hpp"
 #include "core/io/obj.hpp"
 #include "core/io/rig.hpp"
+#include "samples/sample_case.hpp"
 
 namespace {
 
@@ -73,9 +75,21 @@ void BM_ReadIctRigGlb(benchmark::State& state) {
 }
 BENCHMARK(BM_ReadIctRigGlb)->Unit(benchmark::kMillisecond);
 
+// Reads the OBJ sequence in `folder` as a shot is read, on state.range(0) TBB threads; bytes per
+// second counts the files' bytes.
+void time_sequence(benchmark::State& state, const fs::path& folder) {
+  std::int64_t bytes = 0;
+  for (const auto& entry : fs::directory_iterator(folder))
+    bytes += static_cast<std::int64_t>(entry.file_size());
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                              static_cast<size_t>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(fg::read_obj_sequence(folder));
+  state.SetBytesProcessed(state.iterations() * bytes);
+}
+
 // An OBJ sequence as a shot is read (issue 18's goal: ≥ 600 MB/s on 2 cores, page cache warm):
-// 120 frames of the ICT face, each the neutral plus one of its expressions (about 55 MB), on
-// `threads` TBB threads; bytes per second counts the files' bytes.
+// 120 frames of the ICT face, each the neutral plus one of its expressions (about 55 MB; the
+// ICT's numbers have about 6 digits).
 void BM_ReadIctObjSequence(benchmark::State& state) {
   if (!have_ict(state)) return;
   const fs::path folder = scratch("sequence");
@@ -93,15 +107,27 @@ void BM_ReadIctObjSequence(benchmark::State& state) {
     fg::write_obj_sequence(folder, rig.neutral, shot);
     written = true;
   }
-  std::int64_t bytes = 0;
-  for (const auto& entry : fs::directory_iterator(folder))
-    bytes += static_cast<std::int64_t>(entry.file_size());
-  tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
-                              static_cast<size_t>(state.range(0)));
-  for (auto _ : state) benchmark::DoNotOptimize(fg::read_obj_sequence(folder));
-  state.SetBytesProcessed(state.iterations() * bytes);
+  time_sequence(state, folder);
 }
 BENCHMARK(BM_ReadIctObjSequence)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The procedural sample's source frames as `facegraph sample` writes them (9132 vertices, 120
+// of the frames of `--frames 1000`'s animation, about 84 MB): computed coordinates written
+// shortest round-trip, 16–17 significant digits, the text `facegraph retarget` reads.
+void BM_ReadSampleObjSequence(benchmark::State& state) {
+  const fs::path folder = scratch("sample-sequence");
+  static bool written = false;
+  if (!written) {
+    fg::samples::SampleOptions options;
+    options.frames = 120;
+    const fg::samples::SampleCase sample = fg::samples::make_sample_case(options);
+    fs::remove_all(folder);
+    fg::write_obj_sequence(folder, sample.grid.topology, sample.source);
+    written = true;
+  }
+  time_sequence(state, folder);
+}
+BENCHMARK(BM_ReadSampleObjSequence)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

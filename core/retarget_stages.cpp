@@ -15,8 +15,8 @@
 #include "core/dense_expression_residual.hpp"
 #include "core/error.hpp"
 #include "core/error_stats.hpp"
+#include "core/fresh_memory.hpp"
 #include "core/head_stabilisation.hpp"
-#include "core/huge_pages.hpp"
 #include "core/limit_marker_error.hpp"
 #include "core/marker_basis.hpp"
 #include "core/marker_validation.hpp"
@@ -743,9 +743,10 @@ DenseSource dense_source(const ProportionMatch& m, const Rig& target, const Rig&
   const Eigen::Index rows = 3 * static_cast<Eigen::Index>(target.num_vertices());
   const int F = m.num_frames();
   out.D.resize(rows, F);
-  // Each column written in place, frames in parallel, into huge pages: no per-frame temporaries
-  // (fresh memory costs a page fault per 4 KB page, more than the interpolation).
-  advise_huge_pages(out.D.data(), static_cast<size_t>(out.D.size()) * sizeof(double));
+  // Each column written in place, frames in parallel, into memory made resident at once: no
+  // per-frame temporaries (fresh memory costs a page fault per 4 KB page, more than the
+  // interpolation).
+  prepare_fresh_memory(out.D.data(), static_cast<size_t>(out.D.size()) * sizeof(double));
   tbb::parallel_for(0, F, [&](int f) {
     out.correspondence.interpolate_difference(m.source->frames[static_cast<size_t>(f)],
                                               m.source_points.neutral_mesh, out.D.col(f).data());
@@ -1007,7 +1008,7 @@ std::vector<FrameReport> frame_reports(const ProportionMatch& m,
     for (const ProblematicFrame& p : space.problematic)
       flagged[static_cast<size_t>(p.frame)].push_back(space.region);
   std::vector<FrameReport> frames(static_cast<size_t>(F));
-  for (int f = 0; f < F; ++f) {
+  tbb::parallel_for(0, F, [&](int f) {  // frames are independent: the same on any thread count
     FrameReport& fr = frames[static_cast<size_t>(f)];
     fr.frame_number = m.frame_numbers()[static_cast<size_t>(f)];
     const std::vector<int> observed = observed_markers(m, f);
@@ -1022,7 +1023,7 @@ std::vector<FrameReport> frame_reports(const ProportionMatch& m,
       fr.surface_final =
           point_error_stats(target.evaluate(W_final.row(f).transpose()) - true_frame);
     }
-  }
+  });
   return frames;
 }
 

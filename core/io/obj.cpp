@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "core/error.hpp"
+#include "core/fresh_memory.hpp"
 #include "core/io/atomic_file.hpp"
 #include "core/io/text.hpp"
 
@@ -172,7 +173,11 @@ auto read_checked(const std::filesystem::path& path, Build build) {
 }
 
 Positions positions_of(const ObjScan& scan, int vertex_count) {
-  return Eigen::Map<const Positions>(scan.coordinates.data(), vertex_count, 3);
+  Positions V(vertex_count, 3);
+  const size_t bytes = static_cast<size_t>(V.size()) * sizeof(double);
+  prepare_fresh_memory(V.data(), bytes);  // a frame is kept: its pages are fresh
+  std::memcpy(V.data(), scan.coordinates.data(), bytes);
+  return V;
 }
 
 }  // namespace
