@@ -16,20 +16,24 @@ bool is_blank(char c) {
   return c == ' ' || c == '\t' || c == '\r';
 }
 
-// A face corner's vertex index, [first, last): up to 9 plain digits read here (what writers
-// emit), anything else (a sign, more digits) by parse_int.
-bool parse_index(const char* first, const char* last, int& value) {
-  if (first == last || last - first > 9)
-    return parse_int(std::string_view(first, last - first), value);
-  int v = 0;
-  for (const char* q = first; q < last; ++q) {
-    const unsigned d = static_cast<unsigned>(*q - '0');
-    if (d >= 10u)
-      return parse_int(std::string_view(first, static_cast<size_t>(last - first)), value);
-    v = 10 * v + static_cast<int>(d);
+// The vertex index of the face corner at p (v, v/vt, v//vn or v/vt/vn: the number before the
+// first '/'), read in one pass where it is up to 9 plain digits (what writers emit) and by
+// parse_int otherwise (a sign, more digits). Returns where the number ends, or null if it is none.
+const char* read_corner(const char* p, const char* end, int& raw) {
+  auto ends_number = [&](const char* q) {
+    return q == end || *q == '/' || is_blank(*q) || *q == '\n';
+  };
+  const char* q = p;
+  int value = 0;
+  for (; q < end && q - p < 9 && static_cast<unsigned>(*q - '0') < 10u; ++q)
+    value = 10 * value + (*q - '0');
+  if (q > p && ends_number(q)) {
+    raw = value;
+    return q;
   }
-  value = v;
-  return true;
+  q = p;
+  while (!ends_number(q)) ++q;
+  return parse_int(std::string_view(p, static_cast<size_t>(q - p)), raw) ? q : nullptr;
 }
 
 // One pass over the text: positions parsed correctly rounded with from_chars (so max_digits10
@@ -98,11 +102,8 @@ void scan_obj_text(std::string_view text, const std::filesystem::path& path, Obj
       for (p = skip_blanks(p + 2); !at_line_end(p); p = skip_blanks(p), ++corners) {
         // v, v/vt, v//vn or v/vt/vn: the vertex index is the number before the first '/'.
         int raw = 0;
-        const char* digits_end = p;
-        while (digits_end < end && *digits_end != '/' && !is_blank(*digits_end) &&
-               *digits_end != '\n')
-          ++digits_end;
-        if (!parse_index(p, digits_end, raw) || raw == 0) {
+        const char* digits_end = read_corner(p, end, raw);
+        if (!digits_end || raw == 0) {
           throw InputError(file_line(path, line_number) +
                            ": unparsable face (a vertex index is 0 or not a number)");
         }
