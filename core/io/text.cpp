@@ -112,10 +112,12 @@ bool extended(const Decimal& d, double& value) {
                                               1e14L, 1e15L, 1e16L, 1e17L, 1e18L, 1e19L, 1e20L,
                                               1e21L, 1e22L, 1e23L, 1e24L, 1e25L, 1e26L, 1e27L};
     // Whether long double arithmetic really keeps 64 bits here (valgrind, for one, emulates it
-    // in 53): 2^63 + 1 must survive the conversion. Checked once.
+    // in 53; an x87 precision control set to 24 bits would round each operation short): 2^63 + 1
+    // must survive a conversion and a rounded multiplication. Checked once.
     static const bool full_precision = [] {
       volatile std::uint64_t probe = (std::uint64_t{1} << 63) + 1;
-      return static_cast<long double>(probe) - 9223372036854775808.0L == 1.0L;
+      volatile long double one = 1.0L;
+      return static_cast<long double>(probe) * one - 9223372036854775808.0L == 1.0L;
     }();
     if (!full_precision || d.m == 0 || d.exponent < -27 || d.exponent > 27) return false;
     const long double m = static_cast<long double>(d.m);
