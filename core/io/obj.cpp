@@ -119,8 +119,10 @@ void scan_obj_text(std::string_view text, const std::filesystem::path& path, Obj
       scan.face_sizes.push_back(corners);
       scan.vertices_before.push_back(static_cast<int>(scan.coordinates.size() / 3));
     }
-    // The rest of the line (other statements, comments) is skipped.
-    const void* newline = std::memchr(p, '\n', static_cast<size_t>(end - p));
+    // The rest of the line (other statements, comments) is skipped; a v or f line's parse
+    // stopped at its end, where no search is needed.
+    const void* newline =
+        p < end && *p == '\n' ? p : std::memchr(p, '\n', static_cast<size_t>(end - p));
     p = newline ? static_cast<const char*>(newline) + 1 : end;
   }
 }
