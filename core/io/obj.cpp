@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "core/error.hpp"
+#include "core/fresh_memory.hpp"
 #include "core/io/atomic_file.hpp"
 #include "core/io/text.hpp"
 
@@ -13,6 +14,26 @@ namespace {
 
 bool is_blank(char c) {
   return c == ' ' || c == '\t' || c == '\r';
+}
+
+// The vertex index of the face corner at p (v, v/vt, v//vn or v/vt/vn: the number before the
+// first '/'), read in one pass where it is up to 9 plain digits (what writers emit) and by
+// parse_int otherwise (a sign, more digits). Returns where the number ends, or null if it is none.
+const char* read_corner(const char* p, const char* end, int& raw) {
+  auto ends_number = [&](const char* q) {
+    return q == end || *q == '/' || is_blank(*q) || *q == '\n';
+  };
+  const char* q = p;
+  int value = 0;
+  for (; q < end && q - p < 9 && static_cast<unsigned>(*q - '0') < 10u; ++q)
+    value = 10 * value + (*q - '0');
+  if (q > p && ends_number(q)) {
+    raw = value;
+    return q;
+  }
+  q = p;
+  while (!ends_number(q)) ++q;
+  return parse_int(std::string_view(p, static_cast<size_t>(q - p)), raw) ? q : nullptr;
 }
 
 // One pass over the text: positions parsed correctly rounded with from_chars (so max_digits10
@@ -81,11 +102,8 @@ void scan_obj_text(std::string_view text, const std::filesystem::path& path, Obj
       for (p = skip_blanks(p + 2); !at_line_end(p); p = skip_blanks(p), ++corners) {
         // v, v/vt, v//vn or v/vt/vn: the vertex index is the number before the first '/'.
         int raw = 0;
-        const char* digits_end = p;
-        while (digits_end < end && *digits_end != '/' && !is_blank(*digits_end) &&
-               *digits_end != '\n')
-          ++digits_end;
-        if (!parse_int(std::string_view(p, static_cast<size_t>(digits_end - p)), raw) || raw == 0) {
+        const char* digits_end = read_corner(p, end, raw);
+        if (!digits_end || raw == 0) {
           throw InputError(file_line(path, line_number) +
                            ": unparsable face (a vertex index is 0 or not a number)");
         }
@@ -101,13 +119,13 @@ void scan_obj_text(std::string_view text, const std::filesystem::path& path, Obj
       scan.face_sizes.push_back(corners);
       scan.vertices_before.push_back(static_cast<int>(scan.coordinates.size() / 3));
     }
-    // The rest of the line (other statements, comments) is skipped.
-    const void* newline = std::memchr(p, '\n', static_cast<size_t>(end - p));
+    // The rest of the line (other statements, comments) is skipped; a v or f line's parse
+    // stopped at its end, where no search is needed.
+    const void* newline =
+        p < end && *p == '\n' ? p : std::memchr(p, '\n', static_cast<size_t>(end - p));
     p = newline ? static_cast<const char*>(newline) + 1 : end;
   }
 }
-
-}  // namespace
 
 // The text and the scan of the last file this thread read, kept for the next one: the memory a
 // read takes is then only the mesh's own, where fresh buffers every time cost more in page faults
@@ -121,9 +139,12 @@ struct ObjScratch {
     if (text.capacity() > kKeptBytes) *this = ObjScratch{};
   }
 };
+thread_local ObjScratch scratch;
 
-Mesh read_obj(const std::filesystem::path& path) {
-  thread_local ObjScratch scratch;
+// Reads and checks `path` into this thread's scratch (read_obj's checks) and returns what
+// `build` makes of the scan, whose corners are then 0-based, and the vertex count.
+template <class Build>
+auto read_checked(const std::filesystem::path& path, Build build) {
   struct Release {
     ~Release() { scratch.release_if_large(); }
   } release;
@@ -151,12 +172,31 @@ Mesh read_obj(const std::filesystem::path& path) {
       }
       scan.corners[corner] = v;
     }
+  return build(static_cast<const ObjScan&>(scan), vertex_count);
+}
 
-  Mesh mesh;
-  mesh.V = Eigen::Map<const Positions>(scan.coordinates.data(), vertex_count, 3);
-  mesh.face_sizes = scan.face_sizes;
-  mesh.face_vertices = scan.corners;
-  return mesh;
+Positions positions_of(const ObjScan& scan, int vertex_count) {
+  Positions V(vertex_count, 3);
+  const size_t bytes = static_cast<size_t>(V.size()) * sizeof(double);
+  prepare_fresh_memory(V.data(), bytes);  // a frame is kept: its pages are fresh
+  std::memcpy(V.data(), scan.coordinates.data(), bytes);
+  return V;
+}
+
+}  // namespace
+
+Mesh read_obj(const std::filesystem::path& path) {
+  return read_checked(path, [](const ObjScan& scan, int vertex_count) {
+    Mesh mesh;
+    mesh.V = positions_of(scan, vertex_count);
+    mesh.face_sizes = scan.face_sizes;
+    mesh.face_vertices = scan.corners;
+    return mesh;
+  });
+}
+
+Positions read_obj_positions(const std::filesystem::path& path) {
+  return read_checked(path, positions_of);
 }
 
 std::string obj_text(const Mesh& mesh) {
