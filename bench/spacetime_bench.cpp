@@ -16,6 +16,8 @@
 //   causal (ours, L frames)    the same in live mode, latency L frames
 //   expression-aware head fit  the stable markers fitted onto where the rig's expression puts
 //                              them, not onto the neutral (core/head_stabilisation.hpp)
+//   1 s neutral take           the neutral capture as 60 frames (the head swaying), aligned and
+//                              averaged (neutral_capture_markers) instead of one noisy frame
 //   robust spacetime           Huber's penalty on the second differences (iteratively
 //                              reweighted), its scale from the marker noise: events keep their
 //                              curvature (WeightSolveOptions::robust_smoothing)
@@ -44,6 +46,7 @@
 #include "core/bounded_lsq.hpp"
 #include "core/exclusive_lsq.hpp"
 #include "core/head_stabilisation.hpp"
+#include "core/retarget_stages.hpp"
 #include "core/rig_description.hpp"
 #include "core/rigid_fit.hpp"
 #include "core/shape_weights.hpp"
@@ -64,6 +67,8 @@ struct Capture {
   MatrixXd D;                        // #3M×#F marker deltas after head-motion removal
   MatrixXd D_expression;             // the same, head motion removed with the expression
                                      // (core/head_stabilisation.hpp, the solve's rig)
+  MatrixXd D_take;                   // D_expression against a 1 s neutral take (60 noisy frames,
+                                     // the head swaying), aligned and averaged as TPS Match does
   double fps = 60;
 };
 
@@ -121,10 +126,12 @@ Capture make_capture(unsigned seed, double noise_cm) {
   }
   // Nose bridge (27–30) and eye corners (36, 39, 42, 45): the stable markers.
   const std::vector<int> stable = {27, 28, 29, 30, 36, 39, 42, 45};
-  auto deltas = [&](const std::vector<fg::Positions>& steady) {
+  auto deltas = [&](const std::vector<fg::Positions>& steady,
+                    const fg::Positions& rest = fg::Positions()) {
     MatrixXd D(3 * M, static_cast<Eigen::Index>(steady.size()));
     for (size_t f = 0; f < steady.size(); ++f)
-      D.col(static_cast<Eigen::Index>(f)) = interleave(steady[f] - neutral_capture);
+      D.col(static_cast<Eigen::Index>(f)) =
+          interleave(steady[f] - (rest.size() ? rest : neutral_capture));
     return D;
   };
   cap.D = deltas(fg::remove_rigid_motion(frames, neutral_capture, stable));
@@ -133,6 +140,30 @@ Capture make_capture(unsigned seed, double noise_cm) {
                  frames, neutral_capture, stable, {}, cap.B,
                  fg::resolve_shape_relations(cap.rig.description, cap.rig.shape_names), {})
                  .frames);
+  // The neutral as a take: frame 0 the single capture above, 59 more with the head swaying.
+  fg::Animation take;
+  take.kind = fg::Animation::Kind::MarkersOnly;
+  fg::MarkerSet set;
+  for (Eigen::Index m = 0; m < M; ++m) {
+    take.marker_names.push_back("m" + std::to_string(m));
+    set.markers.push_back({"m" + std::to_string(m), -1, take.marker_names.back(), 0, "all"});
+  }
+  for (int f = 0; f < 60; ++f) {
+    fg::RigidTransform sway;
+    sway.rotation =
+        Eigen::AngleAxisd(f ? 2 * deg * std::sin(0.2 * f) : 0.0, Eigen::Vector3d::UnitY())
+            .toRotationMatrix();
+    sway.translation = centre - centre * sway.rotation.transpose() +
+                       Eigen::RowVector3d(f ? 0.1 * std::sin(0.3 * f) : 0.0, 0, 0);
+    take.frames.push_back(f ? noisy(sway.apply(neutral)) : neutral_capture);
+    take.frame_numbers.push_back(f);
+  }
+  const fg::Positions take_neutral = fg::neutral_capture_markers(take, set, "neutral take");
+  cap.D_take = deltas(fg::stabilise_with_expression(
+                          frames, take_neutral, stable, {}, cap.B,
+                          fg::resolve_shape_relations(cap.rig.description, cap.rig.shape_names), {})
+                          .frames,
+                      take_neutral);
   return cap;
 }
 
@@ -320,6 +351,15 @@ void print_table() {
     for (double hz : {3.0, 4.0, 6.0})
       robust_row("robust spacetime %.0f Hz, expression-aware head fit (ours)", hz,
                  cap.D_expression);
+    // The neutral from a 1 s take instead of one frame.
+    rows.push_back(timed("per-frame BVLS, expression-aware head fit, 1 s neutral take",
+                         [&](fg::WeightSolveReport& rep) {
+                           return fg::solve_shape_weights(cap.B, cap.D_take, {}, rel, &rep);
+                         }));
+    spacetime_row("spacetime %.0f Hz, expression-aware head fit, 1 s neutral take (ours)", 6.0,
+                  cap.D_take);
+    robust_row("robust spacetime %.0f Hz, expression-aware head fit, 1 s neutral take (ours)", 4.0,
+               cap.D_take);
     // Gains: jawOpen and the blinks × 1.25 (a TD's exaggeration).
     VectorXd gain = unit;
     for (const char* name : {"jawOpen", "eyeBlink_L", "eyeBlink_R"})

@@ -515,27 +515,104 @@ SourceMarkerOptions source_marker_options(const RetargetOptions& o) {
   return {o.neutral_frame, o.neutral_markers, o.stable_markers, o.expression_stabilisation};
 }
 
+namespace {
+
+// Per frame of `capture` and marker of `markers`: 1 where the capture has data, 0 inside a gap
+// longer than max_gap ("dropped"). #F×#M.
+Eigen::MatrixXi neutral_capture_data(const Animation& capture, const MarkerSet& markers) {
+  const int F = capture.num_frames();
+  Eigen::MatrixXi has = Eigen::MatrixXi::Ones(F, markers.size());
+  for (const MarkerGapFill& fill : capture.gap_fills) {
+    if (fill.method != "dropped") continue;
+    for (int m = 0; m < markers.size(); ++m) {
+      if (markers.markers[static_cast<size_t>(m)].source_marker != fill.marker) continue;
+      for (int f = 0; f < F; ++f)
+        if (fill.first_frame <= capture.frame_numbers[static_cast<size_t>(f)] &&
+            capture.frame_numbers[static_cast<size_t>(f)] <= fill.last_frame)
+          has(f, m) = 0;
+    }
+  }
+  return has;
+}
+
+// The mean of the frames, each rigidly fitted (over the markers it shares with `reference`)
+// onto `reference`; frames that cannot be fitted (fewer than 3 shared markers, collinear ones)
+// are left out. #M×3; a marker without data in any frame kept is NaN.
+Positions aligned_mean(const std::vector<Positions>& frames, const Eigen::MatrixXi& has,
+                       const Positions& reference, const std::vector<char>& reference_has) {
+  const Eigen::Index M = reference.rows();
+  Positions sum = Positions::Zero(M, 3);
+  Eigen::VectorXd count = Eigen::VectorXd::Zero(M);
+  for (size_t f = 0; f < frames.size(); ++f) {
+    std::vector<int> shared;
+    for (Eigen::Index m = 0; m < M; ++m)
+      if (has(static_cast<Eigen::Index>(f), m) && reference_has[static_cast<size_t>(m)])
+        shared.push_back(static_cast<int>(m));
+    Positions from(static_cast<Eigen::Index>(shared.size()), 3), to(from.rows(), 3);
+    for (size_t i = 0; i < shared.size(); ++i) {
+      from.row(static_cast<Eigen::Index>(i)) = frames[f].row(shared[i]);
+      to.row(static_cast<Eigen::Index>(i)) = reference.row(shared[i]);
+    }
+    Positions aligned;
+    try {
+      aligned = fit_rigid(from, to).apply(frames[f]);
+    } catch (const InputError&) {
+      continue;
+    }
+    for (Eigen::Index m = 0; m < M; ++m)
+      if (has(static_cast<Eigen::Index>(f), m)) sum.row(m) += aligned.row(m), count[m] += 1;
+  }
+  for (Eigen::Index m = 0; m < M; ++m)
+    sum.row(m) = count[m] > 0 ? Eigen::RowVector3d(sum.row(m) / count[m])
+                              : Eigen::RowVector3d::Constant(std::nan(""));
+  return sum;
+}
+
+}  // namespace
+
 Positions neutral_capture_markers(const Animation& capture, const MarkerSet& markers,
                                   const std::string& source) {
   if (capture.kind != Animation::Kind::MarkersOnly)
     throw InputError(source + ": a neutral capture must be a marker capture (.csv / .trc)");
   if (capture.frames.empty()) throw InputError(source + ": the neutral capture has no frames");
-  Positions out(markers.size(), 3);
-  for (int m = 0; m < markers.size(); ++m) {
-    const Marker& marker = markers.markers[static_cast<size_t>(m)];
-    const int row = capture.find_marker(marker.source_marker);
-    if (row < 0)
+  std::vector<int> rows;
+  for (const Marker& marker : markers.markers) {
+    rows.push_back(capture.find_marker(marker.source_marker));
+    if (rows.back() < 0)
       throw InputError(source + ": the neutral capture has no marker '" + marker.source_marker +
                        "' (marker '" + marker.name + "' of markers.json)");
-    for (const MarkerGapFill& fill : capture.gap_fills)
-      if (fill.method == "dropped" && fill.marker == marker.source_marker &&
-          fill.first_frame <= capture.frame_numbers[0] &&
-          capture.frame_numbers[0] <= fill.last_frame)
-        throw InputError(source + ": the neutral capture's first frame has no data for marker '" +
-                         marker.source_marker + "' (a gap longer than max_gap)");
-    out.row(m) = capture.frames[0].row(row);
   }
-  return out;
+  const Eigen::MatrixXi has = neutral_capture_data(capture, markers);
+  std::vector<Positions> frames;
+  for (const Positions& frame : capture.frames) {
+    Positions picked(markers.size(), 3);
+    for (int m = 0; m < markers.size(); ++m) picked.row(m) = frame.row(rows[size_t(m)]);
+    frames.push_back(std::move(picked));
+  }
+  for (int m = 0; m < markers.size(); ++m)
+    if (has.col(m).sum() == 0)
+      throw InputError(source + ": the neutral capture has no data for marker '" +
+                       markers.markers[static_cast<size_t>(m)].source_marker +
+                       "' in any frame (gaps longer than max_gap)");
+  if (frames.size() == 1) return frames[0];
+  // A neutral take: its frames, the head moving a little, fitted onto the first one's and then
+  // onto their mean (generalised Procrustes, two passes) and averaged marker by marker. The
+  // noise of each marker falls as 1/√frames; a single frame's noise would be a constant offset
+  // in every solved frame that no smoothing removes.
+  std::vector<char> first(static_cast<size_t>(markers.size()));
+  for (int m = 0; m < markers.size(); ++m) first[size_t(m)] = static_cast<char>(has(0, m));
+  Positions mean = aligned_mean(frames, has, frames[0], first);
+  std::vector<char> all(static_cast<size_t>(markers.size()));
+  for (int m = 0; m < markers.size(); ++m)
+    all[size_t(m)] = static_cast<char>(mean.row(m).allFinite());
+  mean = aligned_mean(frames, has, mean, all);
+  for (int m = 0; m < markers.size(); ++m)
+    if (!mean.row(m).allFinite())
+      throw InputError(source +
+                       ": no frame of the neutral capture could be aligned with data "
+                       "for marker '" +
+                       markers.markers[static_cast<size_t>(m)].source_marker + "'");
+  return mean;
 }
 
 WeightSolveOptions weight_solve_options(const RetargetOptions& o, const ProportionMatch& m) {

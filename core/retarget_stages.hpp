@@ -35,8 +35,10 @@ struct SourceMarkerOptions {
 
 SourceMarkerOptions source_marker_options(const RetargetOptions& options);
 
-// A separate neutral capture of a marker-only source: its first frame, rows in `markers` order
-// (#M×3). `source` names the capture in messages; throws InputError naming a missing marker.
+// A separate neutral capture of a marker-only source, rows in `markers` order (#M×3): a single
+// frame as it is; a take of several frames rigidly aligned (over the markers with data) and
+// averaged marker by marker, leaving out the gaps longer than max_gap. `source` names the capture
+// in messages; throws InputError naming a missing marker, or one without data in any frame.
 Positions neutral_capture_markers(const Animation& capture, const MarkerSet& markers,
                                   const std::string& source);
 

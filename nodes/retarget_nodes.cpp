@@ -63,8 +63,8 @@ class TpsMatch final : public graph::Node {
         .optional = true;
     add_input<Animation>(
         port::neutral_capture,
-        "mocap: a separate neutral capture whose first frame is the neutral (instead of "
-        "frame neutral_frame)")
+        "mocap: a separate neutral capture (instead of frame neutral_frame); a take of several "
+        "frames is rigidly aligned and averaged")
         .optional = true;
     add_output<ProportionMatch>(port::warp,
                                 "the TPS (target neutral → source neutral) and the source at the "

@@ -29,6 +29,6 @@ export FACEGRAPH_CRASH_KILLS="${FACEGRAPH_CRASH_KILLS:-10}"
 # runs with each other (the graph against retarget() for every strategy, dense; one thread against
 # many), 200 s of this stage's test time: each runs code the other tests here run under the
 # sanitizers, and what they add is equality, which a sanitizer does not check.
-equal_runs='NodesPipeline\.(EveryStrategy|Dense)ReproducesCoreRetarget|RunCommand\.ResultsDoNotDependOnThreads'
+equal_runs='NodesPipeline\.(EveryStrategy|DenseGraph)ReproducesCoreRetarget|RunCommand\.ResultsDoNotDependOnThreads'
 ctest --test-dir "$asan" --output-on-failure --parallel "$jobs" -LE 'data|fuzz' \
   -E "_NOT_BUILT\$|$equal_runs"
