@@ -126,20 +126,21 @@ Capture make_capture(unsigned seed, double noise_cm) {
   }
   // Nose bridge (27–30) and eye corners (36, 39, 42, 45): the stable markers.
   const std::vector<int> stable = {27, 28, 29, 30, 36, 39, 42, 45};
-  auto deltas = [&](const std::vector<fg::Positions>& steady,
-                    const fg::Positions& rest = fg::Positions()) {
+  auto deltas = [&](const std::vector<fg::Positions>& steady, const fg::Positions& rest) {
     MatrixXd D(3 * M, static_cast<Eigen::Index>(steady.size()));
     for (size_t f = 0; f < steady.size(); ++f)
-      D.col(static_cast<Eigen::Index>(f)) =
-          interleave(steady[f] - (rest.size() ? rest : neutral_capture));
+      D.col(static_cast<Eigen::Index>(f)) = interleave(steady[f] - rest);
     return D;
   };
-  cap.D = deltas(fg::remove_rigid_motion(frames, neutral_capture, stable));
-  cap.D_expression =
-      deltas(fg::stabilise_with_expression(
-                 frames, neutral_capture, stable, {}, cap.B,
-                 fg::resolve_shape_relations(cap.rig.description, cap.rig.shape_names), {})
-                 .frames);
+  // Head motion removed with the expression, against the neutral `rest`.
+  const fg::ShapeRelations relations =
+      fg::resolve_shape_relations(cap.rig.description, cap.rig.shape_names);
+  auto expression_deltas = [&](const fg::Positions& rest) {
+    return deltas(
+        fg::stabilise_with_expression(frames, rest, stable, {}, cap.B, relations, {}).frames, rest);
+  };
+  cap.D = deltas(fg::remove_rigid_motion(frames, neutral_capture, stable), neutral_capture);
+  cap.D_expression = expression_deltas(neutral_capture);
   // The neutral as a take: frame 0 the single capture above, 59 more with the head swaying.
   fg::Animation take;
   take.kind = fg::Animation::Kind::MarkersOnly;
@@ -158,12 +159,7 @@ Capture make_capture(unsigned seed, double noise_cm) {
     take.frames.push_back(f ? noisy(sway.apply(neutral)) : neutral_capture);
     take.frame_numbers.push_back(f);
   }
-  const fg::Positions take_neutral = fg::neutral_capture_markers(take, set, "neutral take");
-  cap.D_take = deltas(fg::stabilise_with_expression(
-                          frames, take_neutral, stable, {}, cap.B,
-                          fg::resolve_shape_relations(cap.rig.description, cap.rig.shape_names), {})
-                          .frames,
-                      take_neutral);
+  cap.D_take = expression_deltas(fg::neutral_capture_markers(take, set, "neutral take"));
   return cap;
 }
 

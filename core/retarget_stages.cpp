@@ -518,35 +518,28 @@ SourceMarkerOptions source_marker_options(const RetargetOptions& o) {
 namespace {
 
 // Per frame of `capture` and marker of `markers`: 1 where the capture has data, 0 inside a gap
-// longer than max_gap ("dropped"). #F×#M.
+// longer than max_gap (dropped_markers). #F×#M.
 Eigen::MatrixXi neutral_capture_data(const Animation& capture, const MarkerSet& markers) {
-  const int F = capture.num_frames();
-  Eigen::MatrixXi has = Eigen::MatrixXi::Ones(F, markers.size());
-  for (const MarkerGapFill& fill : capture.gap_fills) {
-    if (fill.method != "dropped") continue;
-    for (int m = 0; m < markers.size(); ++m) {
-      if (markers.markers[static_cast<size_t>(m)].source_marker != fill.marker) continue;
-      for (int f = 0; f < F; ++f)
-        if (fill.first_frame <= capture.frame_numbers[static_cast<size_t>(f)] &&
-            capture.frame_numbers[static_cast<size_t>(f)] <= fill.last_frame)
-          has(f, m) = 0;
-    }
-  }
+  Eigen::MatrixXi has = Eigen::MatrixXi::Ones(capture.num_frames(), markers.size());
+  const std::vector<std::vector<int>> dropped = dropped_markers(capture, markers);
+  for (size_t f = 0; f < dropped.size(); ++f)
+    for (int mk : dropped[f]) has(static_cast<Eigen::Index>(f), mk) = 0;
   return has;
 }
 
-// The mean of the frames, each rigidly fitted (over the markers it shares with `reference`)
-// onto `reference`; frames that cannot be fitted (fewer than 3 shared markers, collinear ones)
-// are left out. #M×3; a marker without data in any frame kept is NaN.
+// The mean of the frames, each rigidly fitted (over the markers it shares with `reference`, whose
+// NaN rows are markers it lacks) onto `reference`; frames that cannot be fitted (fewer than 3
+// shared markers, collinear ones) are left out. #M×3; a marker without data in any frame kept is
+// NaN.
 Positions aligned_mean(const std::vector<Positions>& frames, const Eigen::MatrixXi& has,
-                       const Positions& reference, const std::vector<char>& reference_has) {
+                       const Positions& reference) {
   const Eigen::Index M = reference.rows();
   Positions sum = Positions::Zero(M, 3);
   Eigen::VectorXd count = Eigen::VectorXd::Zero(M);
   for (size_t f = 0; f < frames.size(); ++f) {
     std::vector<int> shared;
     for (Eigen::Index m = 0; m < M; ++m)
-      if (has(static_cast<Eigen::Index>(f), m) && reference_has[static_cast<size_t>(m)])
+      if (has(static_cast<Eigen::Index>(f), m) && reference.row(m).allFinite())
         shared.push_back(static_cast<int>(m));
     Positions from(static_cast<Eigen::Index>(shared.size()), 3), to(from.rows(), 3);
     for (size_t i = 0; i < shared.size(); ++i) {
@@ -599,13 +592,10 @@ Positions neutral_capture_markers(const Animation& capture, const MarkerSet& mar
   // onto their mean (generalised Procrustes, two passes) and averaged marker by marker. The
   // noise of each marker falls as 1/√frames; a single frame's noise would be a constant offset
   // in every solved frame that no smoothing removes.
-  std::vector<char> first(static_cast<size_t>(markers.size()));
-  for (int m = 0; m < markers.size(); ++m) first[size_t(m)] = static_cast<char>(has(0, m));
-  Positions mean = aligned_mean(frames, has, frames[0], first);
-  std::vector<char> all(static_cast<size_t>(markers.size()));
+  Positions first = frames[0];
   for (int m = 0; m < markers.size(); ++m)
-    all[size_t(m)] = static_cast<char>(mean.row(m).allFinite());
-  mean = aligned_mean(frames, has, mean, all);
+    if (!has(0, m)) first.row(m).setConstant(std::nan(""));
+  const Positions mean = aligned_mean(frames, has, aligned_mean(frames, has, first));
   for (int m = 0; m < markers.size(); ++m)
     if (!mean.row(m).allFinite())
       throw InputError(source +

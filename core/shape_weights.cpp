@@ -254,7 +254,6 @@ MatrixXd solve_smooth(const LiveProblem& p, const WeightSolveOptions& o, double 
   so.tolerance = o.tolerance;
   const bool robust = o.robust_smoothing && o.lookahead < 0 && o.smoothing > 0;
   const VectorXd event_scale = robust ? huber_scales(p, o, W0) : VectorXd();
-  if (robust && event_scale.size() == 0) rep.robust_skipped = true;
   SpacetimeResult r;
   MatrixXd warm = W0, previous;
   for (int holds = 0, reweights = 0;;) {

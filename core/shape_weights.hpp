@@ -43,7 +43,6 @@ struct WeightSolveReport {
   double worst_gap_bound = 0.0;  // their largest optimality-gap bound
   int relaxations = 0;           // bounded solves of the exclusive search
   int robust_reweights = 0;      // robust smoothing: reweighted spacetime solves
-  bool robust_skipped = false;  // robust smoothing asked for, but no noise estimate (rows ≤ shapes)
 };
 
 // The relative second-difference strength s₂ whose filter halves a component of frequency hz

@@ -20,8 +20,8 @@ using Eigen::VectorXd;
 // t2(k, f) = T_k(f, f−2). Ω holds the per-shape, per-frame factors of the second-difference rows
 // (SpacetimeProblem::smoothing_weight).
 struct Temporal {
-  MatrixXd t0, t1, t2;               // #K×#F
-  std::vector<char> has_t2, has_t1;  // #F: column f of t2 (t1) has a non-zero
+  MatrixXd t0, t1, t2;       // #K×#F
+  std::vector<char> has_t2;  // #F: column f of t2 has a non-zero
 
   Temporal(Eigen::Index F, double s2, double s1, const VectorXd& scale, Eigen::Index K,
            const MatrixXd& omega = MatrixXd()) {
@@ -45,11 +45,9 @@ struct Temporal {
         t2.row(k) = c[k] * d2.transpose();
       }
     }
-    has_t1.resize(static_cast<size_t>(F)), has_t2.resize(static_cast<size_t>(F));
-    for (Eigen::Index f = 0; f < F; ++f) {
-      has_t1[static_cast<size_t>(f)] = (t1.col(f).array() != 0.0).any();
+    has_t2.resize(static_cast<size_t>(F));
+    for (Eigen::Index f = 0; f < F; ++f)
       has_t2[static_cast<size_t>(f)] = (t2.col(f).array() != 0.0).any();
-    }
   }
 
   // The rows (1, −2, 1) at r−1, r, r+1 with weight s2_rows[r], and (−1, 1) at f−1, f with s1.
