@@ -6,6 +6,9 @@
 // ICT face (../shared/data, skipped when absent): the whole face with its 68 landmarks
 // constrained, and the lower face (below the nose tip) with its 37 jaw and mouth landmarks.
 // Procedural wavy quad grids of ~10k / 50k / 100k vertices, whole mesh free, 64 constraints.
+// ShellFactor is LinearShell's constructor (system and factor); ShellCholmod factors its free
+// vertices' matrix alone with core/sparse_cholesky (CHOLMOD, what LinearShell uses), ShellLdlt the
+// same matrix with Eigen's SimplicialLDLT, the solver it replaced: side by side in one run.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/SparseCholesky>
@@ -25,6 +28,7 @@
 #include "core/io/obj.hpp"
 #include "core/laplacian.hpp"
 #include "core/linear_shell.hpp"
+#include "core/sparse_cholesky.hpp"
 #include "tests/support/grid_mesh.hpp"
 
 namespace {
@@ -154,6 +158,17 @@ void ldlt(benchmark::State& state, const ShellCase* c) {
   state.counters["nonzeros"] = static_cast<double>(s.A_ff.nonZeros());
 }
 
+// The same matrix by SparseCholesky (what LinearShell factors with), CHOLMOD's choice of method.
+void cholmod(benchmark::State& state, const ShellCase* c) {
+  if (!c) return state.SkipWithError("ICT face data absent (../shared/data/ict-face)");
+  const fg::LinearShell shell(c->mesh, c->region, c->constraints);
+  const ShellSystem s = shell_system(*c, shell);
+  fg::SparseCholesky factor;
+  for (auto _ : state) benchmark::DoNotOptimize(factor.compute(s.A_ff));
+  report(state, *c, shell.num_free());
+  state.counters["supernodal"] = factor.supernodal();
+}
+
 template <class T>
 void write_array(const std::filesystem::path& path, const T* data, size_t count) {
   std::ofstream(path, std::ios::binary)
@@ -229,6 +244,18 @@ void BM_ShellFactor_IctLowerFace(benchmark::State& state) {
 void BM_ShellSolve_IctLowerFace(benchmark::State& state) {
   solve(state, ict_case(true));
 }
+void BM_ShellCholmod_IctFace(benchmark::State& state) {
+  cholmod(state, ict_case(false));
+}
+void BM_ShellCholmod_IctLowerFace(benchmark::State& state) {
+  cholmod(state, ict_case(true));
+}
+void BM_ShellCholmod_Grid(benchmark::State& state) {
+  cholmod(state, grid(state.range(0)));
+}
+void BM_ShellLdlt_Grid(benchmark::State& state) {
+  ldlt(state, grid(state.range(0)));
+}
 void BM_ShellFactor_Grid(benchmark::State& state) {
   factor(state, grid(state.range(0)));
 }
@@ -244,6 +271,10 @@ BENCHMARK(BM_ShellFactor_IctLowerFace)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ShellSolve_IctLowerFace)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ShellLdlt_IctLowerFace)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ShellFactor_Grid)->Arg(99)->Arg(223)->Arg(316)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShellCholmod_IctFace)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShellCholmod_IctLowerFace)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShellCholmod_Grid)->Arg(99)->Arg(223)->Arg(316)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShellLdlt_Grid)->Arg(99)->Arg(223)->Arg(316)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ShellSolve_Grid)->Arg(99)->Arg(223)->Arg(316)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -14,7 +14,8 @@ then times SciPy on the same matrices:
                    SuperLU used as an LDLᵀ-like factor of an SPD matrix
   factorized       scipy.sparse.linalg.factorized(A) (UMFPACK when scikit-umfpack is installed,
                    else SuperLU)
-against facegraph's SimplicialLDLT of the same matrix (ShellLdlt), and, as a whole, the system
+against facegraph's factor of the same matrix (ShellCholmod: core/sparse_cholesky, what LinearShell
+uses; Eigen's SimplicialLDLT, ShellLdlt, which it replaced, is printed too), and, as a whole, the system
 built from the mesh in numpy (bench/peer_numpy_retarget.py's shell_system: cotangent Laplacian,
 lumped mass, roles, restriction) plus splu symmetric against LinearShell's constructor
 (ShellFactor). Times are CPU times on both sides (the machine may be shared), SciPy's the median of
@@ -122,9 +123,12 @@ def main():
             t_solve, y = cpu_ms(lambda: solve(rhs), 5 * args.repeats)
             error = np.linalg.norm(y - x) / np.linalg.norm(x)
             print("  %-24s %9.1f %9.1f %7.1fx %9.2f %9.2f %7.1fx %11.1e" % (
-                variant, t_factor, fg[("ShellLdlt", case)],
-                t_factor / fg[("ShellLdlt", case)], t_solve, fg[("ShellSolve", case)],
+                variant, t_factor, fg[("ShellCholmod", case)],
+                t_factor / fg[("ShellCholmod", case)], t_solve, fg[("ShellSolve", case)],
                 t_solve / fg[("ShellSolve", case)], error))
+        print("  %-24s %9.1f %9.1f %7.1fx" % (
+            "(fg: Eigen SimplicialLDLT)", fg[("ShellLdlt", case)], fg[("ShellCholmod", case)],
+            fg[("ShellLdlt", case)] / fg[("ShellCholmod", case)]))
         # The whole constructor: the system from the mesh, then the factor.
         V, faces, region, constraints = ict_mesh_case(lower)
 
@@ -141,7 +145,7 @@ def main():
         if len(free_vertices) != free:
             sys.exit("%s: numpy's system has %d free vertices, LinearShell's %d" % (
                 name, len(free_vertices), free))
-    print("(factor: fg = SimplicialLDLT of the same matrix; system + factor: fg = the LinearShell "
+    print("(factor: fg = SparseCholesky (CHOLMOD) of the same matrix; system + factor: fg = the LinearShell "
           "constructor; solve: 3 right-hand sides, fg = LinearShell::solve)")
 
 

@@ -19,6 +19,17 @@ if(NOT TARGET OpenSubdiv::osdCPU)
     INTERFACE_INCLUDE_DIRECTORIES "${OPENSUBDIV_INCLUDE_DIR}")
 endif()
 
+# CHOLMOD (SuiteSparse) factors the shell and harmonic systems; Debian ships no CMake config for
+# SuiteSparse 5, so it is imported by hand like OpenSubdiv.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY NAMES cholmod REQUIRED)
+if(NOT TARGET SuiteSparse::cholmod)
+  add_library(SuiteSparse::cholmod UNKNOWN IMPORTED)
+  set_target_properties(SuiteSparse::cholmod PROPERTIES
+    IMPORTED_LOCATION "${CHOLMOD_LIBRARY}"
+    INTERFACE_INCLUDE_DIRECTORIES "${CHOLMOD_INCLUDE_DIR}")
+endif()
+
 if(FACEGRAPH_BUILD_TESTS)
   find_package(GTest REQUIRED CONFIG)
   include(GoogleTest)

@@ -5,7 +5,7 @@ add_library(facegraph_core STATIC ${FACEGRAPH_CORE_SOURCES})
 target_include_directories(facegraph_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(facegraph_core
   PUBLIC Eigen3::Eigen
-  PRIVATE TBB::tbb OpenSubdiv::osdCPU facegraph_warnings)
+  PRIVATE TBB::tbb OpenSubdiv::osdCPU SuiteSparse::cholmod facegraph_warnings)
 facegraph_precompile_headers(facegraph_core <Eigen/Core> <limits> ${FACEGRAPH_STD_HEADERS})
 
 add_subdirectory(io)

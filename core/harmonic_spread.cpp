@@ -5,11 +5,12 @@
 
 #include "core/error.hpp"
 #include "core/laplacian.hpp"
+#include "core/sparse_cholesky.hpp"
 
 namespace fg {
 
 struct HarmonicSpread::Solver {
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  SparseCholesky factor;
 };
 
 HarmonicSpread::HarmonicSpread(const Positions& V, const Triangles& T,
@@ -57,8 +58,7 @@ HarmonicSpread::HarmonicSpread(const Positions& V, const Triangles& T,
   L_free_fixed_.setFromTriplets(fk.begin(), fk.end());
   solver_ = std::make_unique<Solver>();
   if (free_count > 0) {
-    solver_->ldlt.compute(L_ff);
-    if (solver_->ldlt.info() != Eigen::Success)
+    if (!solver_->factor.compute(L_ff))
       throw InputError("harmonic spread: the surface's Laplacian could not be factorised");
   }
 }
@@ -82,7 +82,8 @@ Eigen::MatrixXd HarmonicSpread::apply(const Eigen::MatrixXd& values) const {
   fixed_values.array().colwise() /= count.array();
   Eigen::MatrixXd out(num_vertices_, values.cols());
   Eigen::MatrixXd free_values;
-  if (L_free_fixed_.rows() > 0) free_values = solver_->ldlt.solve(-(L_free_fixed_ * fixed_values));
+  if (L_free_fixed_.rows() > 0)
+    free_values = solver_->factor.solve(-(L_free_fixed_ * fixed_values));
   for (int v = 0; v < num_vertices_; ++v) {
     const int r = free_index_[static_cast<size_t>(v)];
     out.row(v) =

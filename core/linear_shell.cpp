@@ -1,12 +1,12 @@
 #include "core/linear_shell.hpp"
 
-#include <Eigen/SparseCholesky>
 #include <cmath>
 #include <string>
 #include <utility>
 
 #include "core/error.hpp"
 #include "core/mesh_topology.hpp"
+#include "core/sparse_cholesky.hpp"
 
 namespace fg {
 
@@ -15,8 +15,8 @@ struct LinearShell::Impl {
   std::vector<int> free;         // #f sorted: the unknowns
   std::vector<int> constrained;  // #C as given
   int held_islands = 0;
-  Eigen::SparseMatrix<double> coupling;                       // #f×#C: A(free, constrained)
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor;  // of A(free, free)
+  Eigen::SparseMatrix<double> coupling;  // #f×#C: A(free, constrained)
+  SparseCholesky factor;                 // of A(free, free)
 };
 
 namespace {
@@ -172,21 +172,15 @@ std::pair<Eigen::SparseMatrix<double>, Eigen::SparseMatrix<double>> restricted_s
 }
 
 // Factors A(free, free) into `factor`; SolveError when it fails or is singular.
-void factor_free_system(Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& factor,
-                        const Eigen::SparseMatrix<double>& A_ff) {
+void factor_free_system(SparseCholesky& factor, const Eigen::SparseMatrix<double>& A_ff) {
   const std::string free_count = std::to_string(A_ff.rows());
-  factor.compute(A_ff);
-  if (factor.info() != Eigen::Success)
-    throw SolveError("LinearShell: the factorisation of the " + free_count +
-                     " free vertices' system failed");
-  const Eigen::VectorXd pivots = factor.vectorD();
-  const double largest = pivots.cwiseAbs().maxCoeff();
+  const bool definite = factor.compute(A_ff);
   // SPD pivots are bounded below by the smallest eigenvalue (≈ h⁴-relative for the bending
   // term, ~1e-10 at 100k vertices); an unanchored or degenerate system gives ~1e-16.
-  if (!(pivots.minCoeff() > 1e-14 * largest))
+  if (!definite || !(factor.pivot_ratio() > 1e-14))
     throw SolveError("LinearShell: the system of the " + free_count +
                      " free vertices is singular (pivot ratio " +
-                     std::to_string(pivots.minCoeff() / largest) +
+                     std::to_string(factor.pivot_ratio()) +
                      "); check for degenerate triangles in the region");
 }
 
