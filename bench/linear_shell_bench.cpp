@@ -159,12 +159,12 @@ void ldlt(benchmark::State& state, const ShellCase* c) {
 }
 
 // The same matrix by SparseCholesky (what LinearShell factors with), CHOLMOD's choice of method.
-void cholmod(benchmark::State& state, const ShellCase* c) {
+void cholmod(benchmark::State& state, const ShellCase* c, fg::SparseCholesky::Method method) {
   if (!c) return state.SkipWithError("ICT face data absent (../shared/data/ict-face)");
   const fg::LinearShell shell(c->mesh, c->region, c->constraints);
   const ShellSystem s = shell_system(*c, shell);
   fg::SparseCholesky factor;
-  for (auto _ : state) benchmark::DoNotOptimize(factor.compute(s.A_ff));
+  for (auto _ : state) benchmark::DoNotOptimize(factor.compute(s.A_ff, method));
   report(state, *c, shell.num_free());
   state.counters["supernodal"] = factor.supernodal();
 }
@@ -244,14 +244,18 @@ void BM_ShellFactor_IctLowerFace(benchmark::State& state) {
 void BM_ShellSolve_IctLowerFace(benchmark::State& state) {
   solve(state, ict_case(true));
 }
+// The last argument: 0 CHOLMOD's choice (as LinearShell), 1 simplicial, 2 supernodal.
+fg::SparseCholesky::Method method_arg(const benchmark::State& state, int index) {
+  return static_cast<fg::SparseCholesky::Method>(state.range(index));
+}
 void BM_ShellCholmod_IctFace(benchmark::State& state) {
-  cholmod(state, ict_case(false));
+  cholmod(state, ict_case(false), method_arg(state, 0));
 }
 void BM_ShellCholmod_IctLowerFace(benchmark::State& state) {
-  cholmod(state, ict_case(true));
+  cholmod(state, ict_case(true), method_arg(state, 0));
 }
 void BM_ShellCholmod_Grid(benchmark::State& state) {
-  cholmod(state, grid(state.range(0)));
+  cholmod(state, grid(state.range(0)), method_arg(state, 1));
 }
 void BM_ShellLdlt_Grid(benchmark::State& state) {
   ldlt(state, grid(state.range(0)));
@@ -264,18 +268,42 @@ void BM_ShellSolve_Grid(benchmark::State& state) {
 }
 
 // Grid sizes: 99² → 10,000, 223² → 50,176, 316² → 100,489 vertices.
-BENCHMARK(BM_ShellFactor_IctFace)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ShellSolve_IctFace)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ShellLdlt_IctFace)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ShellFactor_IctLowerFace)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ShellSolve_IctLowerFace)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ShellLdlt_IctLowerFace)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ShellFactor_Grid)->Arg(99)->Arg(223)->Arg(316)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ShellCholmod_IctFace)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ShellCholmod_IctLowerFace)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ShellCholmod_Grid)->Arg(99)->Arg(223)->Arg(316)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ShellLdlt_Grid)->Arg(99)->Arg(223)->Arg(316)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ShellSolve_Grid)->Arg(99)->Arg(223)->Arg(316)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShellFactor_IctFace)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShellSolve_IctFace)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShellLdlt_IctFace)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShellFactor_IctLowerFace)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShellSolve_IctLowerFace)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShellLdlt_IctLowerFace)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShellFactor_Grid)
+    ->Arg(99)
+    ->Arg(223)
+    ->Arg(316)
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShellCholmod_IctFace)
+    ->DenseRange(0, 2)
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShellCholmod_IctLowerFace)
+    ->DenseRange(0, 2)
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShellCholmod_Grid)
+    ->ArgsProduct({{99, 223, 316}, {0, 1, 2}})
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShellLdlt_Grid)
+    ->Arg(99)
+    ->Arg(223)
+    ->Arg(316)
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShellSolve_Grid)
+    ->Arg(99)
+    ->Arg(223)
+    ->Arg(316)
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
