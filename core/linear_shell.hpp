@@ -15,7 +15,8 @@
 //     outer boundary loop (hold_outer_border; default off),
 //   - every other region vertex free (solved).
 // Only the free vertices are unknowns: the system is restricted to them, factored once per
-// (mesh, region, constraint set) with a sparse LDLᵀ and reused for every new shape.
+// (mesh, region, constraint set) by a sparse Cholesky (core/sparse_cholesky) and reused for every
+// new shape.
 //
 // Scale: L (cotangents) is scale-free; M is divided by the mesh's mean lumped mass, so ks and kb
 // are dimensionless and a mesh scaled by s with constraints scaled by s gives the result scaled
