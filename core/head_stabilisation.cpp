@@ -8,6 +8,7 @@
 #include "core/error.hpp"
 #include "core/marker_basis.hpp"
 #include "core/rigid_fit.hpp"
+#include "core/solve_without_markers.hpp"
 
 namespace fg {
 namespace {
@@ -17,22 +18,16 @@ namespace {
 Eigen::MatrixXd solve_observed(const Eigen::MatrixXd& B, const Eigen::MatrixXd& D,
                                const std::vector<std::vector<int>>& left_out,
                                const WeightSolveOptions& options, const ShapeRelations& relations) {
-  std::map<std::vector<int>, std::vector<Eigen::Index>> frames_of;
-  for (Eigen::Index f = 0; f < D.cols(); ++f)
+  std::map<std::vector<int>, std::vector<int>> frames_of;
+  for (int f = 0; f < static_cast<int>(D.cols()); ++f)
     frames_of[left_out.empty() ? std::vector<int>{} : left_out[static_cast<size_t>(f)]].push_back(
         f);
   if (frames_of.size() == 1 && frames_of.begin()->first.empty())
     return solve_shape_weights(B, D, options, relations);
   Eigen::MatrixXd W(D.cols(), B.cols());
-  for (const auto& [rows, frames] : frames_of) {
-    Eigen::MatrixXd B_kept = B, D_kept(D.rows(), static_cast<Eigen::Index>(frames.size()));
-    for (size_t i = 0; i < frames.size(); ++i)
-      D_kept.col(static_cast<Eigen::Index>(i)) = D.col(frames[i]);
-    for (int mk : rows) {
-      B_kept.middleRows(3 * mk, 3).setZero();
-      D_kept.middleRows(3 * mk, 3).setZero();
-    }
-    const Eigen::MatrixXd W_group = solve_shape_weights(B_kept, D_kept, options, relations);
+  for (const auto& [markers, frames] : frames_of) {
+    const Eigen::MatrixXd W_group =
+        solve_without_markers(B, D, markers, frames, options, relations);
     for (size_t i = 0; i < frames.size(); ++i)
       W.row(frames[i]) = W_group.row(static_cast<Eigen::Index>(i));
   }

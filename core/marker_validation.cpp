@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "core/solve_without_markers.hpp"
 
 namespace fg {
 
@@ -64,14 +65,11 @@ MarkerCrossValidation::MarkerCrossValidation(Eigen::MatrixXd D, Eigen::MatrixXd 
 
 MarkerCrossValidation::Fold MarkerCrossValidation::solved(Eigen::MatrixXd B, int fold,
                                                           const ShapeRelations& relations) const {
-  Eigen::MatrixXd B_kept = B, D_kept = D_;
+  std::vector<int> held_out;
   for (size_t mk = 0; mk < fold_of_.size(); ++mk)
-    if (fold_of_[mk] == fold) {
-      B_kept.middleRows(3 * static_cast<Eigen::Index>(mk), 3).setZero();
-      D_kept.middleRows(3 * static_cast<Eigen::Index>(mk), 3).setZero();
-    }
+    if (fold_of_[mk] == fold) held_out.push_back(static_cast<int>(mk));
   Fold out;
-  out.W = solve_shape_weights(B_kept, D_kept, options_, relations);
+  out.W = solve_without_markers(B, D_, held_out, options_, relations);
   const Eigen::MatrixXd E = D_ - B * out.W.transpose();
   for (size_t mk = 0; mk < fold_of_.size(); ++mk)
     if (fold_of_[mk] == fold) {

@@ -26,6 +26,7 @@
 #include "core/retarget_options.hpp"
 #include "core/rigid_fit.hpp"
 #include "core/shape_weights.hpp"
+#include "core/solve_without_markers.hpp"
 #include "core/supplemental.hpp"
 
 namespace fg {
@@ -470,16 +471,8 @@ Eigen::MatrixXd observed_marker_data(const ProportionMatch& m, const Eigen::Matr
   per_frame.smoothing_hz = 0;
   Eigen::MatrixXd D = m.D;
   for (const auto& [markers, frames] : frames_of) {
-    Eigen::MatrixXd B_kept = B;
-    Eigen::MatrixXd D_kept(B.rows(), static_cast<Eigen::Index>(frames.size()));
-    for (size_t i = 0; i < frames.size(); ++i)
-      D_kept.col(static_cast<Eigen::Index>(i)) = m.D.col(frames[i]);
-    for (int mk : markers) {
-      B_kept.middleRows(3 * mk, 3).setZero();
-      D_kept.middleRows(3 * mk, 3).setZero();
-    }
     const Eigen::MatrixXd predicted =
-        B * solve_shape_weights(B_kept, D_kept, per_frame, relations).transpose();
+        B * solve_without_markers(B, m.D, markers, frames, per_frame, relations).transpose();
     for (size_t i = 0; i < frames.size(); ++i)
       for (int mk : markers)
         D.block(3 * mk, frames[i], 3, 1) =
@@ -872,14 +865,11 @@ Eigen::MatrixXd held_out_marker_distances(const ProportionMatch& m, const Eigen:
   const Eigen::MatrixXd observed = observed_marker_mask(m);
   Eigen::MatrixXd distances = Eigen::MatrixXd::Zero(M, F);  // per marker and frame
   for (int k = 0; k < folds; ++k) {
-    Eigen::MatrixXd B_kept = B, D_kept = D;
+    std::vector<int> held_out;
     for (int mk = 0; mk < M; ++mk)
-      if (fold_of[static_cast<size_t>(mk)] == k) {
-        B_kept.middleRows(3 * mk, 3).setZero();
-        D_kept.middleRows(3 * mk, 3).setZero();
-      }
+      if (fold_of[static_cast<size_t>(mk)] == k) held_out.push_back(mk);
     const Eigen::MatrixXd E =
-        D - B * solve_shape_weights(B_kept, D_kept, options, relations).transpose();
+        D - B * solve_without_markers(B, D, held_out, options, relations).transpose();
     for (int mk = 0; mk < M; ++mk)
       if (fold_of[static_cast<size_t>(mk)] == k)
         distances.row(mk) = E.middleRows(3 * mk, 3).colwise().norm().cwiseProduct(observed.row(mk));

@@ -1,0 +1,26 @@
+// The bounded solve of some frames of marker data without some of the markers: those markers'
+// rows are zeroed in both the basis and the data, so they neither pull nor count. Frames that lack
+// the same markers (dropped by the capture, or held out by a validation) are solved in one batch.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/shape_weights.hpp"
+
+namespace fg {
+
+// B #3M×#K marker basis (xyz rows per marker), D #3M×#F marker deltas, `markers` the marker
+// indices left out. Returns W #F×#K.
+Eigen::MatrixXd solve_without_markers(const Eigen::MatrixXd& B, Eigen::MatrixXd D,
+                                      const std::vector<int>& markers,
+                                      const WeightSolveOptions& options,
+                                      const ShapeRelations& relations);
+// The same for the columns `frames` of D only: #frames×#K, in `frames`' order.
+Eigen::MatrixXd solve_without_markers(const Eigen::MatrixXd& B, const Eigen::MatrixXd& D,
+                                      const std::vector<int>& markers,
+                                      const std::vector<int>& frames,
+                                      const WeightSolveOptions& options,
+                                      const ShapeRelations& relations);
+
+}  // namespace fg
