@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -16,6 +17,16 @@ namespace fg {
 // Status of a variable in the active set.
 enum : signed char { kAtLower = -1, kFree = 0, kAtUpper = 1 };
 
+// Vectors a solve works in, kept with the state so that a warm frame allocates nothing. They are
+// not part of the state: a copy starts with its own, empty.
+struct Workspace {
+  Eigen::VectorXd g, previous, target, rhs, column, x, bound_part, gradient, z, Hw;
+  std::vector<char> taboo;
+  Workspace() = default;
+  Workspace(const Workspace&) {}
+  Workspace& operator=(const Workspace&) { return *this; }
+};
+
 struct BoundedLsqState::Impl {
   Eigen::VectorXd w;                  // #K current weights
   std::vector<signed char> status;    // #K kAtLower / kFree / kAtUpper
@@ -24,6 +35,7 @@ struct BoundedLsqState::Impl {
   bool factor_with_temporal = false;  // which Gram matrix L factors
   bool factor_valid = true;           // false: rebuild L for `free` before use
   int updates = 0;                    // row appends / deletions since L was built
+  Workspace work;
 };
 
 BoundedLsqState::BoundedLsqState() = default;
@@ -31,7 +43,26 @@ BoundedLsqState::~BoundedLsqState() = default;
 BoundedLsqState::BoundedLsqState(const BoundedLsqState& other)
     : impl_(other.impl_ ? std::make_unique<Impl>(*other.impl_) : nullptr) {}
 BoundedLsqState& BoundedLsqState::operator=(const BoundedLsqState& other) {
-  if (this != &other) impl_ = other.impl_ ? std::make_unique<Impl>(*other.impl_) : nullptr;
+  if (this == &other) return *this;
+  if (!other.impl_) {
+    impl_.reset();
+  } else if (impl_ && impl_->L.rows() == other.impl_->L.rows()) {
+    // Into the storage already held, and of L only the free block's lower triangle (the
+    // exclusive search copies a state per relaxation; all of L is #K² doubles).
+    Impl& to = *impl_;
+    const Impl& from = *other.impl_;
+    to.w = from.w;
+    to.status = from.status;
+    to.free = from.free;
+    const Eigen::Index n = static_cast<Eigen::Index>(from.free.size());
+    for (Eigen::Index j = 0; j < n; ++j)
+      to.L.col(j).segment(j, n - j) = from.L.col(j).segment(j, n - j);
+    to.factor_with_temporal = from.factor_with_temporal;
+    to.factor_valid = from.factor_valid;
+    to.updates = from.updates;
+  } else {
+    impl_ = std::make_unique<Impl>(*other.impl_);
+  }
   return *this;
 }
 BoundedLsqState::BoundedLsqState(BoundedLsqState&&) noexcept = default;
@@ -46,21 +77,38 @@ const Eigen::VectorXd& BoundedLsqState::weights() const {
 
 namespace {
 
-// x ← L⁻¹ x for the top-left n×n lower triangle of L (column-major). Column-oriented so both
-// loops run over contiguous memory; for the sizes here (n ≤ ~100) it beats Eigen's blocked
-// triangular solver, whose panel overhead dominates.
+// Triangular solves with the top-left n×n lower triangle of L (column-major), x in place. A
+// substitution is a chain of dependent steps, which latency, not arithmetic, bounds at these
+// sizes (n ≤ ~100). So rows go in blocks of kBlock: a short chain inside the block, then the
+// block's effect on (or from) the rest as one matrix-vector product, whose independent dot
+// products or updates run at full throughput. Multiplying by the reciprocal of a pivot keeps
+// the division (known in advance) off the chain.
+constexpr int kBlock = 4;
+
+// x ← L⁻¹ x.
 void forward_solve(const Eigen::MatrixXd& L, int n, Eigen::VectorXd& x) {
-  for (int j = 0; j < n; ++j) {
-    x[j] /= L(j, j);
-    if (j + 1 < n) x.segment(j + 1, n - j - 1) -= x[j] * L.col(j).segment(j + 1, n - j - 1);
+  for (int j0 = 0; j0 < n; j0 += kBlock) {
+    const int b = std::min(kBlock, n - j0);
+    for (int j = j0; j < j0 + b; ++j) {
+      x[j] *= 1.0 / L(j, j);
+      for (int i = j + 1; i < j0 + b; ++i) x[i] -= L(i, j) * x[j];
+    }
+    const int rest = n - j0 - b;
+    if (rest > 0)
+      x.segment(j0 + b, rest).noalias() -= L.block(j0 + b, j0, rest, b) * x.segment(j0, b);
   }
 }
 
-// x ← L⁻ᵀ x, same storage.
+// x ← L⁻ᵀ x.
 void backward_solve(const Eigen::MatrixXd& L, int n, Eigen::VectorXd& x) {
-  for (int i = n - 1; i >= 0; --i) {
-    if (i + 1 < n) x[i] -= L.col(i).segment(i + 1, n - i - 1).dot(x.segment(i + 1, n - i - 1));
-    x[i] /= L(i, i);
+  for (int end = n; end > 0; end -= kBlock) {
+    const int b = std::min(kBlock, end), i0 = end - b, rest = n - end;
+    if (rest > 0)
+      x.segment(i0, b).noalias() -= L.block(end, i0, rest, b).transpose() * x.segment(end, rest);
+    for (int i = end - 1; i >= i0; --i) {
+      for (int j = i + 1; j < end; ++j) x[i] -= L(j, i) * x[j];
+      x[i] *= 1.0 / L(i, i);
+    }
   }
 }
 
@@ -69,7 +117,17 @@ class ActiveSet {
  public:
   ActiveSet(const Eigen::MatrixXd& H, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
             double dependency_tolerance, BoundedLsqState::Impl& s)
-      : H_(H), lo_(lo), hi_(hi), dependency_tolerance_(dependency_tolerance), s_(s) {}
+      : H_(H),
+        lo_(lo),
+        hi_(hi),
+        dependency_tolerance_(dependency_tolerance),
+        s_(s),
+        rhs_(s.work.rhs),
+        column_(s.work.column),
+        x_(s.work.x),
+        bound_part_(s.work.bound_part),
+        gradient_(s.work.gradient),
+        z_(s.work.z) {}
 
   // Builds the free block's factor from scratch for the state's current status (after a change
   // of Gram matrix or a warm start from bare weights). Dependent free variables snap to the
@@ -83,6 +141,30 @@ class ActiveSet {
     }
   }
 
+  // Makes the state consistent with other bounds than those of its last solve (a branch of an
+  // exclusive group), keeping the factor: each weight is clamped in; a free weight now on a
+  // bound leaves the factor (a downdate), a bound one strictly inside joins it (an append).
+  void conform() {
+    for (Eigen::Index k = 0; k < s_.w.size(); ++k) {
+      const signed char before = s_.status[static_cast<size_t>(k)];
+      signed char status = kFree;
+      if (s_.w[k] <= lo_[k]) {
+        s_.w[k] = lo_[k];
+        status = kAtLower;
+      } else if (s_.w[k] >= hi_[k]) {
+        s_.w[k] = hi_[k];
+        status = kAtUpper;
+      }
+      if (before == kFree && status != kFree) remove(position(static_cast<int>(k)), false);
+      s_.status[static_cast<size_t>(k)] = status;
+      if (before != kFree && status == kFree) {
+        s_.status[static_cast<size_t>(k)] = before;  // append() frees it
+        if (!append(static_cast<int>(k), /*force=*/false))
+          snap_to_nearer_bound(static_cast<int>(k));
+      }
+    }
+  }
+
   // Runs to a KKT point. Returns the number of active-set changes; `converged` is set when the
   // KKT conditions hold.
   int run(const Eigen::VectorXd& g, int max_iterations, bool& converged) {
@@ -92,11 +174,13 @@ class ActiveSet {
                           H_.diagonal().maxCoeff() * std::max(lo_.lpNorm<Eigen::Infinity>(),
                                                               hi_.lpNorm<Eigen::Infinity>()),
                           std::numeric_limits<double>::min()});
-    std::vector<char> taboo(static_cast<size_t>(K), 0);
+    std::vector<char>& taboo = s_.work.taboo;
+    taboo.assign(static_cast<size_t>(K), 0);
     gradient_.resize(K);
     converged = false;
     int iterations = 0;
-    Eigen::VectorXd target(K);
+    Eigen::VectorXd& target = s_.work.target;
+    target.resize(K);
     reset_z(g);
     while (iterations < max_iterations) {
       solve_free(target);
@@ -208,39 +292,10 @@ class ActiveSet {
     return true;
   }
 
-  // Removes free variable k from the factor and fixes it at a bound. Deleting row/column p of
-  // L leaves the trailing block needing L₂₂' L₂₂'ᵀ = L₂₂ L₂₂ᵀ + x xᵀ (x = L(p+1:, p)): a rank-one
-  // Cholesky update, O(#F²).
+  // Removes free variable k from the factor and fixes it at a bound, z carried along.
   void bind(int k, signed char at) {
     const int n = num_free();
-    const int p = static_cast<int>(std::find(s_.free.begin(), s_.free.end(), k) - s_.free.begin());
-    const int m = n - p - 1;
-    if (m > 0) {
-      x_ = s_.L.col(p).segment(p + 1, m);
-      auto L22 = s_.L.block(p + 1, p + 1, m, m);
-      // The same rotations carry z: L₂₂ z₂ + x z_p = L₂₂' z₂'.
-      double zeta = z_[p];
-      for (int i = 0; i < m; ++i) {
-        const double r = std::hypot(L22(i, i), x_[i]);
-        const double cosine = L22(i, i) / r, sine = x_[i] / r;
-        const double zi = z_[p + 1 + i];
-        z_[p + 1 + i] = cosine * zi + sine * zeta;
-        zeta = cosine * zeta - sine * zi;
-        const double c = r / L22(i, i), sn = x_[i] / L22(i, i);
-        L22(i, i) = r;
-        for (int j = i + 1; j < m; ++j) {
-          L22(j, i) = (L22(j, i) + sn * x_[j]) / c;
-          x_[j] = c * x_[j] - sn * L22(j, i);
-        }
-      }
-      // Shift the rows below p up and the columns right of p left.
-      for (int i = p; i < n - 1; ++i) s_.L.row(i).head(p) = s_.L.row(i + 1).head(p);
-      for (int i = p; i < n - 1; ++i)
-        for (int j = p; j <= i; ++j) s_.L(i, j) = s_.L(i + 1, j + 1);
-      for (int i = p; i < n - 1; ++i) z_[i] = z_[i + 1];
-    }
-    s_.free.erase(s_.free.begin() + p);
-    ++s_.updates;
+    remove(position(k), /*carry_z=*/true);
     s_.status[static_cast<size_t>(k)] = at;
     s_.w[k] = at == kAtLower ? lo_[k] : hi_[k];
     // k now counts as bound at w_k: the free rows lose H_Fk·w_k.
@@ -250,6 +305,53 @@ class ActiveSet {
       forward_solve(s_.L, n - 1, column_);
       z_.head(n - 1) -= s_.w[k] * column_;
     }
+  }
+
+  int position(int k) const {
+    return static_cast<int>(std::find(s_.free.begin(), s_.free.end(), k) - s_.free.begin());
+  }
+
+  // Deletes row/column p of L (and entry p of z when carry_z). That leaves the trailing block
+  // needing L₂₂' L₂₂'ᵀ = L₂₂ L₂₂ᵀ + x xᵀ (x = L(p+1:, p)): a rank-one Cholesky update, O(#F²).
+  void remove(int p, bool carry_z) {
+    const int n = num_free();
+    const int m = n - p - 1;
+    if (m > 0) {
+      x_ = s_.L.col(p).segment(p + 1, m);
+      auto L22 = s_.L.block(p + 1, p + 1, m, m);
+      // The same rotations carry z: L₂₂ z₂ + x z_p = L₂₂' z₂'.
+      double zeta = carry_z ? z_[p] : 0.0;
+      for (int i = 0; i < m; ++i) {
+        // Entries of a Cholesky factor of a finite Gram matrix: no overflow to guard against.
+        const double r = std::sqrt(L22(i, i) * L22(i, i) + x_[i] * x_[i]);
+        const double cosine = L22(i, i) / r, sine = x_[i] / r;
+        if (carry_z) {
+          const double zi = z_[p + 1 + i];
+          z_[p + 1 + i] = cosine * zi + sine * zeta;
+          zeta = cosine * zeta - sine * zi;
+        }
+        const double c = r / L22(i, i), sn = x_[i] / L22(i, i), inverse_c = L22(i, i) / r;
+        L22(i, i) = r;
+        // Multiplying by 1/c: a division per entry would dominate the downdate.
+        double* __restrict column = &L22(0, i);
+        double* __restrict x = x_.data();
+        for (int j = i + 1; j < m; ++j) {
+          column[j] = (column[j] + sn * x[j]) * inverse_c;
+          x[j] = c * x[j] - sn * column[j];
+        }
+      }
+      // Shift the rows below p up and the columns right of p left, column by column (contiguous).
+      for (int j = 0; j < p; ++j) {
+        double* column = &s_.L(0, j);
+        std::copy(column + p + 1, column + n, column + p);
+      }
+      for (int j = p; j < n - 1; ++j)
+        std::copy(&s_.L(j + 1, j + 1), &s_.L(0, j + 1) + n, &s_.L(j, j));
+      if (carry_z)
+        for (int i = p; i < n - 1; ++i) z_[i] = z_[i + 1];
+    }
+    s_.free.erase(s_.free.begin() + p);
+    ++s_.updates;
   }
 
   void snap_to_nearer_bound(int k) {
@@ -318,7 +420,7 @@ class ActiveSet {
   const Eigen::VectorXd& hi_;
   double dependency_tolerance_;
   BoundedLsqState::Impl& s_;
-  Eigen::VectorXd rhs_, column_, x_, bound_part_, gradient_, z_;
+  Eigen::VectorXd &rhs_, &column_, &x_, &bound_part_, &gradient_, &z_;  // s_.work's
 };
 
 void require_size(const Eigen::VectorXd* v, Eigen::Index n, const char* what) {
@@ -415,6 +517,14 @@ BoundedLsqSolver::BoundedLsqSolver(const Eigen::MatrixXd& B, BoundedLsqOptions o
     }
   }
   if (options_.max_iterations <= 0) options_.max_iterations = 10 * static_cast<int>(K) + 50;
+  inverse_diagonal_.setConstant(K, std::numeric_limits<double>::infinity());
+  const Eigen::LLT<Eigen::MatrixXd> llt(H_no_temporal_);
+  // Past a condition of 10¹⁰ the inverse's diagonal is not trusted (its error grows with it).
+  if (llt.info() == Eigen::Success && llt.rcond() > 1e-10) {
+    const Eigen::VectorXd d = llt.solve(Eigen::MatrixXd::Identity(K, K)).diagonal();
+    for (Eigen::Index k = 0; k < K; ++k)
+      if (std::isfinite(d[k]) && d[k] > 0.0) inverse_diagonal_[k] = d[k];
+  }
 }
 
 BoundedLsqResult BoundedLsqSolver::run(const Eigen::VectorXd& bt_d, double d_squared_norm,
@@ -428,8 +538,11 @@ BoundedLsqResult BoundedLsqSolver::run(const Eigen::VectorXd& bt_d, double d_squ
   const bool temporal = options_.temporal > 0.0 && previous != nullptr;
   const Eigen::MatrixXd& H = temporal ? H_ : H_no_temporal_;
 
+  if (!state.impl_) state.impl_ = std::make_unique<BoundedLsqState::Impl>();
+  BoundedLsqState::Impl& s = *state.impl_;
   // Linear term: f(w) = ½wᵀHw − gᵀw + constant.
-  Eigen::VectorXd g = bt_d;
+  Eigen::VectorXd& g = s.work.g;
+  g = bt_d;
   double constant = 0.5 * d_squared_norm;
   if (prior != nullptr && options_.l2 > 0.0) {
     g += options_.l2 * *prior;
@@ -441,8 +554,6 @@ BoundedLsqResult BoundedLsqSolver::run(const Eigen::VectorXd& bt_d, double d_squ
   }
   if (options_.l1 > 0.0) g.array() -= options_.l1;
 
-  if (!state.impl_) state.impl_ = std::make_unique<BoundedLsqState::Impl>();
-  BoundedLsqState::Impl& s = *state.impl_;
   const bool fresh = s.w.size() != K;
   if (fresh) {
     s.w = lo_;
@@ -450,23 +561,29 @@ BoundedLsqResult BoundedLsqSolver::run(const Eigen::VectorXd& bt_d, double d_squ
     s.free.clear();
   }
   if (s.L.rows() != K) s.L.setZero(K, K);
-  if (lower || upper) conform_to_bounds(s, lo_, hi_);
   ActiveSet active(H, lo_, hi_, options_.dependency_tolerance, s);
   // Rank-one updates are stable, but a factor carried over thousands of frames is rebuilt now and
   // then so that rounding cannot accumulate.
-  if (!s.factor_valid || s.factor_with_temporal != temporal || s.updates > 20 * K)
-    active.refactor();
+  const bool rebuild = !s.factor_valid || s.factor_with_temporal != temporal || s.updates > 20 * K;
+  if (lower || upper) {
+    if (rebuild) {
+      conform_to_bounds(s, lo_, hi_);
+    } else {
+      active.conform();
+    }
+  }
+  if (rebuild) active.refactor();
   s.factor_valid = true;
   s.factor_with_temporal = temporal;
 
   BoundedLsqResult result;
   result.iterations = active.run(g, options_.max_iterations, result.converged);
   result.w = s.w;
-  const Eigen::VectorXd Hw = H * s.w;
-  const Eigen::VectorXd gradient = Hw - g;
+  Eigen::VectorXd& Hw = s.work.Hw;
+  Hw.noalias() = H * s.w;
   double pg = 0.0;
   for (Eigen::Index k = 0; k < K; ++k) {
-    double component = gradient[k];
+    double component = Hw[k] - g[k];
     if (s.w[k] <= lo_[k]) component = std::min(component, 0.0);
     if (s.w[k] >= hi_[k]) component = std::max(component, 0.0);
     pg = std::max(pg, std::abs(component));
@@ -535,8 +652,10 @@ BoundedLsqResult BoundedLsqSolver::solve_projected_within(const Eigen::VectorXd&
                      std::to_string(state.impl_->w.size()) + " weights, expected " +
                      std::to_string(K));
   }
-  const bool has_previous = !state.empty();
-  const Eigen::VectorXd previous = has_previous ? state.impl_->w : Eigen::VectorXd();
+  const bool has_previous = !state.empty() && options_.temporal > 0.0;
+  // A copy: the solve moves the state's weights.
+  if (has_previous) state.impl_->work.previous = state.impl_->w;
+  const Eigen::VectorXd* previous = has_previous ? &state.impl_->work.previous : nullptr;
   if (lower || upper) {
     require_size(lower, K, "lower bounds");
     require_size(upper, K, "upper bounds");
@@ -548,7 +667,7 @@ BoundedLsqResult BoundedLsqSolver::solve_projected_within(const Eigen::VectorXd&
                          " has per-solve bounds with lower > upper (or a negative lower bound "
                          "with the l1 term)");
   }
-  return run(bt_d, d_squared_norm, state, prior, has_previous ? &previous : nullptr, lower, upper);
+  return run(bt_d, d_squared_norm, state, prior, previous, lower, upper);
 }
 
 double BoundedLsqSolver::objective(const Eigen::VectorXd& w, const Eigen::VectorXd& d,

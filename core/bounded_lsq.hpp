@@ -81,6 +81,12 @@ class BoundedLsqSolver {
   const Eigen::MatrixXd& gram() const { return H_; }    // H = BᵀB + (λ+μ)I  #K×#K
   const Eigen::VectorXd& lower() const { return lo_; }  // #K bounds in use
   const Eigen::VectorXd& upper() const { return hi_; }
+  // diag(H₀⁻¹) #K for H₀ = BᵀB + λI (the Gram matrix without the temporal term); +∞ entries
+  // when H₀ is singular or too ill-conditioned to invert reliably. Holding the weight w_k of a
+  // minimiser at 0 raises the objective by at least ½·w_k² / (H₀⁻¹)_kk (weak duality with the
+  // minimiser's multipliers; any box and temporal term only raise it), which lets an exclusive
+  // search skip branches that cannot win (core/exclusive_lsq).
+  const Eigen::VectorXd& inverse_gram_diagonal() const { return inverse_diagonal_; }
 
   // One frame, stateless. d #rows; warm #K start (clamped into the box; null: cold start);
   // prior #K (null: zero); previous #K the w_{t−1} of the temporal term (null: the term is off
@@ -118,9 +124,10 @@ class BoundedLsqSolver {
                        const Eigen::VectorXd* prior, const Eigen::VectorXd* previous,
                        const Eigen::VectorXd* lower, const Eigen::VectorXd* upper) const;
 
-  Eigen::MatrixXd B_;              // #rows×#K
-  Eigen::MatrixXd H_;              // #K×#K  BᵀB + (λ+μ)I
-  Eigen::MatrixXd H_no_temporal_;  // #K×#K  BᵀB + λI (frames without a previous one)
+  Eigen::MatrixXd B_;                 // #rows×#K
+  Eigen::MatrixXd H_;                 // #K×#K  BᵀB + (λ+μ)I
+  Eigen::MatrixXd H_no_temporal_;     // #K×#K  BᵀB + λI (frames without a previous one)
+  Eigen::VectorXd inverse_diagonal_;  // #K diag(H_no_temporal_⁻¹)
   Eigen::VectorXd lo_, hi_;
   BoundedLsqOptions options_;
 };
