@@ -27,6 +27,7 @@
 //
 //   bench_spacetime                          the table (3 noise seeds), then the timings
 //   bench_spacetime --benchmark_filter=NONE  the table only
+//   bench_spacetime --no-table               the timings only
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
@@ -485,16 +486,19 @@ void BM_Spacetime10k(benchmark::State& state) {
 
 int main(int argc, char** argv) {
   std::vector<char*> args;
+  bool table = true;
   for (int i = 0; i < argc; ++i) {
     if (std::strncmp(argv[i], "--seeds=", 8) == 0) {
       g_seeds = std::max(1, std::atoi(argv[i] + 8));
+    } else if (std::strcmp(argv[i], "--no-table") == 0) {
+      table = false;
     } else {
       args.push_back(argv[i]);
     }
   }
   argc = static_cast<int>(args.size());
   argv = args.data();
-  print_table();
+  if (table) print_table();
   benchmark::RegisterBenchmark("FrameWarm/exclusive_pairs+symmetry/ict_204x53",
                                BM_FrameWarmPairsSymmetry)
       ->Unit(benchmark::kMicrosecond);

@@ -33,7 +33,8 @@ struct Search {
         prior(prior_),
         options(options_),
         lower(std::move(lower_)),
-        start(start_) {}
+        start(start_),
+        states(static_cast<size_t>(std::max(options_.max_branch_depth, 0)) + 1) {}
 
   const BoundedLsqSolver& solver;
   const Eigen::VectorXd& bt_d;
@@ -42,17 +43,28 @@ struct Search {
   const Eigen::VectorXd* prior;
   const ExclusiveOptions& options;
   Eigen::VectorXd lower;
-  // Every relaxation starts from the incoming state: its weights are the previous frame's, which
-  // the temporal term pulls towards.
+  // With a temporal term every relaxation starts from the incoming state: its weights are the
+  // previous frame's, which the term pulls towards. Without one a child starts from its parent's
+  // solution, a few active-set changes away (the minimiser is the same: H ≻ 0 or, rank
+  // deficient, another one of equal objective).
   const BoundedLsqState& start;
+  // One state per depth, reused by every node at that depth (copies into held storage).
+  std::vector<BoundedLsqState> states;
 
   ExclusiveResult out;
   BoundedLsqState best_state;
   bool found = false;
 
-  BoundedLsqResult relax(BoundedLsqState& state, const Eigen::VectorXd& upper) {
+  // A relaxation warm-started from `from` (the parent's state; null: the incoming state).
+  BoundedLsqResult relax(BoundedLsqState& state, const Eigen::VectorXd& upper,
+                         const BoundedLsqState* from) {
     ++out.relaxations;
-    state = start;
+    const bool temporal = solver.options().temporal > 0.0;
+    if (temporal || from == nullptr) {
+      state = start;
+    } else if (from != &state) {
+      state = *from;
+    }
     return solver.solve_projected_within(bt_d, d_squared_norm, state, prior, &lower, &upper);
   }
 
@@ -86,8 +98,9 @@ struct Search {
   }
 
   void visit(const Eigen::VectorXd& upper, int depth) {
-    BoundedLsqState state;
-    const BoundedLsqResult r = relax(state, upper);
+    BoundedLsqState& state = states[static_cast<size_t>(depth)];
+    const BoundedLsqResult r =
+        relax(state, upper, depth > 0 ? &states[static_cast<size_t>(depth) - 1] : nullptr);
     if (depth == 0) out.relaxed_objective = r.objective;
     if (found && r.objective >= out.result.objective) return;  // pruned: cannot do better
     const std::vector<int> violated = violated_groups(r.w, groups);
@@ -96,7 +109,7 @@ struct Search {
       return;
     }
     if (depth >= options.max_branch_depth) {
-      greedy(std::move(state), upper, r);
+      greedy(state, upper, r);
       return;
     }
     // Branch on the violated group whose runner-up weight is largest (the most contested).
@@ -112,11 +125,27 @@ struct Search {
     if (children.empty())
       throw InputError("exclusive group " + std::to_string(pick) +
                        ": more than one member has a lower bound above 0");
-    for (const Eigen::VectorXd& child : children) visit(child, depth + 1);
+    for (const Eigen::VectorXd& child : children) {
+      // Skipped unconditionally when even the duality bound on what holding its members at 0
+      // costs (halved: a margin for the rounding of that bound) reaches the incumbent.
+      if (found && r.objective + 0.5 * holding_cost(child, r.w, pick) >= out.result.objective)
+        continue;
+      visit(child, depth + 1);
+    }
+  }
+
+  // A lower bound on the objective increase from r's solution w to the child holding members
+  // of group g at ≤ 0 (BoundedLsqSolver::inverse_gram_diagonal): the largest over held members.
+  double holding_cost(const Eigen::VectorXd& child, const Eigen::VectorXd& w, int g) const {
+    const Eigen::VectorXd& inverse = solver.inverse_gram_diagonal();
+    double cost = 0.0;
+    for (int k : groups[static_cast<size_t>(g)])
+      if (child[k] <= 0.0 && w[k] > 0.0) cost = std::max(cost, 0.5 * w[k] * w[k] / inverse[k]);
+    return cost;
   }
 
   // Beyond depth k: keep each violated group's largest weight until none is violated.
-  void greedy(BoundedLsqState state, Eigen::VectorXd upper, BoundedLsqResult r) {
+  void greedy(BoundedLsqState& state, Eigen::VectorXd upper, BoundedLsqResult r) {
     for (size_t round = 0; round <= groups.size(); ++round) {
       const std::vector<int> violated = violated_groups(r.w, groups);
       if (violated.empty()) {
@@ -130,7 +159,7 @@ struct Search {
                            ": more than one member has a lower bound above 0");
         upper = children.front();
       }
-      r = relax(state, upper);
+      r = relax(state, upper, &state);
     }
   }
 };
