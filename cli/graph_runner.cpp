@@ -82,7 +82,8 @@ void check_exposed_inputs(const graph::Graph& g) {
     const std::string value = std::get<std::string>(g.exposed_value(e.name));
     const graph::NodeId node = e.node;
     const bool optional =
-        g.type(node) == nodes::kLoadAnimation && std::get<bool>(g.param(node, "optional"));
+        (g.type(node) == nodes::kLoadAnimation || g.type(node) == nodes::kOpenSequence) &&
+        std::get<bool>(g.param(node, "optional"));
     if (optional) continue;
     if (value.empty() && e.param == "regions") continue;  // regions.json is optional
     const fs::path resolved =
@@ -302,8 +303,8 @@ void apply_run_options(graph::Graph& g, const RunOptions& o) {
   for (const std::string& s : o.sets) apply_set(g, s);
   if (!o.frames.empty()) {
     nodes::parse_frame_range(o.frames, "--frames");
-    for (graph::NodeId id : nodes_of_type(g, nodes::kLoadAnimation))
-      g.set_param(id, "frames", o.frames);
+    for (const char* type : {nodes::kLoadAnimation, nodes::kOpenSequence})
+      for (graph::NodeId id : nodes_of_type(g, type)) g.set_param(id, "frames", o.frames);
   }
   for (graph::NodeId id : nodes_of_type(g, nodes::kExport)) {
     const fs::path path = std::get<std::string>(g.param(id, "path"));

@@ -29,12 +29,11 @@ Eigen::VectorXd vertex_distances(const Positions& A, const Positions& B) {
 Eigen::VectorXd source_delta_errors(const DenseSource& dense, const Rig& deformed,
                                     const Eigen::VectorXd& w, int frame) {
   const Eigen::Index V = deformed.num_vertices();
-  if (dense.D.rows() != 3 * V || frame < 0 || frame >= dense.D.cols())
+  if (dense.rows() != 3 * V || frame < 0 || frame >= dense.num_frames())
     throw InputError("source delta errors: frame " + std::to_string(frame) + " or " +
                      std::to_string(V) + " vertices do not match the dense source");
   const Positions delta = deformed.evaluate(w) - deformed.neutral.V;
-  const Eigen::Map<const Positions> source(dense.D.col(frame).data(), V, 3);
-  return (delta - source).rowwise().norm();
+  return (delta - dense.delta(frame)).rowwise().norm();
 }
 
 }  // namespace fg

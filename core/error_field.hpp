@@ -21,7 +21,7 @@ Eigen::VectorXd vertex_distances(const Positions& A, const Positions& B);
 
 // #V_target: frame f's error against the source, at each target vertex: the deformed rig's
 // expression delta with weights w (#K, deformed's shapes) against the source's delta at the
-// vertex's corresponding point (dense.D's column f), in deformed-target (source) units.
+// vertex's corresponding point (dense.delta(f)), in deformed-target (source) units.
 Eigen::VectorXd source_delta_errors(const DenseSource& dense, const Rig& deformed,
                                     const Eigen::VectorXd& w, int frame);
 

@@ -140,8 +140,10 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& options) {
   timer.lap("final_solve");
 
   res.has_truth = c.truth.has_value();
+  const std::optional<TruthFrames> truth =
+      c.truth ? std::optional<TruthFrames>(resident_truth(*c.truth)) : std::nullopt;
   res.frames = frame_reports(m, res.spaces, res.target, W_base, R_base, W, R_final,
-                             c.truth ? &*c.truth : nullptr);
+                             truth ? &*truth : nullptr);
   attach_held_out_errors(res.frames, m, res.deformed, res.base_weights.num_shapes(),
                          res.shape_regions, weight_solve_options(o, m));
   timer.lap("report");

@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Eigenvalues>
@@ -15,7 +16,6 @@
 #include "core/dense_expression_residual.hpp"
 #include "core/error.hpp"
 #include "core/error_stats.hpp"
-#include "core/fresh_memory.hpp"
 #include "core/head_stabilisation.hpp"
 #include "core/limit_marker_error.hpp"
 #include "core/marker_basis.hpp"
@@ -57,29 +57,34 @@ std::string frame_tag(int frame_number) {
 }
 
 // The dense fit's normal equations, G = BᵀB (#K×#K) and C = BᵀD (#K×#F) for the dense basis B
-// (the deformed rig's deltas, #3V×#K) and the dense source D: greedy adds one column per shape,
-// and appending its row and column costs one pass over the new column instead of forming both
-// products again for every re-solve.
+// (the deformed rig's deltas, #3V×#K) and the dense source's deltas D: greedy adds one column per
+// shape, and appending its row and column costs one pass over the new column instead of forming
+// both products again for every re-solve.
 struct DenseNormalEquations {
   Eigen::MatrixXd G, C;
 
   static Eigen::Map<const Eigen::VectorXd> column(const Positions& delta) {
     return {delta.data(), 3 * delta.rows()};
   }
-  void build(const Rig& deformed, const Eigen::MatrixXd& D) {
+  void build(const Rig& deformed, const DenseSource& dense) {
     const Eigen::Index K = deformed.num_shapes();
-    G.resize(0, 0);
-    C.resize(0, D.cols());
-    for (Eigen::Index k = 0; k < K; ++k) append(deformed, k, D);
+    Eigen::MatrixXd B(3 * static_cast<Eigen::Index>(deformed.num_vertices()), K);
+    for (Eigen::Index k = 0; k < K; ++k) B.col(k) = column(deformed.deltas[static_cast<size_t>(k)]);
+    G.resize(K, K);
+    for (Eigen::Index k = 0; k < K; ++k) fill_gram_row(deformed, k);
+    C = dense.project(B);  // one pass over the source frames for every shape
   }
   // Shape k of `deformed` (its columns 0..k−1 already in).
-  void append(const Rig& deformed, Eigen::Index k, const Eigen::MatrixXd& D) {
-    const auto b = column(deformed.deltas[static_cast<size_t>(k)]);
+  void append(const Rig& deformed, Eigen::Index k, const DenseSource& dense) {
     G.conservativeResize(k + 1, k + 1);
+    fill_gram_row(deformed, k);
+    C.conservativeResize(k + 1, dense.num_frames());
+    C.row(k) = dense.project(column(deformed.deltas[static_cast<size_t>(k)])).row(0);
+  }
+  void fill_gram_row(const Rig& deformed, Eigen::Index k) {
+    const auto b = column(deformed.deltas[static_cast<size_t>(k)]);
     for (Eigen::Index j = 0; j <= k; ++j)
       G(k, j) = G(j, k) = b.dot(column(deformed.deltas[static_cast<size_t>(j)]));
-    C.conservativeResize(k + 1, D.cols());
-    C.row(k) = b.transpose() * D;
   }
   // The bounded dense fit of every frame from G and C alone: a #K×#K square root S of G
   // (SᵀS = G) and data E with SᵀE = C pose the same problem as B and D (same Gram matrix, same
@@ -413,9 +418,9 @@ struct Sculpting {
   // to date with the rig), else at the markers.
   Eigen::MatrixXd solve() {
     if (o.residuals == ResidualMode::Dense && o.dense_fit) {
-      if (normal.G.rows() == 0) normal.build(out.deformed, dense->D);
+      if (normal.G.rows() == 0) normal.build(out.deformed, *dense);
       for (Eigen::Index k = normal.G.rows(); k < out.deformed.num_shapes(); ++k)
-        normal.append(out.deformed, k, dense->D);
+        normal.append(out.deformed, k, *dense);
       const WeightSolveOptions so = weight_solve_options(o, m);
       return limit_to_marker_fit(m, out.deformed, out.shape_regions, so,
                                  normal.solve(so, out.deformed), o.dense_marker_slack);
@@ -808,18 +813,49 @@ DenseSource dense_source(const ProportionMatch& m, const Rig& target, const Rig&
         "count from the target, so no surface correspondence can be made");
   DenseSource out;
   out.correspondence = correspond_surfaces(deformed.neutral.V, target.neutral, source_mesh);
-  const Eigen::Index rows = 3 * static_cast<Eigen::Index>(target.num_vertices());
-  const int F = m.num_frames();
-  out.D.resize(rows, F);
-  // Each column written in place, frames in parallel, into memory made resident at once: no
-  // per-frame temporaries (fresh memory costs a page fault per 4 KB page, more than the
-  // interpolation).
-  prepare_fresh_memory(out.D.data(), static_cast<size_t>(out.D.size()) * sizeof(double));
-  tbb::parallel_for(0, F, [&](int f) {
-    out.correspondence.interpolate_difference(m.source->frames[static_cast<size_t>(f)],
-                                              m.source_points.neutral_mesh, out.D.col(f).data());
-  });
+  out.source = m.source;
+  out.neutral = m.source_points.neutral_mesh;
   return out;
+}
+
+Positions DenseSource::delta(int f) const {
+  if (empty() || f < 0 || f >= num_frames())
+    throw InputError("dense source: no frame " + std::to_string(f));
+  Positions out(correspondence.size(), 3);
+  correspondence.interpolate_difference(source->frames[static_cast<size_t>(f)], neutral,
+                                        out.data());
+  return out;
+}
+
+Eigen::MatrixXd DenseSource::deltas() const {
+  Eigen::MatrixXd D(rows(), num_frames());
+  tbb::parallel_for(0, num_frames(), [&](int f) {
+    correspondence.interpolate_difference(source->frames[static_cast<size_t>(f)], neutral,
+                                          D.col(f).data());
+  });
+  return D;
+}
+
+Eigen::MatrixXd DenseSource::project(const Eigen::MatrixXd& B) const {
+  if (B.rows() != rows())
+    throw InputError("dense source: a basis of " + std::to_string(B.rows()) + " rows for " +
+                     std::to_string(rows()) + " (3 per target vertex)");
+  const int F = num_frames();
+  Eigen::MatrixXd C(B.cols(), F);
+  // Blocks of frames interpolated into a per-thread buffer, used again (fresh memory costs a page
+  // fault per 4 KB), then one matrix product each; the blocks depend on F only.
+  constexpr int kBlock = 16;
+  tbb::enumerable_thread_specific<Eigen::MatrixXd> buffers;
+  tbb::parallel_for(0, (F + kBlock - 1) / kBlock, [&](int block) {
+    const int first = block * kBlock, count = std::min(kBlock, F - first);
+    Eigen::MatrixXd& D = buffers.local();
+    D.resize(rows(), kBlock);
+    for (int i = 0; i < count; ++i)
+      correspondence.interpolate_difference(source->frames[static_cast<size_t>(first + i)], neutral,
+                                            D.col(i).data());
+    C.middleCols(first, count).noalias() = B.transpose() * D.leftCols(count);
+  });
+  return C;
 }
 
 Eigen::MatrixXd limit_to_marker_fit(const ProportionMatch& m, const Rig& deformed,
@@ -833,15 +869,18 @@ Eigen::MatrixXd limit_to_marker_fit(const ProportionMatch& m, const Rig& deforme
 
 Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const Rig& deformed,
                                     const WeightSolveOptions& options) {
-  const Eigen::Index rows = dense.D.rows();
-  if (rows != 3 * static_cast<Eigen::Index>(deformed.num_vertices()))
+  if (dense.rows() != 3 * static_cast<Eigen::Index>(deformed.num_vertices()))
     throw InputError("dense fit: the rig has " + std::to_string(deformed.num_vertices()) +
-                     " vertices, the dense source " + std::to_string(rows / 3));
-  Eigen::MatrixXd B(rows, deformed.num_shapes());
-  for (int k = 0; k < deformed.num_shapes(); ++k)
-    B.col(k) =
-        Eigen::Map<const Eigen::VectorXd>(deformed.deltas[static_cast<size_t>(k)].data(), rows);
-  return solve_all_frames(B, dense.D, options, deformed);
+                     " vertices, the dense source " + std::to_string(dense.rows() / 3));
+  if (options.robust_smoothing) {
+    Eigen::MatrixXd B(dense.rows(), deformed.num_shapes());
+    for (int k = 0; k < deformed.num_shapes(); ++k)
+      B.col(k) = DenseNormalEquations::column(deformed.deltas[static_cast<size_t>(k)]);
+    return solve_all_frames(B, dense.deltas(), options, deformed);
+  }
+  DenseNormalEquations normal;
+  normal.build(deformed, dense);
+  return normal.solve(options, deformed);
 }
 
 Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const ProportionMatch& m,
@@ -1055,17 +1094,23 @@ Supplement add_supplemental_shapes(const ProportionMatch& m, const Rig& target, 
   return out;
 }
 
+TruthFrames resident_truth(const Animation& truth) {
+  return {truth.num_frames(), [&truth](int f) { return truth.frames[static_cast<size_t>(f)]; }};
+}
+
 std::vector<FrameReport> frame_reports(const ProportionMatch& m,
                                        const std::vector<RegionExpressionSpace>& spaces,
                                        const Rig& target, const Eigen::MatrixXd& W_base,
                                        const Eigen::MatrixXd& R_base,
                                        const Eigen::MatrixXd& W_final,
-                                       const Eigen::MatrixXd& R_final, const Animation* truth) {
+                                       const Eigen::MatrixXd& R_final, const TruthFrames* truth) {
   const int F = m.num_frames();
-  if (truth && (truth->num_frames() != F || truth->points_per_frame() != target.num_vertices()))
-    throw InputError("truth: " + std::to_string(truth->num_frames()) + " frames of " +
-                     std::to_string(truth->points_per_frame()) + " vertices, expected " +
-                     std::to_string(F) + " of " + std::to_string(target.num_vertices()));
+  const auto mismatch = [&](const std::string& what) {
+    return InputError("truth: " + what + ", expected " + std::to_string(F) + " of " +
+                      std::to_string(target.num_vertices()));
+  };
+  if (truth && truth->num_frames != F)
+    throw mismatch(std::to_string(truth->num_frames) + " frames");
   if (W_final.rows() != F || W_final.cols() != target.num_shapes() || W_base.rows() != F ||
       W_base.cols() > target.num_shapes())
     throw InputError("weights: " + std::to_string(W_final.rows()) + "×" +
@@ -1084,7 +1129,10 @@ std::vector<FrameReport> frame_reports(const ProportionMatch& m,
     fr.marker_final = marker_error_stats(R_final.col(f), observed);
     fr.problematic_regions = flagged[static_cast<size_t>(f)];
     if (truth) {
-      const Positions& true_frame = truth->frames[static_cast<size_t>(f)];
+      const Positions true_frame = truth->frame(f);
+      if (true_frame.rows() != target.num_vertices())
+        throw mismatch("frame " + std::to_string(fr.frame_number) + " has " +
+                       std::to_string(true_frame.rows()) + " vertices");
       Eigen::VectorXd w = Eigen::VectorXd::Zero(target.num_shapes());
       w.head(W_base.cols()) = W_base.row(f).transpose();
       fr.surface_base = point_error_stats(target.evaluate(w) - true_frame);

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -116,13 +117,30 @@ Eigen::MatrixXd solve_marker_weights(const ProportionMatch& match, const Rig& de
                                      const WeightSolveOptions& options);
 
 // Dense fit: every target vertex against the source's expression delta at its corresponding point.
+// The deltas D (#3Vt×#F, rows 3v + a) are never stored: a solve needs only their products with a
+// basis, and those are taken from the source frames a block of frames at a time. Stored, they
+// were as large as the source frames themselves (24 bytes per vertex and frame), and writing
+// them into fresh memory cost more than computing them.
 struct DenseSource {
-  SurfaceCorrespondence correspondence;  // target vertex → point on the source
-  Eigen::MatrixXd D;                     // #3Vt×#F source expression deltas at those points
+  SurfaceCorrespondence correspondence;     // target vertex → point on the source
+  std::shared_ptr<const Animation> source;  // FullMesh frames (#Vs×3); null: an empty source
+  Positions neutral;                        // #Vs×3 the source rest pose the deltas start from
+
+  bool empty() const { return source == nullptr; }
+  Eigen::Index rows() const { return 3 * static_cast<Eigen::Index>(correspondence.size()); }
+  int num_frames() const { return source ? source->num_frames() : 0; }
+  // Column f of D as #Vt×3: frame f − neutral at the corresponding points.
+  Positions delta(int f) const;
+  // BᵀD (#K×#F) for a basis B (#3Vt×#K); frames in parallel, the same on any thread count.
+  Eigen::MatrixXd project(const Eigen::MatrixXd& B) const;
+  // All of D (#3Vt×#F), for what needs its rows and not only BᵀD.
+  Eigen::MatrixXd deltas() const;
 };
 // Throws InputError when the source is marker-only, or has no neutral mesh and a vertex count
 // different from the target's.
 DenseSource dense_source(const ProportionMatch& match, const Rig& target, const Rig& deformed);
+// From the normal equations (BᵀB and BᵀD: the same minimisers as the rows, to rounding), except
+// with robust smoothing, whose noise estimate needs the rows' residual.
 Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const Rig& deformed,
                                     const WeightSolveOptions& options);
 // The same with its marker error limited, frame by frame, to (1 + marker_slack) × that of the
@@ -193,8 +211,18 @@ Supplement add_supplemental_shapes(const ProportionMatch& match, const Rig& targ
                                    const Eigen::MatrixXd& base_weights,
                                    const RetargetOptions& options, const DenseSource* dense);
 
+// The ground-truth target frames the report compares with: #F frames of #V×3, resident or read
+// one at a time (`frame` is called from several threads at once, once per frame), so that a long
+// truth need not be resident as a whole.
+struct TruthFrames {
+  int num_frames = 0;
+  std::function<Positions(int f)> frame;
+};
+// The frames of a FullMesh `truth`, which must outlive the result.
+TruthFrames resident_truth(const Animation& truth);
+
 // Stage 6: per-frame errors. W_base #F×#K_base (its shapes the first of `target`), W_final
-// #F×#K; R_* their marker residuals; `truth` FullMesh target frames or null. Throws InputError
+// #F×#K; R_* their marker residuals; `truth` the target frames or null. Throws InputError
 // naming "truth" when its frame or vertex count does not match.
 std::vector<FrameReport> frame_reports(const ProportionMatch& match,
                                        const std::vector<RegionExpressionSpace>& spaces,
@@ -202,6 +230,6 @@ std::vector<FrameReport> frame_reports(const ProportionMatch& match,
                                        const Eigen::MatrixXd& base_residuals,
                                        const Eigen::MatrixXd& final_weights,
                                        const Eigen::MatrixXd& final_residuals,
-                                       const Animation* truth);
+                                       const TruthFrames* truth);
 
 }  // namespace fg

@@ -10,6 +10,7 @@ namespace fg::nodes {
 inline constexpr const char* kLoadMesh = "Load Mesh";
 inline constexpr const char* kLoadRig = "Load Rig";
 inline constexpr const char* kLoadAnimation = "Load Animation";
+inline constexpr const char* kOpenSequence = "Open Sequence";
 inline constexpr const char* kLoadMarkers = "Load Markers";
 inline constexpr const char* kTpsMatch = "TPS Match";
 inline constexpr const char* kPcaCompare = "PCA Compare";

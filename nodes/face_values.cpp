@@ -1,5 +1,7 @@
 #include "nodes/face_values.hpp"
 
+#include <filesystem>
+
 #include "core/io/retarget_report.hpp"
 #include "core/retarget_options.hpp"
 #include "nodes/option_params.hpp"
@@ -103,6 +105,25 @@ std::size_t ValueTraits<fg::Animation>::byte_size(const fg::Animation& a) {
          strings_bytes(a.marker_names);
 }
 
+// Its frames are not read, so their files stand for them: names, sizes and modification times,
+// as the evaluator keys a tracked input file.
+void ValueTraits<fg::ObjSequence>::hash(Hasher& h, const fg::ObjSequence& s) {
+  h.array(s.frame_numbers).u64(s.files.size());
+  for (const std::filesystem::path& file : s.files) {
+    h.string(file.string());
+    std::error_code size_error, time_error;
+    const auto size = std::filesystem::file_size(file, size_error);
+    const auto time = std::filesystem::last_write_time(file, time_error);
+    h.u64(size_error ? 0 : size)
+        .i64(time_error ? 0 : static_cast<std::int64_t>(time.time_since_epoch().count()));
+  }
+}
+std::size_t ValueTraits<fg::ObjSequence>::byte_size(const fg::ObjSequence& s) {
+  std::size_t n = s.frame_numbers.size() * sizeof(int);
+  for (const std::filesystem::path& file : s.files) n += sizeof(file) + file.native().capacity();
+  return n;
+}
+
 void ValueTraits<fg::Weights>::hash(Hasher& h, const fg::Weights& w) {
   hash_strings(h, w.shape_names);
   h.array(w.frame_numbers);
@@ -140,6 +161,21 @@ std::size_t ValueTraits<fg::ProportionMatch>::byte_size(const fg::ProportionMatc
          matrix_bytes(m.D) + 2 * matrix_bytes(m.warp.centers) * 3 +
          m.vertex_regions.vertex_region.size() * sizeof(int) +
          (m.source_neutral ? ValueTraits<fg::Mesh>::byte_size(*m.source_neutral) : 0);
+}
+
+// What the deltas are made of: the correspondence, the source frames and the rest pose.
+void ValueTraits<fg::DenseSource>::hash(Hasher& h, const fg::DenseSource& d) {
+  h.boolean(d.empty());
+  if (d.empty()) return;
+  hash_matrix(h, d.correspondence.corners);
+  hash_matrix(h, d.correspondence.barycentric);
+  ValueTraits<fg::Animation>::hash(h, *d.source);
+  hash_matrix(h, d.neutral);
+}
+std::size_t ValueTraits<fg::DenseSource>::byte_size(const fg::DenseSource& d) {
+  // The source animation is shared with its own wire, so it is not counted here.
+  return matrix_bytes(d.correspondence.corners) + matrix_bytes(d.correspondence.barycentric) +
+         matrix_bytes(d.correspondence.distance) + matrix_bytes(d.neutral);
 }
 
 void ValueTraits<fg::nodes::ExpressionSpaces>::hash(Hasher& h,
@@ -204,11 +240,17 @@ void register_face_types(graph::Registry& registry) {
       "blendshape rig: neutral mesh, named shapes as deltas, per-vertex regions");
   registry.register_type<Animation>(
       "frames of full mesh positions or of marker positions (mocap), frame numbers, fps");
+  registry.register_type<ObjSequence>(
+      "an OBJ sequence opened, not read: frame numbers and files, each frame read when a node "
+      "asks for it");
   registry.register_type<Weights>("blendshape weights #F×#K with shape names and frame numbers");
   registry.register_type<CaseMarkers>(
       "source ↔ target marker correspondences with regions, and per-vertex target regions");
   registry.register_type<ProportionMatch>(
       "TPS match of the target neutral onto the source, with the source at the markers");
+  registry.register_type<DenseSource>(
+      "per target vertex a point on the source surface, and the source frames its deltas are "
+      "read from (dense fits; empty without dense residuals)");
   registry.register_type<ExpressionSpaces>(
       "per region: PCA axes kept, target range, source projections, problematic frames");
   registry.register_type<SupplementInfo>("the supplemental shapes added, with their options");

@@ -4,8 +4,10 @@
 //   wire type        C++ type            content
 //   Mesh Rig         core types as they are
 //   Animation Weights
+//   Frames           ObjSequence         an OBJ sequence opened, its frames read when asked for
 //   Markers          CaseMarkers         markers.json + regions.json
 //   Warp             ProportionMatch     the TPS match and the source at the markers
+//   Dense            DenseSource         target vertices' points on the source (dense fits)
 //   ExpressionSpace  ExpressionSpaces    per-region PCA comparison
 //   Supplement       SupplementInfo      the shapes Shell Sculpt added and its options
 //   Report           RetargetReport      per-frame errors before / after
@@ -14,6 +16,7 @@
 
 #include <vector>
 
+#include "core/io/animation.hpp"
 #include "core/mesh.hpp"
 #include "core/retarget.hpp"
 #include "core/retarget_stages.hpp"
@@ -71,6 +74,12 @@ struct ValueTraits<fg::Animation> {
   static std::size_t byte_size(const fg::Animation& a);
 };
 template <>
+struct ValueTraits<fg::ObjSequence> {
+  static constexpr std::string_view name = "Frames";
+  static void hash(Hasher& h, const fg::ObjSequence& s);
+  static std::size_t byte_size(const fg::ObjSequence& s);
+};
+template <>
 struct ValueTraits<fg::Weights> {
   static constexpr std::string_view name = "Weights";
   static void hash(Hasher& h, const fg::Weights& w);
@@ -87,6 +96,12 @@ struct ValueTraits<fg::ProportionMatch> {
   static constexpr std::string_view name = "Warp";
   static void hash(Hasher& h, const fg::ProportionMatch& m);
   static std::size_t byte_size(const fg::ProportionMatch& m);
+};
+template <>
+struct ValueTraits<fg::DenseSource> {
+  static constexpr std::string_view name = "Dense";
+  static void hash(Hasher& h, const fg::DenseSource& d);
+  static std::size_t byte_size(const fg::DenseSource& d);
 };
 template <>
 struct ValueTraits<fg::nodes::ExpressionSpaces> {

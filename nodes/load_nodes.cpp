@@ -1,4 +1,5 @@
-// Load Mesh, Load Rig, Load Animation, Load Markers: files of a retargeting case onto wires.
+// Load Mesh, Load Rig, Load Animation, Open Sequence, Load Markers: files of a retargeting case
+// onto wires.
 #include <cstdint>
 #include <filesystem>
 
@@ -137,6 +138,49 @@ class LoadAnimation final : public graph::Node {
   }
 };
 
+// An OBJ sequence opened, its frames read by the node that needs them, one at a time: a ground
+// truth the Error Report compares with once need not be resident (24 bytes per vertex and frame).
+class OpenSequence final : public graph::Node {
+ public:
+  OpenSequence() {
+    add_output<ObjSequence>(port::frames,
+                            "the sequence's frame numbers and files (none when optional and no "
+                            "file is given)");
+    add_param(ParamSpec::path("path", "")
+                  .describe("an OBJ sequence: a folder of frame_NNNN.obj, or a printf pattern")
+                  .hint("folder")
+                  .track_file());
+    add_param(
+        ParamSpec::text("frames", "")
+            .describe(
+                "frame numbers to keep: A-B, A-, -B, A, or empty for all (as Load Animation's)"));
+    add_param(ParamSpec::boolean("optional", false)
+                  .describe("an empty path or a missing folder gives no frames instead of an "
+                            "error (e.g. a ground truth that may be absent)"));
+  }
+  void compute(ComputeContext& ctx) const override {
+    const std::string& path = ctx.param_as<std::string>("path");
+    if (ctx.param_as<bool>("optional") && (path.empty() || !fs::exists(path))) {
+      ctx.output(port::frames, ObjSequence{});
+      return;
+    }
+    const std::string& frames = ctx.param_as<std::string>("frames");
+    const FrameRange range = parse_frame_range(frames, "frames");
+    const ObjSequence all = open_obj_sequence(required_path(ctx, "path"));
+    ObjSequence kept;
+    for (int f = 0; f < all.num_frames(); ++f)
+      if (range.contains(all.frame_numbers[static_cast<size_t>(f)])) {
+        kept.frame_numbers.push_back(all.frame_numbers[static_cast<size_t>(f)]);
+        kept.files.push_back(all.files[static_cast<size_t>(f)]);
+      }
+    if (kept.files.empty())
+      throw InputError("parameter 'frames': no frame of the sequence lies in " + frames +
+                       " (it has frames " + std::to_string(all.frame_numbers.front()) + "-" +
+                       std::to_string(all.frame_numbers.back()) + ")");
+    ctx.output(port::frames, std::move(kept));
+  }
+};
+
 class LoadMarkers final : public graph::Node {
  public:
   LoadMarkers() {
@@ -198,6 +242,10 @@ void register_load_nodes(graph::Registry& registry) {
       {kLoadAnimation, "Load", 1,
        "Reads a source (or ground-truth) animation: OBJ sequence, glTF weights animation or "
        "marker mocap, optionally limited to a range of frame numbers."});
+  registry.register_node<OpenSequence>(
+      {kOpenSequence, "Load", 1,
+       "Opens an OBJ sequence without reading it: each frame is read when a node asks for it "
+       "(Error Report's truth_frames), so a long ground truth is never resident as a whole."});
   registry.register_node<LoadMarkers>(
       {kLoadMarkers, "Load", 1, "Reads markers.json and, optionally, regions.json."});
 }

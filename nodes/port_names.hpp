@@ -7,6 +7,8 @@ namespace fg::nodes::port {
 inline constexpr const char* animation = "animation";
 inline constexpr const char* base_weights = "base_weights";
 inline constexpr const char* deformed = "deformed";
+inline constexpr const char* dense = "dense";
+inline constexpr const char* frames = "frames";
 inline constexpr const char* markers = "markers";
 inline constexpr const char* mesh = "mesh";
 inline constexpr const char* neutral_capture = "neutral_capture";
@@ -19,6 +21,7 @@ inline constexpr const char* spaces = "spaces";
 inline constexpr const char* supplement = "supplement";
 inline constexpr const char* target = "target";
 inline constexpr const char* truth = "truth";
+inline constexpr const char* truth_frames = "truth_frames";
 inline constexpr const char* warp = "warp";
 inline constexpr const char* weights = "weights";
 

@@ -120,6 +120,10 @@ class NnlsSolve final : public graph::Node {
     add_input<SupplementInfo>(port::supplement,
                               "Shell Sculpt's result: fit = auto follows its options")
         .optional = true;
+    add_input<DenseSource>(port::dense,
+                           "Shell Sculpt's dense source, so that a dense fit does not make it "
+                           "again (unwired or empty: made here)")
+        .optional = true;
     add_output<Weights>(port::weights,
                         "one row per frame, named after the rig's shapes, within their limits "
                         "([0, 1] unless the rig's description says otherwise)");
@@ -145,8 +149,8 @@ class NnlsSolve final : public graph::Node {
           ctx.has_input(port::supplement)
               ? ctx.input_as<SupplementInfo>(port::supplement).options.dense_marker_slack
               : RetargetOptions{}.dense_marker_slack;
-      W = solve_dense_weights(dense_source(match, ctx.input_as<Rig>(port::target), deformed), match,
-                              deformed, shape_regions, weight_solve_options(o, match), slack);
+      W = solve_dense_weights(*dense_input(ctx, match, deformed), match, deformed, shape_regions,
+                              weight_solve_options(o, match), slack);
     } else {
       W = solve_marker_weights(match, deformed, shape_regions, weight_solve_options(o, match));
     }
@@ -161,6 +165,20 @@ class NnlsSolve final : public graph::Node {
     const RetargetOptions& o = ctx.input_as<SupplementInfo>(port::supplement).options;
     return o.residuals == ResidualMode::Dense && o.dense_fit;
   }
+  // The wired dense source, or one made from the match and the target rig.
+  static std::shared_ptr<const DenseSource> dense_input(const ComputeContext& ctx,
+                                                        const ProportionMatch& match,
+                                                        const Rig& deformed) {
+    if (ctx.has_input(port::dense) && !ctx.input_as<DenseSource>(port::dense).empty()) {
+      auto wired = shared_input<DenseSource>(ctx, port::dense);
+      if (wired->rows() != 3 * static_cast<Eigen::Index>(deformed.num_vertices()))
+        throw graph::PortError(port::dense, "it is for another rig (" +
+                                                std::to_string(wired->rows() / 3) + " vertices)");
+      return wired;
+    }
+    return std::make_shared<const DenseSource>(
+        dense_source(match, ctx.input_as<Rig>(port::target), deformed));
+  }
 };
 
 class ShellSculpt final : public graph::Node {
@@ -174,6 +192,9 @@ class ShellSculpt final : public graph::Node {
     add_output<Rig>(port::target, "the target rig with the supplemental shapes appended");
     add_output<Rig>(port::deformed, "its deformed twin, same shape order");
     add_output<SupplementInfo>(port::supplement, "the shapes added (for Error Report)");
+    add_output<DenseSource>(port::dense,
+                            "with dense residuals, the dense source it sculpted from, for the "
+                            "final NNLS Solve's dense fit (else empty)");
     for (ParamSpec& spec : option_params({RetargetStage::Sculpt, RetargetStage::Solve}))
       add_param(std::move(spec));
   }
@@ -198,6 +219,7 @@ class ShellSculpt final : public graph::Node {
     ctx.output(port::target, std::move(s.target));
     ctx.output(port::deformed, std::move(s.deformed));
     ctx.output(port::supplement, SupplementInfo{std::move(s.added), o});
+    ctx.output(port::dense, dense ? std::move(*dense) : DenseSource{});
   }
 };
 
@@ -238,6 +260,10 @@ class ErrorReport final : public graph::Node {
                          "ground-truth target frames: full-surface errors "
                          "(an empty animation counts as none)")
         .optional = true;
+    add_input<ObjSequence>(port::truth_frames,
+                           "or the ground truth read a frame at a time (Open Sequence), so that "
+                           "it is never resident as a whole (no frames counts as none)")
+        .optional = true;
     add_output<RetargetReport>(port::report,
                                "per-frame marker (and surface) errors, before and after");
   }
@@ -261,22 +287,35 @@ class ErrorReport final : public graph::Node {
       report.options.variance_kept = spaces.variance_kept;
       report.result.spaces = spaces.regions;
     }
-    const Animation* truth = nullptr;
-    if (ctx.has_input(port::truth) && ctx.input_as<Animation>(port::truth).num_frames() > 0)
-      truth = &ctx.input_as<Animation>(port::truth);
+    const std::optional<TruthFrames> truth = truth_input(ctx);
     const Eigen::MatrixXd W_base = weights_for_rig(base, deformed, port::base_weights);
     const Eigen::MatrixXd W_final = weights_for_rig(final_weights, deformed, port::weights);
-    report.result.frames = frame_reports(match, report.result.spaces, target, W_base,
-                                         marker_residuals(match, deformed, W_base), W_final,
-                                         marker_residuals(match, deformed, W_final), truth);
+    report.result.frames = frame_reports(
+        match, report.result.spaces, target, W_base, marker_residuals(match, deformed, W_base),
+        W_final, marker_residuals(match, deformed, W_final), truth ? &*truth : nullptr);
     attach_held_out_errors(report.result.frames, match, deformed, base.num_shapes(),
                            assign_shapes_to_regions(deformed, match.marker_vertices, match.regions,
                                                     report.options.shared_region_fraction),
                            weight_solve_options(report.options, match));
     report.result.base_weights = base;
     report.result.weights = final_weights;
-    report.result.has_truth = truth != nullptr;
+    report.result.has_truth = truth.has_value();
     ctx.output(port::report, std::move(report));
+  }
+
+ private:
+  // The truth wired to either input (frames of a FullMesh animation, or read one at a time).
+  static std::optional<TruthFrames> truth_input(const ComputeContext& ctx) {
+    const bool resident =
+        ctx.has_input(port::truth) && ctx.input_as<Animation>(port::truth).num_frames() > 0;
+    const bool streamed = ctx.has_input(port::truth_frames) &&
+                          ctx.input_as<ObjSequence>(port::truth_frames).num_frames() > 0;
+    if (resident && streamed)
+      throw graph::PortError(port::truth_frames, "a truth is wired to 'truth' as well");
+    if (resident) return resident_truth(ctx.input_as<Animation>(port::truth));
+    if (!streamed) return std::nullopt;
+    auto frames = shared_input<ObjSequence>(ctx, port::truth_frames);
+    return TruthFrames{frames->num_frames(), [frames](int f) { return frames->read_frame(f); }};
   }
 };
 

@@ -110,22 +110,40 @@ std::vector<NumberedFile> find_frames(const fs::path& pattern_or_folder) {
 
 Animation read_obj_sequence(const fs::path& pattern_or_folder, double fps) {
   if (!(fps > 0.0)) throw InputError(pattern_or_folder.string() + ": fps must be positive");
-  const std::vector<NumberedFile> files = find_frames(pattern_or_folder);
+  const ObjSequence sequence = open_obj_sequence(pattern_or_folder);
   Animation animation;
   animation.kind = Animation::Kind::FullMesh;
   animation.fps = fps;
-  animation.frames.resize(files.size());
-  tbb::parallel_for(size_t{0}, files.size(),
-                    [&](size_t i) { animation.frames[i] = read_obj_positions(files[i].path); });
-  for (size_t i = 0; i < files.size(); ++i) {
-    animation.frame_numbers.push_back(files[i].frame);
+  animation.frame_numbers = sequence.frame_numbers;
+  animation.frames.resize(sequence.files.size());
+  tbb::parallel_for(0, sequence.num_frames(), [&](int f) {
+    animation.frames[static_cast<size_t>(f)] = sequence.read_frame(f);
+  });
+  for (size_t i = 0; i < animation.frames.size(); ++i) {
     if (animation.frames[i].rows() != animation.frames[0].rows()) {
-      throw InputError(files[i].path.string() + ": " + std::to_string(animation.frames[i].rows()) +
-                       " vertices but " + files[0].path.filename().string() + " has " +
+      throw InputError(sequence.files[i].string() + ": " +
+                       std::to_string(animation.frames[i].rows()) + " vertices but " +
+                       sequence.files[0].filename().string() + " has " +
                        std::to_string(animation.frames[0].rows()));
     }
   }
   return animation;
+}
+
+ObjSequence open_obj_sequence(const fs::path& pattern_or_folder) {
+  ObjSequence sequence;
+  for (NumberedFile& file : find_frames(pattern_or_folder)) {
+    sequence.frame_numbers.push_back(file.frame);
+    sequence.files.push_back(std::move(file.path));
+  }
+  return sequence;
+}
+
+Positions ObjSequence::read_frame(int f) const {
+  if (f < 0 || f >= num_frames())
+    throw InputError("OBJ sequence: no frame index " + std::to_string(f) + " (it has " +
+                     std::to_string(num_frames()) + ")");
+  return read_obj_positions(files[static_cast<size_t>(f)]);
 }
 
 std::string sequence_file_name(const std::string& prefix, int frame) {

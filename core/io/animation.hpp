@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/animation.hpp"
 
@@ -14,6 +15,22 @@ namespace fg {
 // naming the pattern or folder when nothing matches or two files carry the same number, and
 // naming the file when it is unreadable or its vertex count differs from the first frame's.
 Animation read_obj_sequence(const std::filesystem::path& pattern_or_folder, double fps = 30.0);
+
+// An OBJ sequence opened, not read: its files in frame order, each frame read when asked for
+// (from any thread), so that a long sequence (a ground truth the error report reads once) is
+// never resident as a whole.
+struct ObjSequence {
+  std::vector<int> frame_numbers;            // #F, increasing
+  std::vector<std::filesystem::path> files;  // #F
+
+  int num_frames() const { return static_cast<int>(files.size()); }
+  // Frame index f's positions (#V×3), as read_obj_sequence reads them. Throws InputError naming
+  // the file.
+  Positions read_frame(int f) const;
+};
+
+// The files read_obj_sequence would read (the same errors when none match), none of them read.
+ObjSequence open_obj_sequence(const std::filesystem::path& pattern_or_folder);
 
 // Writes every frame of a FullMesh `animation` as folder/<prefix><NNNN>.obj (frame number
 // zero-padded to 4 digits) with the faces of `topology`, atomically. Throws InputError naming

@@ -203,7 +203,7 @@ TEST(NodesPipeline, LoadAnimationFramesAndOptional) {
   g.set_param(g.id("SourceAnimation"), "frames", std::string("9-5"));
   EXPECT_FALSE(run.evaluator.evaluate(g.plug("SourceAnimation.animation")).ok());
   g.set_param(g.id("Truth"), "path", std::string("no/such/truth"));
-  EXPECT_EQ(run.get<Animation>("Truth.animation").num_frames(), 0);
+  EXPECT_EQ(run.get<ObjSequence>("Truth.frames").num_frames(), 0);
 }
 
 TEST(NodesPipeline, LoadRigDescriptionLimitsTheSolve) {

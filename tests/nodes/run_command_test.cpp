@@ -172,9 +172,10 @@ TEST_F(RunCommand, NodesCatalogueAndDocsAreInSync) {
   std::vector<std::string> names;
   for (const auto& t : j["node_types"]) names.push_back(t["name"]);
   for (const char* type :
-       {nodes::kLoadMesh, nodes::kLoadRig, nodes::kLoadAnimation, nodes::kLoadMarkers,
-        nodes::kTpsMatch, nodes::kPcaCompare, nodes::kNnlsSolve, nodes::kShellSculpt,
-        nodes::kApplyWeights, nodes::kErrorReport, nodes::kSubdivide, nodes::kExport})
+       {nodes::kLoadMesh, nodes::kLoadRig, nodes::kLoadAnimation, nodes::kOpenSequence,
+        nodes::kLoadMarkers, nodes::kTpsMatch, nodes::kPcaCompare, nodes::kNnlsSolve,
+        nodes::kShellSculpt, nodes::kApplyWeights, nodes::kErrorReport, nodes::kSubdivide,
+        nodes::kExport})
     EXPECT_NE(std::find(names.begin(), names.end(), type), names.end()) << type;
   const Outcome md = run("nodes --markdown");
   ASSERT_EQ(md.code, 0);

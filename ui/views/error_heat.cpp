@@ -25,8 +25,14 @@ std::shared_ptr<ErrorHeat> ErrorHeat::make(ErrorHeatInputs in) {
     if (h.num_frames_ == 0 || h.W_base_.rows() != h.num_frames_ ||
         h.W_final_.rows() != h.num_frames_ || in.deformed->num_shapes() != target.num_shapes())
       return nullptr;
-    if (in.truth && in.truth->num_frames() == h.num_frames_ &&
-        in.truth->points_per_frame() == target.num_vertices()) {
+    if (in.truth && in.truth->num_frames() == 0) in.truth = nullptr;  // empty: none
+    if (in.truth || (in.truth_frames && in.truth_frames->num_frames() != h.num_frames_))
+      in.truth_frames = nullptr;  // a resident truth first
+    // A truth read frame by frame: its first frame read once, for its vertex count.
+    if (in.truth
+            ? in.truth->num_frames() == h.num_frames_ &&
+                  in.truth->points_per_frame() == target.num_vertices()
+            : in.truth_frames && in.truth_frames->read_frame(0).rows() == target.num_vertices()) {
       h.kind_ = ErrorFieldKind::Truth;
     } else if (match.source->kind == Animation::Kind::FullMesh &&
                (match.source_neutral ||
@@ -88,8 +94,9 @@ Eigen::VectorXd ErrorHeat::field(int frame, bool supplemental) const {
   const int f = std::clamp(frame, 0, num_frames_ - 1);
   switch (kind_) {
     case ErrorFieldKind::Truth:
-      return vertex_distances(in_.target->evaluate(weights_row(f, supplemental)),
-                              in_.truth->frames[static_cast<size_t>(f)]);
+      return vertex_distances(
+          in_.target->evaluate(weights_row(f, supplemental)),
+          in_.truth ? in_.truth->frames[static_cast<size_t>(f)] : in_.truth_frames->read_frame(f));
     case ErrorFieldKind::SourceDelta:
       return source_delta_errors(*dense_, *in_.deformed, weights_row(f, supplemental), f);
     case ErrorFieldKind::HeldOutMarkers:

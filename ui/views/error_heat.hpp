@@ -13,6 +13,7 @@
 
 #include "core/error_field.hpp"
 #include "core/harmonic_spread.hpp"
+#include "core/io/animation.hpp"
 #include "nodes/face_values.hpp"
 
 namespace fg::ui {
@@ -23,6 +24,8 @@ struct ErrorHeatInputs {
   std::shared_ptr<const Rig> target, deformed;  // the final (augmented) rig and its warped twin
   std::shared_ptr<const Weights> base_weights, weights;
   std::shared_ptr<const Animation> truth;  // null or empty: none
+  // ... or the truth read frame by frame (Open Sequence), when `truth` is none
+  std::shared_ptr<const ObjSequence> truth_frames;
 };
 
 class ErrorHeat {

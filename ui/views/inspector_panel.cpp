@@ -330,7 +330,8 @@ void InspectorPanel::inspect(const Inspection& inspection) {
     const auto weights = port_value<Weights>(in, "weights");
     const auto base = port_value<Weights>(in, "base_weights");
     p.heat = ErrorHeat::make({report, match, rig, port_value<Rig>(in, "deformed"), base, weights,
-                              port_value<Animation>(in, "truth")});
+                              port_value<Animation>(in, "truth"),
+                              port_value<ObjSequence>(in, "truth_frames")});
     if (p.heat)
       with_source(heat_pane(rig, base, weights, p.heat, p.choice));
     else if (rig && weights)
