@@ -55,6 +55,14 @@ class FbxNode {
     return children_.back();
   }
 
+  // What write() appends: the header, the name, the properties, the children, the null record.
+  size_t bytes() const {
+    size_t n = 13 + name_.size() + props_.size();
+    for (const FbxNode& child : children_) n += child.bytes();
+    if (!children_.empty() || count_ == 0) n += 13;
+    return n;
+  }
+
   void write(std::string& out) const {
     const size_t start = out.size();
     out.append(12, '\0');  // end offset, property count, property bytes: patched below
@@ -352,6 +360,11 @@ std::string fbx_binary(const fs::path& path, const std::list<FbxNode>& top) {
   out += '\0';
   const std::uint32_t version = kFbxVersion;
   out.append(reinterpret_cast<const char*>(&version), sizeof version);
+  // Reserved at once: growing a string of the shapes' size copies it again each time it doubles,
+  // into fresh memory each time.
+  size_t total = out.size() + 13 + 200;
+  for (const FbxNode& node : top) total += node.bytes();
+  out.reserve(total);
   try {
     for (const FbxNode& node : top) node.write(out);
   } catch (const InputError& e) {

@@ -9,10 +9,13 @@
 #include "core/io/atomic_file.hpp"
 #include "core/io/gltf.hpp"
 #include "core/io/retarget_case.hpp"
+#include "core/io/retarget_report.hpp"
 #include "core/io/rig.hpp"
 #include "core/io/rig_description.hpp"
 #include "core/io/weights.hpp"
 #include "core/retarget.hpp"
+#include "core/retarget_stages.hpp"
+#include "core/rig_description.hpp"
 #include "nodes/face_values.hpp"
 #include "tests/support/gltf_validator.hpp"
 #include "tests/support/sample_graph.hpp"
@@ -204,6 +207,69 @@ TEST(NodesPipeline, LoadAnimationFramesAndOptional) {
   EXPECT_FALSE(run.evaluator.evaluate(g.plug("SourceAnimation.animation")).ok());
   g.set_param(g.id("Truth"), "path", std::string("no/such/truth"));
   EXPECT_EQ(run.get<ObjSequence>("Truth.frames").num_frames(), 0);
+}
+
+// Shell Sculpt's dense source feeds the final solve (the preset's Sculpt.dense wire): the weights
+// are those the solve makes from its own, bit for bit; the wire only saves making it again.
+TEST(NodesPipeline, FinalSolveTakesSculptsDenseSource) {
+  SampleRun run;
+  graph::Graph& g = *run.graph;
+  const Weights shared = run.get<Weights>("FinalSolve.weights");
+  EXPECT_FALSE(run.get<DenseSource>("Sculpt.dense").empty());
+  g.disconnect(g.plug("FinalSolve.dense"));
+  const Weights own = run.get<Weights>("FinalSolve.weights");
+  EXPECT_EQ(shared.shape_names, own.shape_names);
+  EXPECT_EQ(shared.W, own.W);
+  // With marker residuals there is none to share, and the final solve fits the markers.
+  g.connect(g.plug("Sculpt.dense"), g.plug("FinalSolve.dense"));
+  g.set_exposed("residuals", std::string("markers"));
+  EXPECT_TRUE(run.get<DenseSource>("Sculpt.dense").empty());
+  EXPECT_TRUE(run.evaluator.evaluate(g.plug("FinalSolve.weights")).ok());
+}
+
+// The dense deltas are never stored: their products with a basis, block by block, are those of
+// the whole matrix, and the dense fit from the normal equations is the fit of the rows.
+TEST(NodesPipeline, DenseSourceProjectsAndFitsAsItsRows) {
+  SampleRun run;
+  const ProportionMatch& match = run.get<ProportionMatch>("Match.warp");
+  const Rig& target = run.get<Rig>("Match.target");
+  const Rig& deformed = run.get<Rig>("Match.deformed");
+  const DenseSource dense = dense_source(match, target, deformed);
+  const Eigen::MatrixXd D = dense.deltas();
+  ASSERT_EQ(D.rows(), 3 * target.num_vertices());
+  ASSERT_EQ(D.cols(), match.num_frames());
+  Eigen::MatrixXd B(D.rows(), deformed.num_shapes());
+  for (int k = 0; k < deformed.num_shapes(); ++k)
+    B.col(k) =
+        Eigen::Map<const Eigen::VectorXd>(deformed.deltas[static_cast<size_t>(k)].data(), B.rows());
+  const Eigen::MatrixXd BtD = B.transpose() * D;
+  EXPECT_LE((dense.project(B) - BtD).lpNorm<Eigen::Infinity>(),
+            1e-12 * BtD.lpNorm<Eigen::Infinity>());
+  for (int f : {0, match.num_frames() - 1}) {
+    const Positions delta = dense.delta(f);
+    EXPECT_EQ(Eigen::Map<const Eigen::VectorXd>(delta.data(), delta.size()), D.col(f));
+  }
+  const WeightSolveOptions options;
+  const Eigen::MatrixXd rows = solve_shape_weights(
+      B, D, options, resolve_shape_relations(deformed.description, deformed.shape_names));
+  EXPECT_LE((solve_dense_weights(dense, deformed, options) - rows).lpNorm<Eigen::Infinity>(), 1e-9);
+}
+
+// A truth read frame by frame (Open Sequence, the preset's) gives the report a resident one
+// (Load Animation) gives, byte for byte.
+TEST(NodesPipeline, TruthReadFrameByFrameGivesTheResidentTruthsReport) {
+  SampleRun run;
+  graph::Graph& g = *run.graph;
+  const std::string streamed =
+      retarget_report_json(run.get<nodes::RetargetReport>("Report.report").result, {});
+  EXPECT_TRUE(run.get<nodes::RetargetReport>("Report.report").result.has_truth);
+  const graph::NodeId resident = g.add_node(nodes::kLoadAnimation, "ResidentTruth");
+  g.set_param(resident, "path", std::get<std::string>(g.param(g.id("Truth"), "path")));
+  g.connect(g.plug("ResidentTruth.animation"), g.plug("Report.truth"));
+  EXPECT_FALSE(run.evaluator.evaluate(g.plug("Report.report")).ok()) << "both: refused";
+  g.disconnect(g.plug("Report.truth_frames"));
+  EXPECT_EQ(retarget_report_json(run.get<nodes::RetargetReport>("Report.report").result, {}),
+            streamed);
 }
 
 TEST(NodesPipeline, LoadRigDescriptionLimitsTheSolve) {

@@ -282,7 +282,8 @@ TEST_F(ViewsPlots, ErrorHeatIsTheReportsErrorPerVertex) {
                      std::make_shared<Rig>(r.deformed),
                      std::make_shared<Weights>(r.base_weights),
                      std::make_shared<Weights>(r.weights),
-                     std::make_shared<Animation>(*c.truth)};
+                     std::make_shared<Animation>(*c.truth),
+                     nullptr};
   const auto truth = ErrorHeat::make(in);
   ASSERT_NE(truth, nullptr);
   EXPECT_EQ(truth->kind(), ErrorFieldKind::Truth);
