@@ -193,14 +193,23 @@ void ModuleGraph::set_value(const std::string& node, graph::ValuePtr value) {
   const std::string type = graph_->type(id);
   if (type != graph::kInputType) {
     const std::vector<graph::PortSpec>& outputs = graph_->node(id)->outputs();
-    if (outputs.size() != 1 ||
-        (outputs[0].type != value->type() && outputs[0].type != graph::kAnyType))
+    // An OBJ sequence read frame by frame (Open Sequence, the presets' truth) given resident
+    // frames: its wires go to the resident twin of each input (Error Report's truth for
+    // truth_frames).
+    const bool resident_frames = outputs.size() == 1 && outputs[0].type == "Frames" &&
+                                 value->type() == std::string_view("Animation");
+    if (!resident_frames && (outputs.size() != 1 || (outputs[0].type != value->type() &&
+                                                     outputs[0].type != graph::kAnyType)))
       throw graph::EditError("node '" + node + "' (" + type + ") does not output a " +
                              std::string(value->type()) + ", so it cannot be given one");
     // Same name and wires, the value from code instead of the file.
     std::vector<graph::Plug> targets;
     for (const graph::Wire& w : graph_->wires())
       if (w.from.node == id) targets.push_back(w.to);
+    constexpr std::string_view kFrames = "_frames";
+    if (resident_frames)
+      for (graph::Plug& to : targets)
+        if (to.port.ends_with(kFrames)) to.port.resize(to.port.size() - kFrames.size());
     const auto position = graph_->position(id);
     graph_->remove_node(id);
     id = graph_->add_node(graph::kInputType, node);

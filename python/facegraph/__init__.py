@@ -127,6 +127,8 @@ class Graph:
         for name, node_type in native.nodes():
             if node_type == "Load Animation":
                 role = "truth" if native.param(name, "optional") else "source_animation"
+            elif node_type == "Open Sequence":  # the presets' truth, read frame by frame
+                role = "truth"
             else:
                 role = {"Load Mesh": "source_neutral", "Load Rig": "target_rig",
                         "Load Markers": "markers"}.get(node_type)

@@ -6,6 +6,7 @@ what `facegraph run` writes for the same preset; progress, cancellation and erro
 """
 
 import argparse
+import json
 import os
 import subprocess
 import sys
@@ -103,6 +104,27 @@ class ModuleTest(unittest.TestCase):
         np.testing.assert_allclose(result.rig["deltas"], expected_rig["deltas"], atol=1e-6)
         self.assertEqual(result.report["summary"]["frames"], FRAMES)
         self.assertEqual(result.report["summary"]["shapes_added"], len(result.added_shapes()))
+
+    def test_in_memory_truth_gives_the_surface_errors(self):
+        """The presets' truth is read frame by frame from files (Open Sequence); frames from
+        memory take the report's resident input instead, with the same figures."""
+        out = os.path.join(self.tmp.name, "cli_truth")
+        subprocess.run([FACEGRAPH, "retarget", self.sample, "--out", out, "--quiet"], check=True)
+        truth_dir = os.path.join(self.sample, "truth")
+        names = sorted(n for n in os.listdir(truth_dir) if n.endswith(".obj"))
+        truth = {"frames": np.stack([facegraph.read_obj(os.path.join(truth_dir, n))["vertices"]
+                                     for n in names]),
+                 "frame_numbers": [int(n[6:10]) for n in names]}
+        g = facegraph.Graph.load(PRESET)
+        g.set_case(**self.case, truth=truth)
+        summary = g.retarget().report["summary"]
+        with open(os.path.join(out, "report.json")) as f:
+            expected = json.load(f)["summary"]
+        self.assertIn("surface_rms_final", summary)
+        for key in ("surface_rms_base", "surface_rms_final"):
+            for stat in expected[key]:
+                if isinstance(expected[key][stat], float):
+                    self.assertAlmostEqual(summary[key][stat], expected[key][stat], places=9)
 
     def test_progress_reaches_one_and_a_callback_can_cancel(self):
         g = self.loaded()
