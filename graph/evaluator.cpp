@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <optional>
+#include <sstream>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -83,6 +85,16 @@ void hash_file_stamp(Hasher& h, const ParamValue& value) {
     h.string(file.lexically_relative(*path).generic_string());
     stamp(file);
   }
+}
+
+// Whether `file` exists, and its bytes (Node::implied_input_files).
+void hash_file_content(Hasher& h, const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  h.boolean(static_cast<bool>(in));
+  if (!in) return;
+  std::ostringstream content;
+  content << in.rdbuf();
+  h.string(content.str());
 }
 
 ParamValue resolve_path(const ParamValue& value, const std::string& base_dir) {
@@ -325,6 +337,7 @@ class Evaluation {
         if (spec.kind == ParamKind::Path && spec.stamp_file) hash_file_stamp(h, t.params[p]);
       }
       node.hash_instance(h);
+      for (const std::string& file : node.implied_input_files(t.params)) hash_file_content(h, file);
       if (node.writes_files()) h.string(t.output_dir);
       if (t.external) h.hash(t.external->hash());
     }

@@ -69,6 +69,14 @@ class Node {
   // Instance state other than parameters that changes the outputs (a group's inner graph).
   virtual void hash_instance(Hasher&) const {}
 
+  // Files the node reads that no parameter names, found from the parameters (`params` as
+  // compute() sees them, paths resolved): a rig's description beside the rig. The evaluator keys
+  // the node by their content (small files), so a rewrite re-runs the node even at the same size
+  // within one tick of the file clock, where a size-and-mtime stamp would not see it.
+  virtual std::vector<std::string> implied_input_files(const std::vector<ParamValue>&) const {
+    return {};
+  }
+
   // Whether the node writes files under the graph's output folder: by default, whether it has an
   // output parameter (ParamSpec::writes_file); a group, whether anything inside it does. Such a
   // node is dirtied by Graph::set_output_dir and keyed by the folder.

@@ -58,10 +58,25 @@ class LoadRig final : public graph::Node {
                   .track_file());
   }
   void compute(ComputeContext& ctx) const override {
-    Rig rig = read_rig(required_path(ctx, "path"));
-    const std::string& description = ctx.param_as<std::string>("description");
-    if (!description.empty()) rig.description = read_rig_description(description, rig.shape_names);
+    const fs::path path = required_path(ctx, "path");
+    Rig rig = read_rig_geometry(path);
+    // A description given but missing is an error; the one beside the rig is optional.
+    const std::string& given = ctx.param_as<std::string>("description");
+    const fs::path description = rig_description_file(path, given);
+    if (!given.empty() || fs::exists(description))
+      rig.description = read_rig_description(description, rig.shape_names);
     ctx.output(port::rig, std::move(rig));
+  }
+  // The description file, given or beside the rig, is keyed by its content: no parameter names
+  // the one beside a glTF, and an editor's save may keep the size within one mtime tick. Saving
+  // it (the attribute editor's rig description section) re-runs Load Rig and what follows.
+  std::vector<std::string> implied_input_files(
+      const std::vector<graph::ParamValue>& params) const override {
+    const auto& path = std::get<std::string>(params[static_cast<size_t>(param_index("path"))]);
+    const auto& given =
+        std::get<std::string>(params[static_cast<size_t>(param_index("description"))]);
+    if (path.empty() && given.empty()) return {};
+    return {rig_description_file(path, given).string()};
   }
 };
 

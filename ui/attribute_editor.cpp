@@ -20,8 +20,10 @@
 #include <limits>
 
 #include "graph/error.hpp"
+#include "nodes/face_nodes.hpp"
 #include "ui/file_params.hpp"
 #include "ui/graph_document.hpp"
+#include "ui/rig_description_model.hpp"
 
 namespace fg::ui {
 namespace {
@@ -86,7 +88,9 @@ AttributeEditor::AttributeEditor(GraphDocument& document, QWidget* parent)
     : QWidget(parent),
       document_(document),
       choose_path_(choose_path_with_dialog),
-      prompt_name_(default_prompt_name) {
+      prompt_name_(default_prompt_name),
+      rig_model_(new RigDescriptionModel(document, this)),
+      pick_shapes_(pick_shapes_with_dialog) {
   auto* outer = new QVBoxLayout(this);
   outer->setContentsMargins(0, 0, 0, 0);
   auto* scroll = new QScrollArea(this);
@@ -111,6 +115,7 @@ AttributeEditor::AttributeEditor(GraphDocument& document, QWidget* parent)
     // The shown node is known by name: if that name is gone, the renamed node was ours.
     if (!name_edit_ || current_id() != graph::kNoNode) return;
     node_ = QString::fromStdString(document_.view().name(id));
+    if (rig_editor_) rig_model_->set_node(node_);
     refreshing_ = true;
     name_edit_->setText(node_);
     refreshing_ = false;
@@ -144,8 +149,14 @@ void AttributeEditor::show_node(const QString& name) {
   rebuild();
 }
 
+void AttributeEditor::set_shape_picker(RigDescriptionEditor::ShapePicker picker) {
+  pick_shapes_ = std::move(picker);
+  if (rig_editor_) rig_editor_->set_shape_picker(pick_shapes_);
+}
+
 void AttributeEditor::rebuild() {
   rows_.clear();
+  rig_editor_ = nullptr;
   name_edit_ = nullptr;
   type_label_ = nullptr;
   enabled_check_ = nullptr;
@@ -153,6 +164,7 @@ void AttributeEditor::rebuild() {
   const graph::NodeId id = current_id();
   if (id == graph::kNoNode) {
     node_.clear();
+    rig_model_->set_node({});
     return;
   }
   const graph::Graph& g = document_.view();
@@ -188,6 +200,13 @@ void AttributeEditor::rebuild() {
   for (const graph::ParamSpec& spec : node->params()) {
     auto it = exposed.find(spec.name);
     build_row(spec, it == exposed.end() ? QString() : QString::fromStdString(it->second));
+  }
+  const bool is_rig = node->type_info().name == nodes::kLoadRig;
+  rig_model_->set_node(is_rig ? node_ : QString());
+  if (is_rig) {
+    rig_editor_ = new RigDescriptionEditor(*rig_model_, body_);
+    rig_editor_->set_shape_picker(pick_shapes_);
+    form_->addRow(rig_editor_);
   }
   refresh({});
 }

@@ -1,9 +1,10 @@
 // The attribute editor: the selected node's name, bypass switch and parameters, one widget per
 // graph::ParamSpec — check box (Bool), spin box plus slider when ranged (Int, Double), combo box
 // (Enum), line edit (String, Doubles as "1, 2, 3"), line edit with a file / folder dialog
-// (Path). The doc string is the tooltip; parameters exposed (promoted) on the graph are marked
-// with their public name (a label's right-click menu exposes, renames or unexposes it). Every
-// change is a document edit, so it is undoable; slider drags merge
+// (Path), and for a Load Rig node the Rig Description section (ui/rig_description_editor.hpp)
+// editing the JSON file beside the rig. The doc string is the tooltip; parameters exposed
+// (promoted) on the graph are marked with their public name (a label's right-click menu exposes,
+// renames or unexposes it). Every change is a document edit, so it is undoable; slider drags merge
 // into one undo step. Widgets follow the model (undo, other views) without echoing edits back.
 #pragma once
 
@@ -16,6 +17,7 @@
 #include "graph/graph.hpp"
 #include "graph/param.hpp"
 #include "ui/file_params.hpp"
+#include "ui/rig_description_editor.hpp"
 
 class QCheckBox;
 class QComboBox;
@@ -67,6 +69,12 @@ class AttributeEditor : public QWidget {
   };
   const Row* row(const QString& param) const;
   QLineEdit* name_edit() const { return name_edit_; }
+  // The Rig Description section under a Load Rig node's parameters (null for other nodes), and
+  // its model (ui/rig_description_model.hpp).
+  RigDescriptionEditor* rig_description_editor() const { return rig_editor_; }
+  RigDescriptionModel& rig_description_model() const { return *rig_model_; }
+  // The section's shape picker (a dialog by default); tests substitute their own.
+  void set_shape_picker(RigDescriptionEditor::ShapePicker picker);
   QCheckBox* enabled_check() const { return enabled_check_; }
 
  private:
@@ -88,6 +96,9 @@ class AttributeEditor : public QWidget {
   std::map<QString, Row> rows_;
   PathChooser choose_path_;
   NamePrompt prompt_name_;
+  RigDescriptionModel* rig_model_ = nullptr;  // a child: kept while nodes are selected
+  RigDescriptionEditor* rig_editor_ = nullptr;
+  RigDescriptionEditor::ShapePicker pick_shapes_;
   bool refreshing_ = false;  // widgets being set from the model: not an edit
 };
 

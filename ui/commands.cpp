@@ -1,6 +1,11 @@
 #include "ui/commands.hpp"
 
 #include <QFileInfo>
+#include <filesystem>
+#include <system_error>
+
+#include "core/error.hpp"
+#include "core/io/atomic_file.hpp"
 
 #include "graph/error.hpp"
 #include "graph/preset.hpp"
@@ -366,6 +371,36 @@ void PasteCommand::apply() {
 
 void PasteCommand::revert() {
   for (auto it = pasted_.rbegin(); it != pasted_.rend(); ++it) graph().remove_node(graph().id(*it));
+}
+
+WriteFileCommand::WriteFileCommand(GraphDocument& document, std::string node, std::string path,
+                                   std::string content, const QString& text)
+    : GraphCommand(document, text),
+      node_(std::move(node)),
+      path_(std::move(path)),
+      after_(std::move(content)) {
+  if (std::filesystem::exists(path_)) before_ = read_file(path_);
+}
+
+void WriteFileCommand::put(const std::optional<std::string>& content) {
+  const graph::NodeId id = graph().id(node_);  // first: an unknown node writes nothing
+  if (content) {
+    write_file_atomically(path_, *content);
+  } else {
+    std::error_code ec;
+    std::filesystem::remove(path_, ec);
+    if (ec) throw InputError(path_ + ": cannot remove (" + ec.message() + ")");
+  }
+  graph().touch(id);
+  document_.notify_file_written(QString::fromStdString(path_));
+}
+
+void WriteFileCommand::apply() {
+  put(after_);
+}
+
+void WriteFileCommand::revert() {
+  put(before_);
 }
 
 }  // namespace fg::ui

@@ -240,6 +240,23 @@ class SetOutputFolderCommand : public GraphCommand {
   std::string folder_, before_;
 };
 
+// An edit of a file a node reads (a rig's description): writes `content` to `path` atomically
+// and touches the node, so it and everything downstream re-evaluate; undo puts the file back as
+// it was (its bytes, or no file) and touches the node again. The preset itself is unchanged.
+// Made while the file is readable (the constructor throws InputError naming it otherwise).
+class WriteFileCommand : public GraphCommand {
+ public:
+  WriteFileCommand(GraphDocument& document, std::string node, std::string path, std::string content,
+                   const QString& text);
+  void apply() override;
+  void revert() override;
+
+ private:
+  void put(const std::optional<std::string>& content);
+  std::string node_, path_;
+  std::optional<std::string> before_, after_;
+};
+
 class PasteCommand : public GraphCommand {
  public:
   PasteCommand(GraphDocument& document, std::string fragment, QPointF offset);

@@ -493,6 +493,11 @@ bool GraphDocument::rename_exposed(const QString& public_name, const QString& ne
                                                      new_name.toStdString()));
 }
 
+bool GraphDocument::write_node_file(const QString& node, const QString& path,
+                                    const std::string& content, const QString& text) {
+  return make_and_push<WriteFileCommand>(node.toStdString(), path.toStdString(), content, text);
+}
+
 QString GraphDocument::output_folder_setting() const {
   return QString::fromStdString(graph().ui_setting(kOutputFolderSetting));
 }

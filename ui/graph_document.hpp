@@ -83,6 +83,11 @@ class GraphDocument : public QObject {
   bool expose_param(const QString& node, const QString& param, const QString& public_name);
   bool unexpose_param(const QString& public_name);
   bool rename_exposed(const QString& public_name, const QString& new_name);
+  // Writes `content` to the input file `path` of `node` (atomically) as one undoable edit named
+  // `text`: the node and its downstream become dirty; undo restores the file (ui/commands.hpp,
+  // WriteFileCommand). Refused, with edit_failed naming the file, if it cannot be read or written.
+  bool write_node_file(const QString& node, const QString& path, const std::string& content,
+                       const QString& text);
 
   // --- the level the node editor shows: the root graph, or the graph inside a Group or
   // Reference node dived into, named by the nodes' names from the root. The scene, the attribute
@@ -125,6 +130,8 @@ class GraphDocument : public QObject {
   }
   // For commands: the exposed set changed (the engine has no notification for it).
   void notify_exposed() { emit exposed_changed(); }
+  // For commands: a file a node reads was written (or removed) by an edit or its undo.
+  void notify_file_written(const QString& path) { emit file_written(path); }
 
   // --- the output folder: where Export nodes (and every ParamSpec::writes_file parameter) put
   // relative paths, never the process's current folder. A setting of the document, saved in the
@@ -161,6 +168,7 @@ class GraphDocument : public QObject {
   void autosaved(QString recovery_file);
   void output_folder_changed(QString folder);
   void exposed_changed();  // output_folder(), after any change
+  void file_written(QString path);
 
  private:
   struct Holder;

@@ -17,8 +17,11 @@ constexpr int kMaxJsonDepth = 256;
 }  // namespace
 
 nlohmann::json parse_json_file(const std::filesystem::path& path) {
+  return parse_json_text(read_file(path), path);
+}
+
+nlohmann::json parse_json_text(const std::string& text, const std::filesystem::path& path) {
   using nlohmann::json;
-  const std::string text = read_file(path);
   try {
     return json::parse(text, [&](int depth, json::parse_event_t, json&) {
       if (depth > kMaxJsonDepth)

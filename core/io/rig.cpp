@@ -68,8 +68,6 @@ Rig read_rig_obj_folder(const fs::path& neutral_obj, const fs::path& shapes_fold
   return read_rig_from_files(neutral_obj, files);
 }
 
-namespace {
-
 Rig read_rig_geometry(const fs::path& path) {
   if (fs::is_directory(path)) {
     const fs::path neutral = path / "neutral.obj";
@@ -82,8 +80,6 @@ Rig read_rig_geometry(const fs::path& path) {
   if (ext == ".gltf" || ext == ".glb") return read_gltf_rig(path);
   return read_assimp_rig(path);
 }
-
-}  // namespace
 
 void read_rig_description_beside(const fs::path& rig_path, Rig& rig) {
   const fs::path description = rig_description_path(rig_path);

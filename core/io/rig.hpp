@@ -23,6 +23,10 @@ Rig read_rig_obj_folder(const std::filesystem::path& neutral_obj,
 // NAME.rig.json beside NAME.glb / NAME.fbx; core/rig_description.hpp).
 Rig read_rig(const std::filesystem::path& path);
 
+// read_rig without the description: the rig's shapes as its file has them, whatever the
+// description beside it holds (an editor of a broken description still lists the shapes).
+Rig read_rig_geometry(const std::filesystem::path& path);
+
 // Sets rig.description from the file rig_description_path(rig_path) when it exists (its shape
 // names checked against the rig's).
 void read_rig_description_beside(const std::filesystem::path& rig_path, Rig& rig);

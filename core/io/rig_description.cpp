@@ -135,12 +135,22 @@ std::filesystem::path rig_description_path(const std::filesystem::path& rig_path
   return rig_path.parent_path() / (rig_path.stem().string() + ".rig.json");
 }
 
+std::filesystem::path rig_description_file(const std::filesystem::path& rig_path,
+                                           const std::filesystem::path& given) {
+  return given.empty() ? rig_description_path(rig_path) : given;
+}
+
 RigDescription read_rig_description(const std::filesystem::path& path,
                                     const std::vector<std::string>& shape_names) {
   return Reader{path, shape_names}.read(parse_json_file(path));
 }
 
-void write_rig_description(const std::filesystem::path& path, const RigDescription& d) {
+RigDescription parse_rig_description(const std::string& text, const std::filesystem::path& path,
+                                     const std::vector<std::string>& shape_names) {
+  return Reader{path, shape_names}.read(parse_json_text(text, path));
+}
+
+std::string rig_description_text(const RigDescription& d) {
   json root = json::object();
   if (!d.default_relations) root["default_relations"] = false;
   if (!d.shapes.empty()) {
@@ -164,7 +174,11 @@ void write_rig_description(const std::filesystem::path& path, const RigDescripti
     root["symmetry"] = list;
   }
   if (!d.inactive.empty()) root["inactive"] = d.inactive;
-  write_file_atomically(path, root.dump(2) + "\n");
+  return root.dump(2) + "\n";
+}
+
+void write_rig_description(const std::filesystem::path& path, const RigDescription& d) {
+  write_file_atomically(path, rig_description_text(d));
 }
 
 }  // namespace fg
