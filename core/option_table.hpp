@@ -6,10 +6,11 @@
 //   option<&Options::member>("name", group, {lo, hi}, "doc")
 //   option<&Options::nested, &Nested::member>("name", group, {lo, hi}, "doc")  // a member's member
 //
-// Member types: bool, int, double, std::string, std::vector<std::string> (a list of names) and
-// enums for which option_spellings(Enum) is found by argument-dependent lookup (the spelling of
-// value i at index i). The range applies to int and double members; `group` is the table's own tag
-// (e.g. the pipeline stage that reads the option). core/retarget_options.hpp is an example.
+// Member types: bool, int, double, std::string, OptionFile (a file's path),
+// std::vector<std::string> (a list of names) and enums for which option_spellings(Enum) is found by
+// argument-dependent lookup (the spelling of value i at index i). The range applies to int and
+// double members; `group` is the table's own tag (e.g. the pipeline stage that reads the option).
+// core/retarget_options.hpp is an example.
 #pragma once
 
 #include <cstddef>
@@ -24,7 +25,14 @@
 
 namespace fg {
 
-enum class OptionKind { Bool, Int, Real, Text, Names, Choice };
+enum class OptionKind { Bool, Int, Real, Text, File, Names, Choice };
+
+// A file an option names, as text; the tools read it (core reads no files) and treat it as an
+// input file: a node parameter of kind Path, resolved against the preset's folder and tracked.
+struct OptionFile {
+  std::string path;  // "" for none
+  bool operator==(const OptionFile&) const = default;
+};
 
 // An option's value as the tools see it: a Choice by its spelling, Names as a list.
 using OptionValue = std::variant<bool, int, double, std::string, std::vector<std::string>>;
@@ -112,10 +120,13 @@ constexpr OptionKind kind_of() {
     return OptionKind::Real;
   else if constexpr (std::is_same_v<T, std::string>)
     return OptionKind::Text;
+  else if constexpr (std::is_same_v<T, OptionFile>)
+    return OptionKind::File;
   else if constexpr (std::is_same_v<T, std::vector<std::string>>)
     return OptionKind::Names;
   else {
-    static_assert(std::is_enum_v<T>, "an option is bool, int, double, text, names or an enum");
+    static_assert(std::is_enum_v<T>,
+                  "an option is bool, int, double, text, a file, names or an enum");
     return OptionKind::Choice;
   }
 }
@@ -139,12 +150,16 @@ auto option(std::string_view name, Group group, OptionRange range, std::string_v
                                           [](const Options& o) -> OptionValue {
                                             if constexpr (std::is_enum_v<T>)
                                               return static_cast<int>(P::of(o));
+                                            else if constexpr (std::is_same_v<T, OptionFile>)
+                                              return P::of(o).path;
                                             else
                                               return P::of(o);
                                           },
                                           [](Options& o, const OptionValue& v) {
                                             if constexpr (std::is_enum_v<T>)
                                               P::of(o) = static_cast<T>(std::get<int>(v));
+                                            else if constexpr (std::is_same_v<T, OptionFile>)
+                                              P::of(o).path = std::get<std::string>(v);
                                             else
                                               P::of(o) = std::get<T>(v);
                                           }};

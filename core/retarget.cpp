@@ -86,6 +86,10 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& options) {
                                       c.source.points_per_frame(), c.target.num_vertices());
   o.strategy = resolve_strategy(o.strategy, o.residuals);
   validate_retarget_options(o);
+  if (!o.dense_mask.path.empty())  // core reads no files
+    throw InputError("dense_mask '" + o.dense_mask.path +
+                     "': retarget() reads no files; the graph (NNLS Solve, Shell Sculpt: facegraph "
+                     "retarget, the editor, Python) reads the mask");
   if (o.residuals == ResidualMode::Dense && c.source.kind != Animation::Kind::FullMesh)
     throw InputError(
         "residuals=dense needs a full-mesh source animation (this one has markers only)");

@@ -20,6 +20,7 @@
 #include "core/error_stats.hpp"
 #include "core/expression_space.hpp"
 #include "core/linear_shell.hpp"
+#include "core/option_table.hpp"
 #include "core/retarget_case.hpp"
 #include "core/tps.hpp"
 #include "core/weights.hpp"
@@ -124,6 +125,11 @@ struct RetargetOptions {
   // only as far as the markers — the one thing measured on the target — require. ≤ 1e9 (in
   // effect no limit).
   double dense_marker_slack = 0.0;
+  // Dense fit: a per-vertex weight file of the target (core/io/vertex_mask.hpp; one weight ≥ 0
+  // per vertex): each vertex's residual counts that much, 0 leaving it out, so the fit can be
+  // restricted to (or lean on) regions. Read by the nodes (NNLS Solve, Shell Sculpt's greedy
+  // re-solves), not by retarget(), which refuses it. Empty: every vertex 1.
+  OptionFile dense_mask;
   std::string shape_prefix = "supp";  // new shapes are named <prefix>_<region>_f<frame number>
   // Before any other new shape: the mirror image of each of the rig's shapes whose counterpart
   // the rig lacks (core/mesh_symmetry.hpp), named by the side convention (eyeBlink_L →

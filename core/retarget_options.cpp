@@ -49,6 +49,9 @@ std::vector<RetargetOption> make_table() {
       "spacetime smoothing live: frames of lookahead, the latency (-1: the whole shot, offline)"),
     option<&O::shared_region_fraction>("shared_region_fraction", Solve, {0, 1},
       "a shape acts in every region holding at least this share of its peak marker energy"),
+    option<&O::dense_mask>("dense_mask", Solve, {},
+      "dense fit: a per-vertex weight file of the target (one weight >= 0 per vertex per line, "
+      "'#' comments): each vertex counts that much, 0 leaves it out (empty: every vertex 1)"),
 
     option<&O::strategy>("strategy", Sculpt, {},
       "auto: per_frame for dense residuals, none for marker residuals; none: no sculpted shapes "

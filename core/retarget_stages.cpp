@@ -50,6 +50,22 @@ Eigen::MatrixXd solve_all_frames(const Eigen::MatrixXd& B, const Eigen::MatrixXd
   return solve_shape_weights(B, D, o, resolve_shape_relations(rig.description, rig.shape_names));
 }
 
+// The vertex weights of a dense fit (DenseSource::vertex_weights, #V) per row (#3V, x y z of
+// each vertex), as given or (`root`) their square roots, the factors of the rows of B and D.
+Eigen::VectorXd dense_row_weights(const Eigen::VectorXd& vertex_weights, bool root) {
+  Eigen::VectorXd rows(3 * vertex_weights.size());
+  for (Eigen::Index v = 0; v < vertex_weights.size(); ++v)
+    rows.segment<3>(3 * v).setConstant(root ? std::sqrt(vertex_weights[v]) : vertex_weights[v]);
+  return rows;
+}
+
+void check_vertex_weights(const DenseSource& dense) {
+  const Eigen::Index n = dense.vertex_weights.size();
+  if (n != 0 && 3 * n != dense.D.rows())
+    throw InputError("dense fit: the vertex weights (dense_mask) have " + std::to_string(n) +
+                     " entries, the rig " + std::to_string(dense.D.rows() / 3) + " vertices");
+}
+
 std::string frame_tag(int frame_number) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "f%04d", frame_number);
@@ -66,15 +82,22 @@ struct DenseNormalEquations {
   static Eigen::Map<const Eigen::VectorXd> column(const Positions& delta) {
     return {delta.data(), 3 * delta.rows()};
   }
-  void build(const Rig& deformed, const Eigen::MatrixXd& D) {
+  // With the dense source's vertex weights: G = BᵀMB and C = BᵀMD, M their #3V row diagonal.
+  Eigen::VectorXd row_weights;  // empty: M = I
+
+  void build(const Rig& deformed, const DenseSource& dense) {
     const Eigen::Index K = deformed.num_shapes();
+    check_vertex_weights(dense);
+    row_weights = dense_row_weights(dense.vertex_weights, false);
     G.resize(0, 0);
-    C.resize(0, D.cols());
-    for (Eigen::Index k = 0; k < K; ++k) append(deformed, k, D);
+    C.resize(0, dense.D.cols());
+    for (Eigen::Index k = 0; k < K; ++k) append(deformed, k, dense.D);
   }
   // Shape k of `deformed` (its columns 0..k−1 already in).
   void append(const Rig& deformed, Eigen::Index k, const Eigen::MatrixXd& D) {
-    const auto b = column(deformed.deltas[static_cast<size_t>(k)]);
+    const auto delta = column(deformed.deltas[static_cast<size_t>(k)]);
+    const Eigen::VectorXd b =
+        row_weights.size() ? Eigen::VectorXd(delta.cwiseProduct(row_weights)) : delta;
     G.conservativeResize(k + 1, k + 1);
     for (Eigen::Index j = 0; j <= k; ++j)
       G(k, j) = G(j, k) = b.dot(column(deformed.deltas[static_cast<size_t>(j)]));
@@ -413,7 +436,7 @@ struct Sculpting {
   // to date with the rig), else at the markers.
   Eigen::MatrixXd solve() {
     if (o.residuals == ResidualMode::Dense && o.dense_fit) {
-      if (normal.G.rows() == 0) normal.build(out.deformed, dense->D);
+      if (normal.G.rows() == 0) normal.build(out.deformed, *dense);
       for (Eigen::Index k = normal.G.rows(); k < out.deformed.num_shapes(); ++k)
         normal.append(out.deformed, k, dense->D);
       const WeightSolveOptions so = weight_solve_options(o, m);
@@ -841,7 +864,11 @@ Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const Rig& deforme
   for (int k = 0; k < deformed.num_shapes(); ++k)
     B.col(k) =
         Eigen::Map<const Eigen::VectorXd>(deformed.deltas[static_cast<size_t>(k)].data(), rows);
-  return solve_all_frames(B, dense.D, options, deformed);
+  if (dense.vertex_weights.size() == 0) return solve_all_frames(B, dense.D, options, deformed);
+  check_vertex_weights(dense);
+  // Rows scaled by √m_v: the least-squares problem of Σ_v m_v‖B_v w − D_v‖².
+  const Eigen::VectorXd root = dense_row_weights(dense.vertex_weights, true);
+  return solve_all_frames(root.asDiagonal() * B, root.asDiagonal() * dense.D, options, deformed);
 }
 
 Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const ProportionMatch& m,

@@ -119,6 +119,10 @@ Eigen::MatrixXd solve_marker_weights(const ProportionMatch& match, const Rig& de
 struct DenseSource {
   SurfaceCorrespondence correspondence;  // target vertex → point on the source
   Eigen::MatrixXd D;                     // #3Vt×#F source expression deltas at those points
+  // #Vt per-vertex weights of the fit (RetargetOptions::dense_mask, read_vertex_mask): it
+  // minimises Σ_v m_v‖B_v w − D_v‖², the problem with rows scaled by √m_v. Empty: every vertex 1.
+  // Only the fit reads them (solve_dense_weights, greedy's dense re-solves), not the residuals.
+  Eigen::VectorXd vertex_weights;
 };
 // Throws InputError when the source is marker-only, or has no neutral mesh and a vertex count
 // different from the target's.

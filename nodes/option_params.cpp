@@ -46,6 +46,7 @@ OptionValue to_option_value(const graph::ParamValue& value, OptionKind kind) {
     case OptionKind::Real:
       return std::get<double>(value);
     case OptionKind::Text:
+    case OptionKind::File:
     case OptionKind::Choice:
       return std::get<std::string>(value);
     case OptionKind::Names:
@@ -73,6 +74,9 @@ graph::ParamSpec option_param_spec(std::string_view name, OptionKind kind, const
     case OptionKind::Text:
     case OptionKind::Names:
       spec = graph::ParamSpec::text(n, std::get<std::string>(to_param_value(value)));
+      break;
+    case OptionKind::File:  // an input file: resolved against the preset's folder, tracked
+      spec = graph::ParamSpec::path(n, std::get<std::string>(value)).hint("file:*").track_file();
       break;
     case OptionKind::Choice:
       spec = graph::ParamSpec::choice(n, std::vector<std::string>(choices.begin(), choices.end()),

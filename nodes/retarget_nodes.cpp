@@ -2,6 +2,7 @@
 // Compare, NNLS Solve, Shell Sculpt, Apply Weights, Error Report.
 
 #include "core/error.hpp"
+#include "core/io/vertex_mask.hpp"
 #include "core/region_assignment.hpp"
 #include "core/retarget_options.hpp"
 #include "core/retarget_stages.hpp"
@@ -23,6 +24,16 @@ std::vector<ParamSpec> option_params(std::initializer_list<RetargetStage> stages
     for (const RetargetOption& d : retarget_option_table())
       if (d.group == stage) specs.push_back(option_param_spec(d));
   return specs;
+}
+
+// The dense fit's vertex weights from the dense_mask parameter (#Vt of `target`; empty: none).
+Eigen::VectorXd read_dense_mask(const RetargetOptions& o, const Rig& target) {
+  if (o.dense_mask.path.empty()) return {};
+  try {
+    return read_vertex_mask(o.dense_mask.path, target.num_vertices());
+  } catch (const InputError& e) {
+    throw InputError(std::string("parameter 'dense_mask': ") + e.what());
+  }
 }
 
 // The options `stages` read, from the node's parameters (declared by option_params); the others
@@ -145,8 +156,11 @@ class NnlsSolve final : public graph::Node {
           ctx.has_input(port::supplement)
               ? ctx.input_as<SupplementInfo>(port::supplement).options.dense_marker_slack
               : RetargetOptions{}.dense_marker_slack;
-      W = solve_dense_weights(dense_source(match, ctx.input_as<Rig>(port::target), deformed), match,
-                              deformed, shape_regions, weight_solve_options(o, match), slack);
+      const Rig& target = ctx.input_as<Rig>(port::target);
+      DenseSource dense = dense_source(match, target, deformed);
+      dense.vertex_weights = read_dense_mask(o, target);
+      W = solve_dense_weights(dense, match, deformed, shape_regions, weight_solve_options(o, match),
+                              slack);
     } else {
       W = solve_marker_weights(match, deformed, shape_regions, weight_solve_options(o, match));
     }
@@ -187,7 +201,10 @@ class ShellSculpt final : public graph::Node {
     o.residuals = resolve_residual_mode(match, target, o.residuals);
     o.strategy = resolve_strategy(o.strategy, o.residuals);
     std::optional<DenseSource> dense;
-    if (o.residuals == ResidualMode::Dense) dense = dense_source(match, target, deformed);
+    if (o.residuals == ResidualMode::Dense) {
+      dense = dense_source(match, target, deformed);
+      dense->vertex_weights = read_dense_mask(o, target);
+    }
     const Eigen::MatrixXd W_base =
         weights_for_rig(ctx.input_as<Weights>(port::weights), deformed, port::weights);
     Supplement s = add_supplemental_shapes(

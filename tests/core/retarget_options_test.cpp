@@ -28,6 +28,7 @@ OptionValue other_value(const RetargetOption& d) {
                  ? (std::get<double>(v) + d.range.max) / 2
                  : (std::get<double>(v) + d.range.min) / 2;
     case OptionKind::Text:
+    case OptionKind::File:
       return std::get<std::string>(v) + "_x";
     case OptionKind::Names:
       return std::vector<std::string>{"a", "b"};

@@ -66,6 +66,7 @@ TEST(OptionParams, EveryOptionTakesPartInTheSupplementHash) {
         d.set(o, std::get<double>(d.default_value()) + 0.5);
         break;
       case OptionKind::Text:
+      case OptionKind::File:
         d.set(o, std::string("other"));
         break;
       case OptionKind::Names:

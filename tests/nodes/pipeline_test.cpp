@@ -11,8 +11,11 @@
 #include "core/io/retarget_case.hpp"
 #include "core/io/rig.hpp"
 #include "core/io/rig_description.hpp"
+#include "core/io/vertex_mask.hpp"
 #include "core/io/weights.hpp"
+#include "core/region_assignment.hpp"
 #include "core/retarget.hpp"
+#include "core/retarget_stages.hpp"
 #include "nodes/face_values.hpp"
 #include "tests/support/gltf_validator.hpp"
 #include "tests/support/sample_graph.hpp"
@@ -76,6 +79,48 @@ TEST(NodesPipeline, DenseGraphReproducesCoreRetarget) {
   const RetargetResult expected = retarget(read_case(sample_root() / "out" / "sample"), o);
   EXPECT_EQ(weights.shape_names, expected.weights.shape_names);
   EXPECT_EQ(weights.W, expected.weights.W);
+}
+
+// NNLS Solve's dense fit with a dense_mask file: unit weights are the plain fit, other weights
+// the fit core's solve_dense_weights makes with them, and a bad file is named with the parameter.
+TEST(NodesPipeline, DenseMaskWeightsTheDenseFit) {
+  SampleRun run;
+  graph::Graph& g = *run.graph;
+  g.set_exposed("residuals", std::string("dense"));
+  const Eigen::MatrixXd plain = run.get<Weights>("FinalSolve.weights").W;
+  const Rig target = run.get<Rig>("Sculpt.target");
+  const fs::path file = sample_root() / "out" / "face.mask";
+  write_vertex_mask(file, Eigen::VectorXd::Ones(target.num_vertices()));
+  g.set_param(g.id("FinalSolve"), "dense_mask", file.string());
+  EXPECT_EQ(run.get<Weights>("FinalSolve.weights").W, plain);
+
+  // Half the face left out, the rest weighted unevenly.
+  Eigen::VectorXd mask(target.num_vertices());
+  for (Eigen::Index v = 0; v < mask.size(); ++v) mask[v] = v % 2 ? 0.0 : 1.0 + (v % 5) * 0.25;
+  write_vertex_mask(file, mask);
+  g.refresh_files();
+  const Eigen::MatrixXd masked = run.get<Weights>("FinalSolve.weights").W;
+  const auto& match = run.get<ProportionMatch>("Match.warp");
+  const Rig deformed = run.get<Rig>("Sculpt.deformed");
+  const auto& info = run.get<nodes::SupplementInfo>("Sculpt.supplement");
+  DenseSource dense = dense_source(match, target, deformed);
+  dense.vertex_weights = mask;
+  const Eigen::MatrixXd expected = solve_dense_weights(
+      dense, match, deformed,
+      assign_shapes_to_regions(deformed, match.marker_vertices, match.regions,
+                               RetargetOptions{}.shared_region_fraction),
+      weight_solve_options(RetargetOptions{}, match), info.options.dense_marker_slack);
+  EXPECT_EQ(masked, expected);
+  EXPECT_GT((masked - plain).cwiseAbs().maxCoeff(), 1e-6);
+
+  write_vertex_mask(file, Eigen::VectorXd::Ones(target.num_vertices() - 1));
+  g.refresh_files();
+  const graph::EvalResult r = run.evaluator.evaluate(g.plug("FinalSolve.weights"));
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.failed_node, "FinalSolve");
+  EXPECT_NE(r.cause.find("parameter 'dense_mask'"), std::string::npos) << r.cause;
+  EXPECT_NE(r.cause.find("face.mask"), std::string::npos) << r.cause;
+  fs::remove(file);
 }
 
 TEST(NodesPipeline, EveryStrategyReproducesCoreRetarget) {
