@@ -104,8 +104,13 @@ int run_retarget(RetargetArgs& a) {
       const auto given = a.values.find(flag);
       if (given == a.values.end()) continue;
       for (const char* type : kOptionNodeTypes)
-        if (const graph::ParamSpec* spec = find_param_spec(type, option.name))
-          set_on_type(*g, type, spec->name, graph::parse_param(*spec, given->second, flag));
+        if (const graph::ParamSpec* spec = find_param_spec(type, option.name)) {
+          // A file typed on the command line is relative to the current folder (as with --set).
+          std::string text = given->second;
+          if (spec->kind == graph::ParamKind::Path && !text.empty() && fs::path(text).is_relative())
+            text = fs::absolute(text).lexically_normal().string();
+          set_on_type(*g, type, spec->name, graph::parse_param(*spec, text, flag));
+        }
     }
     if (a.marker_fit) set_on_type(*g, nodes::kShellSculpt, "dense_fit", false);
     if (!a.neutral_capture.empty()) {
