@@ -51,6 +51,22 @@ Eigen::MatrixXd solve_all_frames(const Eigen::MatrixXd& B, const Eigen::MatrixXd
   return solve_shape_weights(B, D, o, resolve_shape_relations(rig.description, rig.shape_names));
 }
 
+// The vertex weights of a dense fit (DenseSource::vertex_weights, #V) per row (#3V, x y z of
+// each vertex), as given or (`root`) their square roots, the factors of the rows of B and D.
+Eigen::VectorXd dense_row_weights(const Eigen::VectorXd& vertex_weights, bool root) {
+  Eigen::VectorXd rows(3 * vertex_weights.size());
+  for (Eigen::Index v = 0; v < vertex_weights.size(); ++v)
+    rows.segment<3>(3 * v).setConstant(root ? std::sqrt(vertex_weights[v]) : vertex_weights[v]);
+  return rows;
+}
+
+void check_vertex_weights(const DenseSource& dense) {
+  const Eigen::Index n = dense.vertex_weights.size();
+  if (n != 0 && 3 * n != dense.rows())
+    throw InputError("dense fit: the vertex weights (dense_mask) have " + std::to_string(n) +
+                     " entries, the rig " + std::to_string(dense.rows() / 3) + " vertices");
+}
+
 std::string frame_tag(int frame_number) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "f%04d", frame_number);
@@ -67,23 +83,35 @@ struct DenseNormalEquations {
   static Eigen::Map<const Eigen::VectorXd> column(const Positions& delta) {
     return {delta.data(), 3 * delta.rows()};
   }
+  // With the dense source's vertex weights: G = BᵀMB and C = BᵀMD, M their #3V row diagonal.
+  Eigen::VectorXd row_weights;  // empty: M = I
+
+  // Column k of MB.
+  Eigen::VectorXd weighted_column(const Rig& deformed, Eigen::Index k) const {
+    const auto delta = column(deformed.deltas[static_cast<size_t>(k)]);
+    return row_weights.size() ? Eigen::VectorXd(delta.cwiseProduct(row_weights)) : delta;
+  }
   void build(const Rig& deformed, const DenseSource& dense) {
+    check_vertex_weights(dense);
+    row_weights = dense_row_weights(dense.vertex_weights, false);
     const Eigen::Index K = deformed.num_shapes();
-    Eigen::MatrixXd B(3 * static_cast<Eigen::Index>(deformed.num_vertices()), K);
-    for (Eigen::Index k = 0; k < K; ++k) B.col(k) = column(deformed.deltas[static_cast<size_t>(k)]);
+    Eigen::MatrixXd MB(3 * static_cast<Eigen::Index>(deformed.num_vertices()), K);
+    for (Eigen::Index k = 0; k < K; ++k) MB.col(k) = weighted_column(deformed, k);
     G.resize(K, K);
-    for (Eigen::Index k = 0; k < K; ++k) fill_gram_row(deformed, k);
-    C = dense.project(B);  // one pass over the source frames for every shape
+    for (Eigen::Index k = 0; k < K; ++k) fill_gram_row(deformed, k, MB.col(k));
+    C = dense.project(MB);  // one pass over the source frames for every shape
   }
   // Shape k of `deformed` (its columns 0..k−1 already in).
   void append(const Rig& deformed, Eigen::Index k, const DenseSource& dense) {
+    const Eigen::VectorXd b = weighted_column(deformed, k);
     G.conservativeResize(k + 1, k + 1);
-    fill_gram_row(deformed, k);
+    fill_gram_row(deformed, k, b);
     C.conservativeResize(k + 1, dense.num_frames());
-    C.row(k) = dense.project(column(deformed.deltas[static_cast<size_t>(k)])).row(0);
+    C.row(k) = dense.project(b).row(0);
   }
-  void fill_gram_row(const Rig& deformed, Eigen::Index k) {
-    const auto b = column(deformed.deltas[static_cast<size_t>(k)]);
+  // Row and column k of G from column k of MB.
+  void fill_gram_row(const Rig& deformed, Eigen::Index k,
+                     const Eigen::Ref<const Eigen::VectorXd>& b) {
     for (Eigen::Index j = 0; j <= k; ++j)
       G(k, j) = G(j, k) = b.dot(column(deformed.deltas[static_cast<size_t>(j)]));
   }
@@ -865,11 +893,17 @@ Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const Rig& deforme
   if (dense.rows() != 3 * static_cast<Eigen::Index>(deformed.num_vertices()))
     throw InputError("dense fit: the rig has " + std::to_string(deformed.num_vertices()) +
                      " vertices, the dense source " + std::to_string(dense.rows() / 3));
-  if (options.robust_smoothing) {
+  if (options.robust_smoothing) {  // its noise estimate reads every row of D
     Eigen::MatrixXd B(dense.rows(), deformed.num_shapes());
     for (int k = 0; k < deformed.num_shapes(); ++k)
       B.col(k) = DenseNormalEquations::column(deformed.deltas[static_cast<size_t>(k)]);
-    return solve_all_frames(B, dense.deltas(), options, deformed);
+    if (dense.vertex_weights.size() == 0)
+      return solve_all_frames(B, dense.deltas(), options, deformed);
+    check_vertex_weights(dense);
+    // Rows scaled by √m_v: the least-squares problem of Σ_v m_v‖B_v w − D_v‖².
+    const Eigen::VectorXd root = dense_row_weights(dense.vertex_weights, true);
+    return solve_all_frames(root.asDiagonal() * B, root.asDiagonal() * dense.deltas(), options,
+                            deformed);
   }
   DenseNormalEquations normal;
   normal.build(deformed, dense);

@@ -12,7 +12,9 @@
 #include "core/io/retarget_report.hpp"
 #include "core/io/rig.hpp"
 #include "core/io/rig_description.hpp"
+#include "core/io/vertex_mask.hpp"
 #include "core/io/weights.hpp"
+#include "core/region_assignment.hpp"
 #include "core/retarget.hpp"
 #include "core/retarget_stages.hpp"
 #include "core/rig_description.hpp"
@@ -79,6 +81,50 @@ TEST(NodesPipeline, DenseGraphReproducesCoreRetarget) {
   const RetargetResult expected = retarget(read_case(sample_root() / "out" / "sample"), o);
   EXPECT_EQ(weights.shape_names, expected.weights.shape_names);
   EXPECT_EQ(weights.W, expected.weights.W);
+}
+
+// NNLS Solve's dense fit with a dense_mask file: unit weights are the plain fit, other weights
+// the fit core's solve_dense_weights makes with them, and a bad file is named with the parameter.
+TEST(NodesPipeline, DenseMaskWeightsTheDenseFit) {
+  SampleRun run;
+  graph::Graph& g = *run.graph;
+  g.set_exposed("residuals", std::string("dense"));
+  const Eigen::MatrixXd plain = run.get<Weights>("FinalSolve.weights").W;
+  const Rig target = run.get<Rig>("Sculpt.target");
+  const fs::path file = sample_root() / "out" / "face.mask";
+  write_vertex_mask(file, Eigen::VectorXd::Ones(target.num_vertices()));
+  g.set_param(g.id("FinalSolve"), "dense_mask", file.string());
+  EXPECT_EQ(run.get<Weights>("FinalSolve.weights").W, plain);
+
+  // Half the face left out, the rest weighted unevenly.
+  Eigen::VectorXd mask(target.num_vertices());
+  for (Eigen::Index v = 0; v < mask.size(); ++v) mask[v] = v % 2 ? 0.0 : 1.0 + (v % 5) * 0.25;
+  write_vertex_mask(file, mask);
+  g.refresh_files();
+  const Eigen::MatrixXd masked = run.get<Weights>("FinalSolve.weights").W;
+  const auto& match = run.get<ProportionMatch>("Match.warp");
+  const Rig deformed = run.get<Rig>("Sculpt.deformed");
+  const auto& info = run.get<nodes::SupplementInfo>("Sculpt.supplement");
+  DenseSource dense = dense_source(match, target, deformed);
+  dense.vertex_weights = mask;
+  const Eigen::MatrixXd expected = solve_dense_weights(
+      dense, match, deformed,
+      assign_shapes_to_regions(deformed, match.marker_vertices, match.regions,
+                               RetargetOptions{}.shared_region_fraction),
+      weight_solve_options(RetargetOptions{}, match), info.options.dense_marker_slack);
+  EXPECT_EQ(masked, expected);
+  // The sample's rig nearly makes its source's motion, so any mask moves the weights a little
+  // (4e-7 here); core's test shows the weighting itself.
+  EXPECT_GT((masked - plain).cwiseAbs().maxCoeff(), 0.0);
+
+  write_vertex_mask(file, Eigen::VectorXd::Ones(target.num_vertices() - 1));
+  g.refresh_files();
+  const graph::EvalResult r = run.evaluator.evaluate(g.plug("FinalSolve.weights"));
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.failed_node, "FinalSolve");
+  EXPECT_NE(r.cause.find("parameter 'dense_mask'"), std::string::npos) << r.cause;
+  EXPECT_NE(r.cause.find("face.mask"), std::string::npos) << r.cause;
+  fs::remove(file);
 }
 
 TEST(NodesPipeline, EveryStrategyReproducesCoreRetarget) {
