@@ -113,5 +113,27 @@ TEST(SparseCholesky, SolvesFromSeveralThreadsAtOnceAgreeWithOneThread) {
     EXPECT_EQ(parallel[static_cast<size_t>(t)], serial[static_cast<size_t>(t)]);
 }
 
+// The shell factors regions on several threads: factorisations at once must agree too. (This and
+// the test above fail with a BLAS that is not safe to call from several threads, such as
+// OpenBLAS's serial build; its threaded one is.)
+TEST(SparseCholesky, FactorisationsOnSeveralThreadsAgreeWithOneThread) {
+  const Eigen::SparseMatrix<double> A = shell_like(60);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 3);
+  SparseCholesky one;
+  ASSERT_TRUE(one.compute(A, Method::Supernodal));
+  const Eigen::MatrixXd expected = one.solve(B);
+  std::vector<Eigen::MatrixXd> solved(4);
+  std::vector<std::thread> threads;
+  for (size_t t = 0; t < solved.size(); ++t)
+    threads.emplace_back([&, t] {
+      for (int repeat = 0; repeat < 3; ++repeat) {
+        SparseCholesky chol;
+        if (chol.compute(A, Method::Supernodal)) solved[t] = chol.solve(B);
+      }
+    });
+  for (std::thread& t : threads) t.join();
+  for (const Eigen::MatrixXd& X : solved) EXPECT_EQ(X, expected);
+}
+
 }  // namespace
 }  // namespace fg
