@@ -8,27 +8,25 @@ find_package(TinyGLTF REQUIRED CONFIG)
 find_package(assimp REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 
-# OpenSubdiv: Debian 12's OpenSubdivConfig.cmake names static libraries it does not ship, so the
-# CPU library is imported by hand.
-find_path(OPENSUBDIV_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
-find_library(OPENSUBDIV_CPU_LIBRARY NAMES osdCPU REQUIRED)
-if(NOT TARGET OpenSubdiv::osdCPU)
-  add_library(OpenSubdiv::osdCPU UNKNOWN IMPORTED)
-  set_target_properties(OpenSubdiv::osdCPU PROPERTIES
-    IMPORTED_LOCATION "${OPENSUBDIV_CPU_LIBRARY}"
-    INTERFACE_INCLUDE_DIRECTORIES "${OPENSUBDIV_INCLUDE_DIR}")
-endif()
+# A library without a usable CMake config, imported by hand as TARGET from HEADER and LIBRARY
+# (extra arguments: PATH_SUFFIXES for the header).
+function(facegraph_import_library target header library)
+  string(MAKE_C_IDENTIFIER "${target}" _id)
+  find_path(${_id}_INCLUDE_DIR "${header}" PATH_SUFFIXES ${ARGN} REQUIRED)
+  find_library(${_id}_LIBRARY NAMES "${library}" REQUIRED)
+  if(NOT TARGET ${target})
+    add_library(${target} UNKNOWN IMPORTED GLOBAL)
+    set_target_properties(${target} PROPERTIES
+      IMPORTED_LOCATION "${${_id}_LIBRARY}"
+      INTERFACE_INCLUDE_DIRECTORIES "${${_id}_INCLUDE_DIR}")
+  endif()
+endfunction()
 
-# CHOLMOD (SuiteSparse) factors the shell and harmonic systems; Debian ships no CMake config for
-# SuiteSparse 5, so it is imported by hand like OpenSubdiv.
-find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
-find_library(CHOLMOD_LIBRARY NAMES cholmod REQUIRED)
-if(NOT TARGET SuiteSparse::cholmod)
-  add_library(SuiteSparse::cholmod UNKNOWN IMPORTED)
-  set_target_properties(SuiteSparse::cholmod PROPERTIES
-    IMPORTED_LOCATION "${CHOLMOD_LIBRARY}"
-    INTERFACE_INCLUDE_DIRECTORIES "${CHOLMOD_INCLUDE_DIR}")
-endif()
+# OpenSubdiv: Debian 12's OpenSubdivConfig.cmake names static libraries it does not ship.
+facegraph_import_library(OpenSubdiv::osdCPU opensubdiv/far/topologyRefiner.h osdCPU)
+# CHOLMOD (SuiteSparse) factors the shell and harmonic systems; SuiteSparse 5 ships no CMake
+# config.
+facegraph_import_library(SuiteSparse::cholmod cholmod.h cholmod suitesparse)
 
 if(FACEGRAPH_BUILD_TESTS)
   find_package(GTest REQUIRED CONFIG)

@@ -152,18 +152,32 @@ bool RigDescriptionModel::add_exclusive(const std::vector<std::string>& group) {
   return commit(after, "add exclusive group");
 }
 
+namespace {
+
+// Entry `index` of `list` replaced by `value`, or removed when there is none; false when the index
+// is out of range.
+template <class T>
+bool edit_entry(std::vector<T>& list, int index, const T* value) {
+  if (index < 0 || index >= static_cast<int>(list.size())) return false;
+  if (value)
+    list[static_cast<std::size_t>(index)] = *value;
+  else
+    list.erase(list.begin() + index);
+  return true;
+}
+
+}  // namespace
+
 bool RigDescriptionModel::set_exclusive(int index, const std::vector<std::string>& group) {
-  if (index < 0 || index >= static_cast<int>(description_.exclusive.size())) return false;
   RigDescription after = description_;
-  after.exclusive[static_cast<std::size_t>(index)] = group;
-  return commit(after, "edit exclusive group " + QString::number(index));
+  return edit_entry(after.exclusive, index, &group) &&
+         commit(after, "edit exclusive group " + QString::number(index));
 }
 
 bool RigDescriptionModel::remove_exclusive(int index) {
-  if (index < 0 || index >= static_cast<int>(description_.exclusive.size())) return false;
   RigDescription after = description_;
-  after.exclusive.erase(after.exclusive.begin() + index);
-  return commit(after, "remove exclusive group " + QString::number(index));
+  return edit_entry<std::vector<std::string>>(after.exclusive, index, nullptr) &&
+         commit(after, "remove exclusive group " + QString::number(index));
 }
 
 bool RigDescriptionModel::add_symmetry(const SymmetryPair& pair) {
@@ -173,17 +187,15 @@ bool RigDescriptionModel::add_symmetry(const SymmetryPair& pair) {
 }
 
 bool RigDescriptionModel::set_symmetry(int index, const SymmetryPair& pair) {
-  if (index < 0 || index >= static_cast<int>(description_.symmetry.size())) return false;
   RigDescription after = description_;
-  after.symmetry[static_cast<std::size_t>(index)] = pair;
-  return commit(after, "edit symmetry pair " + QString::number(index));
+  return edit_entry(after.symmetry, index, &pair) &&
+         commit(after, "edit symmetry pair " + QString::number(index));
 }
 
 bool RigDescriptionModel::remove_symmetry(int index) {
-  if (index < 0 || index >= static_cast<int>(description_.symmetry.size())) return false;
   RigDescription after = description_;
-  after.symmetry.erase(after.symmetry.begin() + index);
-  return commit(after, "remove symmetry pair " + QString::number(index));
+  return edit_entry<SymmetryPair>(after.symmetry, index, nullptr) &&
+         commit(after, "remove symmetry pair " + QString::number(index));
 }
 
 }  // namespace fg::ui
