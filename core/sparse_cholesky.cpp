@@ -96,6 +96,11 @@ bool SparseCholesky::compute(const Eigen::SparseMatrix<double>& A, Method method
   s.common.supernodal = method == Method::Auto         ? CHOLMOD_AUTO
                         : method == Method::Supernodal ? CHOLMOD_SUPERNODAL
                                                        : CHOLMOD_SIMPLICIAL;
+  // CHOLMOD goes supernodal from 40 flops per nonzero of L. On the shell systems
+  // (bench_linear_shell, interleaved, a quiet 2-core machine, OpenBLAS) supernodal was 1.2× slower
+  // than simplicial on the 10k-vertex ICT face (135 flops per nonzero) and a 10k grid (160),
+  // and 1.8× and 2.6× faster at 50k and 100k vertices (355, 463): the switch sits between those.
+  s.common.supernodal_switch = 250;
   cholmod_sparse view = view_lower(*M);
   s.factor = cholmod_analyze(&view, &s.common);
   if (s.factor) cholmod_factorize(&view, s.factor, &s.common);

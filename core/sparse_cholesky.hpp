@@ -1,9 +1,9 @@
 // Sparse Cholesky factorisation of a symmetric positive definite matrix, by CHOLMOD (SuiteSparse).
 // CHOLMOD's analysis picks the fill-reducing ordering (AMD, or METIS where it predicts less fill)
-// and the method from the factor's predicted flops per nonzero (CHOLMOD's own switch): supernodal,
-// with dense BLAS kernels on the factor's supernodes, where the factor is dense enough for them to
-// pay — at 50k–100k vertices about 3× Eigen's SimplicialLDLT, on a 10k-vertex face about the same
-// (bench_linear_shell) — simplicial LDLᵀ otherwise. One factorisation serves any number of solves.
+// and the method from the factor's predicted flops per nonzero: supernodal, with dense BLAS kernels
+// on the factor's supernodes, where the factor is dense enough for them to pay (50k–100k vertices:
+// 1.8–2.6× Eigen's SimplicialLDLT in wall time, bench_linear_shell), simplicial LDLᵀ otherwise (a
+// 10k-vertex face: about 1.2× slower than Eigen's). One factorisation serves any number of solves.
 #pragma once
 
 #include <Eigen/Core>
