@@ -897,13 +897,15 @@ Eigen::MatrixXd solve_dense_weights(const DenseSource& dense, const Rig& deforme
     Eigen::MatrixXd B(dense.rows(), deformed.num_shapes());
     for (int k = 0; k < deformed.num_shapes(); ++k)
       B.col(k) = DenseNormalEquations::column(deformed.deltas[static_cast<size_t>(k)]);
-    if (dense.vertex_weights.size() == 0)
-      return solve_all_frames(B, dense.deltas(), options, deformed);
-    check_vertex_weights(dense);
-    // Rows scaled by √m_v: the least-squares problem of Σ_v m_v‖B_v w − D_v‖².
-    const Eigen::VectorXd root = dense_row_weights(dense.vertex_weights, true);
-    return solve_all_frames(root.asDiagonal() * B, root.asDiagonal() * dense.deltas(), options,
-                            deformed);
+    Eigen::MatrixXd D = dense.deltas();
+    if (dense.vertex_weights.size() != 0) {
+      check_vertex_weights(dense);
+      // Rows scaled by √m_v: the least-squares problem of Σ_v m_v‖B_v w − D_v‖².
+      const Eigen::VectorXd root = dense_row_weights(dense.vertex_weights, true);
+      B = root.asDiagonal() * B;
+      D = root.asDiagonal() * D;
+    }
+    return solve_all_frames(B, D, options, deformed);
   }
   DenseNormalEquations normal;
   normal.build(deformed, dense);
