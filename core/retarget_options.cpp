@@ -51,7 +51,8 @@ std::vector<RetargetOption> make_table() {
       "a shape acts in every region holding at least this share of its peak marker energy"),
     option<&O::dense_mask>("dense_mask", Solve, {},
       "dense fit: a per-vertex weight file of the target (one weight >= 0 per vertex per line, "
-      "'#' comments): each vertex counts that much, 0 leaves it out (empty: every vertex 1)"),
+      "'#' comments): each vertex counts that much, 0 leaves it out (empty: every vertex 1); a "
+      "marker fit has none (an error with NNLS Solve's fit = markers)"),
 
     option<&O::strategy>("strategy", Sculpt, {},
       "auto: per_frame for dense residuals, none for marker residuals; none: no sculpted shapes "

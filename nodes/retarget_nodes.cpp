@@ -166,6 +166,12 @@ class NnlsSolve final : public graph::Node {
       W = solve_dense_weights(dense, match, deformed, shape_regions, weight_solve_options(o, match),
                               slack);
     } else {
+      // An explicit marker fit with a mask asks for something that cannot happen; with fit = auto
+      // the mask applies whenever the fit turns out dense (as its description says).
+      if (!o.dense_mask.path.empty() && ctx.param_as<std::string>("fit") == "markers")
+        throw InputError(
+            "parameter 'dense_mask': fit = markers fits the marker motion, where a "
+            "vertex mask does not apply (clear dense_mask or set fit to dense)");
       W = solve_marker_weights(match, deformed, shape_regions, weight_solve_options(o, match));
     }
     ctx.output(port::weights, make_weights(deformed, match.frame_numbers(), W));

@@ -124,6 +124,16 @@ TEST(NodesPipeline, DenseMaskWeightsTheDenseFit) {
   EXPECT_EQ(r.failed_node, "FinalSolve");
   EXPECT_NE(r.cause.find("parameter 'dense_mask'"), std::string::npos) << r.cause;
   EXPECT_NE(r.cause.find("face.mask"), std::string::npos) << r.cause;
+
+  // A marker fit asked for by name has no vertices to weigh: the mask is an error there.
+  write_vertex_mask(file, mask);
+  g.refresh_files();
+  g.set_param(g.id("FinalSolve"), "fit", std::string("markers"));
+  const graph::EvalResult markers = run.evaluator.evaluate(g.plug("FinalSolve.weights"));
+  ASSERT_FALSE(markers.ok());
+  EXPECT_EQ(markers.failed_node, "FinalSolve");
+  EXPECT_NE(markers.cause.find("parameter 'dense_mask': fit = markers"), std::string::npos)
+      << markers.cause;
   fs::remove(file);
 }
 

@@ -9,7 +9,9 @@
 #include <sstream>
 
 #include "core/io/gltf.hpp"
+#include "core/io/obj.hpp"
 #include "core/io/rig.hpp"
+#include "core/io/vertex_mask.hpp"
 #include "core/io/weights.hpp"
 #include "core/subdivision.hpp"
 #include "tests/support/sample_graph.hpp"
@@ -29,14 +31,23 @@ struct Outcome {
   std::string output;  // stdout and stderr
 };
 
-Outcome run(const std::string& args) {
+Outcome run_shell(const std::string& command) {
   Outcome o;
-  FILE* p = ::popen((kProgram.string() + " " + args + " 2>&1").c_str(), "r");
+  FILE* p = ::popen(("{ " + command + "; } 2>&1").c_str(), "r");
   char buf[4096];
   for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) o.output.append(buf, n);
   const int status = ::pclose(p);
   o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return o;
+}
+
+Outcome run(const std::string& args) {
+  return run_shell(kProgram.string() + " " + args);
+}
+
+// The same, run from the folder `dir` (relative paths in args are its).
+Outcome run_in(const fs::path& dir, const std::string& args) {
+  return run_shell("cd '" + dir.string() + "' && " + kProgram.string() + " " + args);
 }
 
 std::string case_sets() {
@@ -233,6 +244,35 @@ TEST_F(RunCommand, RetargetKeysTheRigsAtTheCaseRate) {
   double rate = 0;
   std::memcpy(&rate, fbx.data() + value, sizeof rate);
   EXPECT_EQ(rate, 24.0);
+}
+
+// A relative --dense-mask is the working folder's file (as a shell user means it), not one beside
+// the preset the command runs: the same weights as its absolute path, and not those of no mask.
+TEST_F(RunCommand, RetargetReadsARelativeDenseMaskFromTheWorkingFolder) {
+  const fs::path c = sample_root() / "out" / "sample";
+  const fs::path work = out_ / "work";
+  fs::create_directories(work);
+  Eigen::VectorXd mask(read_obj(c / "target" / "neutral.obj").V.rows());
+  for (Eigen::Index v = 0; v < mask.size(); ++v) mask[v] = v % 2 ? 0.0 : 1.0 + (v % 5) * 0.25;
+  write_vertex_mask(work / "face.mask", mask);
+  const std::string common = " --residuals dense --frames 1-5 --quiet --out ";
+  const Outcome relative = run_in(work, "retarget " + c.string() + " --dense-mask face.mask" +
+                                            common + (work / "relative").string());
+  ASSERT_EQ(relative.code, 0) << relative.output;
+  ASSERT_EQ(run("retarget " + c.string() + " --dense-mask " + (work / "face.mask").string() +
+                common + (work / "absolute").string())
+                .code,
+            0);
+  ASSERT_EQ(run("retarget " + c.string() + common + (work / "plain").string()).code, 0);
+  const std::string weights = read_file(work / "relative" / "weights.csv");
+  EXPECT_EQ(weights, read_file(work / "absolute" / "weights.csv"));
+  EXPECT_NE(weights, read_file(work / "plain" / "weights.csv"));
+  const Outcome missing = run_in(work, "retarget " + c.string() + " --dense-mask nowhere.mask" +
+                                           common + (work / "missing").string());
+  EXPECT_EQ(missing.code, 1) << missing.output;
+  EXPECT_NE(missing.output.find("parameter 'dense_mask': " + (work / "nowhere.mask").string()),
+            std::string::npos)
+      << missing.output;
 }
 
 // Its options set the nodes' parameters (checked by their specs) and change the result.
