@@ -137,6 +137,46 @@ TEST(NodesPipeline, DenseMaskWeightsTheDenseFit) {
   fs::remove(file);
 }
 
+// Greedy's re-solves keep the dense fit's normal equations up to date shape by shape: with a
+// mask they are the masked ones (unit weights: the plain sculpt, bit for bit), so the fit each
+// added shape is sculpted against, and with it the shape, follows the mask. The marker-error limit
+// is lifted (dense_marker_slack): at its default of 0 it holds the frames greedy picks (the
+// worst) at the marker fit, where no mask applies, and the sample's shapes do not move.
+TEST(NodesPipeline, GreedyReSolvesWeighTheDenseMask) {
+  SampleRun run;
+  graph::Graph& g = *run.graph;
+  g.set_exposed("residuals", std::string("dense"));
+  g.set_exposed("strategy", std::string("greedy"));
+  g.set_exposed("max_new_shapes", std::int64_t{3});
+  g.set_param(g.id("Sculpt"), "dense_marker_slack", 1e9);
+  const Rig plain = run.get<Rig>("Sculpt.deformed");
+  const int base_shapes = run.get<Rig>("Match.deformed").num_shapes();
+  ASSERT_GT(plain.num_shapes(), base_shapes);
+  const fs::path file = sample_root() / "out" / "greedy.mask";
+  write_vertex_mask(file, Eigen::VectorXd::Ones(plain.num_vertices()));
+  g.set_param(g.id("Sculpt"), "dense_mask", file.string());
+  const Rig unit = run.get<Rig>("Sculpt.deformed");
+  EXPECT_EQ(unit.shape_names, plain.shape_names);
+  EXPECT_EQ(unit.deltas, plain.deltas);
+
+  Eigen::VectorXd mask(plain.num_vertices());
+  for (Eigen::Index v = 0; v < mask.size(); ++v) mask[v] = v % 3 ? 1.0 : 0.0;
+  write_vertex_mask(file, mask);
+  g.refresh_files();
+  const Rig masked = run.get<Rig>("Sculpt.deformed");
+  ASSERT_GT(masked.num_shapes(), base_shapes);
+  for (int k = 0; k < base_shapes; ++k)  // the rig's own shapes are untouched
+    EXPECT_EQ(masked.deltas[static_cast<size_t>(k)], plain.deltas[static_cast<size_t>(k)]);
+  double moved = 0;
+  for (int k = base_shapes; k < std::min(masked.num_shapes(), plain.num_shapes()); ++k)
+    moved = std::max(moved,
+                     (masked.deltas[static_cast<size_t>(k)] - plain.deltas[static_cast<size_t>(k)])
+                         .cwiseAbs()
+                         .maxCoeff());
+  EXPECT_TRUE(moved > 1e-9 || masked.shape_names != plain.shape_names) << moved;
+  fs::remove(file);
+}
+
 TEST(NodesPipeline, EveryStrategyReproducesCoreRetarget) {
   const RetargetCase c = read_case(sample_root() / "out" / "sample");
   for (const char* strategy : {"none", "greedy", "clustered"}) {
