@@ -382,25 +382,46 @@ WriteFileCommand::WriteFileCommand(GraphDocument& document, std::string node, st
   if (std::filesystem::exists(path_)) before_ = read_file(path_);
 }
 
-void WriteFileCommand::put(const std::optional<std::string>& content) {
+namespace {
+std::optional<std::string> file_bytes(const std::string& path) {
+  if (!std::filesystem::exists(path)) return std::nullopt;
+  return read_file(path);
+}
+}  // namespace
+
+void WriteFileCommand::put(const std::optional<std::string>& expected,
+                           const std::optional<std::string>& content) {
   const graph::NodeId id = graph().id(node_);  // first: an unknown node writes nothing
-  if (content) {
-    write_file_atomically(path_, *content);
-  } else {
-    std::error_code ec;
-    std::filesystem::remove(path_, ec);
-    if (ec) throw InputError(path_ + ": cannot remove (" + ec.message() + ")");
+  try {
+    if (done_once_ && file_bytes(path_) != expected)
+      throw InputError(path_ + ": changed on disk since the edit '" + text().toStdString() +
+                       "'; left as it is, and the edit is dropped from the undo history");
+    if (content) {
+      write_file_atomically(path_, *content);
+    } else {
+      std::error_code ec;
+      std::filesystem::remove(path_, ec);
+      if (ec) throw InputError(path_ + ": cannot remove (" + ec.message() + ")");
+    }
+  } catch (const std::exception& e) {
+    if (!done_once_) throw;  // the document refuses the edit
+    // From the undo stack, which cannot take an exception: the file stays as it is, and an edit
+    // that no longer matches it cannot be undone or redone.
+    setObsolete(true);
+    emit document_.edit_failed(QString::fromUtf8(e.what()));
+    return;
   }
+  done_once_ = true;
   graph().touch(id);
   document_.notify_file_written(QString::fromStdString(path_));
 }
 
 void WriteFileCommand::apply() {
-  put(after_);
+  put(before_, after_);
 }
 
 void WriteFileCommand::revert() {
-  put(before_);
+  put(after_, before_);
 }
 
 }  // namespace fg::ui

@@ -244,6 +244,8 @@ class SetOutputFolderCommand : public GraphCommand {
 // and touches the node, so it and everything downstream re-evaluate; undo puts the file back as
 // it was (its bytes, or no file) and touches the node again. The preset itself is unchanged.
 // Made while the file is readable (the constructor throws InputError naming it otherwise).
+// Undo and redo write only over the bytes this edit left: a file changed on disk since (another
+// tool, a text editor) is kept as it is, edit_failed names it, and the edit leaves the history.
 class WriteFileCommand : public GraphCommand {
  public:
   WriteFileCommand(GraphDocument& document, std::string node, std::string path, std::string content,
@@ -252,7 +254,9 @@ class WriteFileCommand : public GraphCommand {
   void revert() override;
 
  private:
-  void put(const std::optional<std::string>& content);
+  // Replaces `expected` (what the file should hold now) with `content`.
+  void put(const std::optional<std::string>& expected, const std::optional<std::string>& content);
+  bool done_once_ = false;  // the first apply (the push) throws on failure; undo and redo report
   std::string node_, path_;
   std::optional<std::string> before_, after_;
 };

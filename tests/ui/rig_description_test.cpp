@@ -230,6 +230,35 @@ TEST_F(UiRigDescription, RefusedEditsNameTheFileAndChangeNothing) {
   EXPECT_EQ(doc.undo_stack()->count(), steps);
 }
 
+// The file changed on disk after an edit (another tool, a text editor): undo keeps those bytes,
+// names the file, and drops the edit, whose inverse no longer applies. An edit made on top of
+// the changed file undoes back to it.
+TEST_F(UiRigDescription, UndoKeepsAFileChangedOnDiskSinceTheEdit) {
+  QSignalSpy failed(&doc, &GraphDocument::edit_failed);
+  const int steps = doc.undo_stack()->count();
+  type_into_cell(section().shapes_table(), row_of("jawOpen"), Editor::kMax, "1.4");
+  ASSERT_EQ(doc.undo_stack()->count(), steps + 1);
+  const std::string theirs = "{\"shapes\": {\"jawOpen\": {\"max\": 1.2}}}\n";
+  write_file_atomically(file, theirs);
+
+  doc.undo_stack()->undo();
+  settle();
+  EXPECT_EQ(file_text(file), theirs);
+  ASSERT_EQ(failed.count(), 1);
+  const QString message = failed.at(0).at(0).toString();
+  EXPECT_NE(message.indexOf(QString::fromStdString(file.string())), -1) << message.toStdString();
+  EXPECT_NE(message.indexOf("changed on disk"), -1) << message.toStdString();
+  EXPECT_EQ(doc.undo_stack()->count(), steps);  // the edit left the history
+  EXPECT_FALSE(doc.undo_stack()->canRedo());
+
+  type_into_cell(section().shapes_table(), row_of("jawOpen"), Editor::kMax, "1.5");
+  EXPECT_EQ(on_disk().shapes.at("jawOpen").max, 1.5);
+  doc.undo_stack()->undo();
+  settle();
+  EXPECT_EQ(file_text(file), theirs);
+  EXPECT_EQ(failed.count(), 1);
+}
+
 TEST_F(UiRigDescription, GroupsPairsAndTheDefaultsSwitchAreUndoableFileEdits) {
   QStringList picked;
   int minimum = -1, maximum = -1;
