@@ -249,6 +249,38 @@ Metrics measure(const Capture& cap, const fg::ShapeRelations& rel, const MatrixX
   return m;
 }
 
+// The truth's eyeBlink peaks that `measure` checks (local maxima above 0.5), both eyes.
+VectorXd true_blink_peaks(const Capture& cap) {
+  std::vector<double> peaks;
+  for (const char* name : {"eyeBlink_L", "eyeBlink_R"}) {
+    const VectorXd truth = cap.W_true.col(cap.rig.find_shape(name));
+    for (Eigen::Index f = 1; f + 1 < truth.size(); ++f)
+      if (truth[f] > 0.5 && truth[f] >= truth[f - 1] && truth[f] > truth[f + 1])
+        peaks.push_back(truth[f]);
+  }
+  return Eigen::Map<const VectorXd>(peaks.data(), static_cast<Eigen::Index>(peaks.size()));
+}
+
+// What the markers can say about a blink: the standard deviation of eyeBlink's least-squares
+// weight in one frame at this noise (B #3M×#K, the complete rig; no bounds, no prior), the
+// smallest of any unbiased per-frame estimate (Cramér–Rao, Gaussian noise). Within 5% at every
+// peak of every seed asks for about 2.5σ ≤ 5% of the peak, which a smoothed estimate reaches by
+// averaging about (σ/σ_needed)² frames of the same weight.
+void print_blink_information(const MatrixXd& B, int k, double noise_cm, const VectorXd& peaks) {
+  if (B.size() == 0 || peaks.size() == 0) return;
+  MatrixXd G = B.transpose() * B;
+  G.diagonal().array() += 1e-6 * G.diagonal().mean();
+  const MatrixXd covariance = G.inverse();
+  const double sigma = noise_cm * std::sqrt(covariance(k, k));
+  const double needed = 0.05 * peaks.minCoeff() / 2.5;
+  std::printf(
+      "eyeBlink_L from the markers alone at %.1f mm noise: σ = %.3f per frame (least squares, "
+      "complete rig); its %ld blink peaks (%.2f–%.2f) within 5%% need σ ≤ %.3f, about %.0f "
+      "frames of averaging per peak\n\n",
+      10 * noise_cm, sigma, static_cast<long>(peaks.size()), peaks.minCoeff(), peaks.maxCoeff(),
+      needed, (sigma / needed) * (sigma / needed));
+}
+
 template <class F>
 Row timed(const std::string& label, const F& solve) {
   const auto start = std::chrono::steady_clock::now();
@@ -285,8 +317,16 @@ void print_table() {
   std::vector<Metrics> sums;
   std::vector<double> times;
   std::vector<fg::WeightSolveReport> reports;
+  MatrixXd B;            // the capture's basis (the same for every seed)
+  int blink = -1;        // eyeBlink_L's column
+  VectorXd blink_peaks;  // the truth's eyeBlink peaks (those `measure` checks)
   for (unsigned seed = 1; seed <= static_cast<unsigned>(g_seeds); ++seed) {
     const Capture cap = make_capture(seed, 0.05);
+    if (seed == 1) {
+      B = cap.B;
+      blink = cap.rig.find_shape("eyeBlink_L");
+      blink_peaks = true_blink_peaks(cap);
+    }
     const fg::ShapeRelations rel = ict_relations(cap.rig);
     const Eigen::Index K = cap.B.cols();
     const VectorXd unit = VectorXd::Ones(K);
@@ -398,7 +438,7 @@ void print_table() {
                 labels[i].c_str(), sums[i].violations, sums[i].out_of_range, sums[i].jitter_ratio,
                 10 * sums[i].rms, 100 * sums[i].blink_error, 1e6 * times[i],
                 reports[i].kkt_residual, reports[i].newton_iterations, reports[i].smooth_rounds);
-  std::printf("\n");
+  print_blink_information(B, blink, 0.05, blink_peaks);
 }
 
 // --- timings -----------------------------------------------------------------------------------
