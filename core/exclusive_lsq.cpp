@@ -126,9 +126,10 @@ struct Search {
       throw InputError("exclusive group " + std::to_string(pick) +
                        ": more than one member has a lower bound above 0");
     for (const Eigen::VectorXd& child : children) {
-      // Skipped unconditionally when even the duality bound on what holding its members at 0
-      // costs (halved: a margin for the rounding of that bound) reaches the incumbent.
-      if (found && r.objective + 0.5 * holding_cost(child, r.w, pick) >= out.result.objective)
+      // Skipped unsolved when even the bound on what holding its members at 0 costs reaches the
+      // incumbent (less 1e-9 of it: a margin for its rounding, far below any real difference).
+      if (found &&
+          r.objective + (1 - 1e-9) * holding_cost(child, r.w, pick) >= out.result.objective)
         continue;
       visit(child, depth + 1);
     }
