@@ -521,9 +521,11 @@ BoundedLsqSolver::BoundedLsqSolver(const Eigen::MatrixXd& B, BoundedLsqOptions o
   const Eigen::LLT<Eigen::MatrixXd> llt(H_no_temporal_);
   // Past a condition of 10¹⁰ the inverse's diagonal is not trusted (its error grows with it).
   if (llt.info() == Eigen::Success && llt.rcond() > 1e-10) {
-    const Eigen::VectorXd d = llt.solve(Eigen::MatrixXd::Identity(K, K)).diagonal();
+    Eigen::MatrixXd inverse = llt.solve(Eigen::MatrixXd::Identity(K, K));
+    const Eigen::VectorXd d = inverse.diagonal();
     for (Eigen::Index k = 0; k < K; ++k)
       if (std::isfinite(d[k]) && d[k] > 0.0) inverse_diagonal_[k] = d[k];
+    if (inverse.allFinite() && (d.array() > 0.0).all()) inverse_ = std::move(inverse);
   }
 }
 

@@ -87,6 +87,10 @@ class BoundedLsqSolver {
   // minimiser's multipliers; any box and temporal term only raise it), which lets an exclusive
   // search skip branches that cannot win (core/exclusive_lsq).
   const Eigen::VectorXd& inverse_gram_diagonal() const { return inverse_diagonal_; }
+  // H₀⁻¹ itself (#K×#K), empty where the diagonal above is +∞: holding a set S of a minimiser's
+  // weights at 0 raises the objective by at least ½·w_Sᵀ((H₀⁻¹)_SS)⁻¹w_S (the least ½dᵀH₀d over
+  // the moves d with d_S = −w_S).
+  const Eigen::MatrixXd& inverse_gram() const { return inverse_; }
 
   // One frame, stateless. d #rows; warm #K start (clamped into the box; null: cold start);
   // prior #K (null: zero); previous #K the w_{t−1} of the temporal term (null: the term is off
@@ -128,6 +132,7 @@ class BoundedLsqSolver {
   Eigen::MatrixXd H_;                 // #K×#K  BᵀB + (λ+μ)I
   Eigen::MatrixXd H_no_temporal_;     // #K×#K  BᵀB + λI (frames without a previous one)
   Eigen::VectorXd inverse_diagonal_;  // #K diag(H_no_temporal_⁻¹)
+  Eigen::MatrixXd inverse_;           // H_no_temporal_⁻¹, or empty
   Eigen::VectorXd lo_, hi_;
   BoundedLsqOptions options_;
 };

@@ -1,5 +1,6 @@
 #include "core/exclusive_lsq.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -97,10 +98,12 @@ struct Search {
     return out_branches;
   }
 
-  void visit(const Eigen::VectorXd& upper, int depth) {
+  // A node: its relaxation warm-started from `from` (null: its parent's state; at the root, the
+  // incoming one), then its children.
+  void visit(const Eigen::VectorXd& upper, int depth, const BoundedLsqState* from = nullptr) {
     BoundedLsqState& state = states[static_cast<size_t>(depth)];
-    const BoundedLsqResult r =
-        relax(state, upper, depth > 0 ? &states[static_cast<size_t>(depth) - 1] : nullptr);
+    if (!from && depth > 0) from = &states[static_cast<size_t>(depth) - 1];
+    const BoundedLsqResult r = relax(state, upper, from);
     if (depth == 0) out.relaxed_objective = r.objective;
     if (found && r.objective >= out.result.objective) return;  // pruned: cannot do better
     const std::vector<int> violated = violated_groups(r.w, groups);
@@ -110,6 +113,11 @@ struct Search {
     }
     if (depth >= options.max_branch_depth) {
       greedy(state, upper, r);
+      return;
+    }
+    if (depth == 0 && solver.inverse_gram().size() != 0 &&
+        static_cast<int>(violated.size()) <= options.max_branch_depth) {
+      visit_leaves(upper, r, violated);
       return;
     }
     // Branch on the violated group whose runner-up weight is largest (the most contested).
@@ -133,6 +141,59 @@ struct Search {
         continue;
       visit(child, depth + 1);
     }
+  }
+
+  // The root's violated groups branched all at once: a leaf keeps one member of each (the others
+  // held at ≤ 0), and every exclusive solution lies in some leaf. Holding the set S costs at
+  // least ½·w_Sᵀ((H₀⁻¹)_SS)⁻¹w_S over the root (BoundedLsqSolver::inverse_gram), a bound on all
+  // of S at once where the depth-first search bounds one group at a time: leaves are solved in
+  // order of it, and once it reaches the incumbent the rest are pruned unsolved. A leaf that
+  // violates groups the root did not goes on depth first below it.
+  void visit_leaves(const Eigen::VectorXd& upper, const BoundedLsqResult& root,
+                    const std::vector<int>& violated) {
+    struct Leaf {
+      Eigen::VectorXd upper;
+      double bound;
+    };
+    std::vector<Leaf> leaves{{upper, 0.0}};
+    for (int g : violated) {
+      std::vector<Leaf> next;
+      for (const Leaf& leaf : leaves)
+        for (Eigen::VectorXd& child : branches(leaf.upper, root.w, g))
+          next.push_back({std::move(child), 0.0});
+      if (next.empty())
+        throw InputError("exclusive group " + std::to_string(g) +
+                         ": more than one member has a lower bound above 0");
+      leaves = std::move(next);
+    }
+    for (Leaf& leaf : leaves) leaf.bound = holding_bound(leaf.upper, upper, root.w);
+    std::stable_sort(leaves.begin(), leaves.end(),
+                     [](const Leaf& a, const Leaf& b) { return a.bound < b.bound; });
+    const int depth = static_cast<int>(violated.size());
+    for (const Leaf& leaf : leaves) {
+      if (found && root.objective + (1 - 1e-9) * leaf.bound >= out.result.objective) break;
+      visit(leaf.upper, depth, &states[0]);
+    }
+  }
+
+  // ½·w_Sᵀ((H₀⁻¹)_SS)⁻¹w_S for S the weights `held` holds at ≤ 0 that `upper` does not.
+  double holding_bound(const Eigen::VectorXd& held, const Eigen::VectorXd& upper,
+                       const Eigen::VectorXd& w) const {
+    std::vector<Eigen::Index> S;
+    for (Eigen::Index k = 0; k < held.size(); ++k)
+      if (held[k] <= 0.0 && upper[k] > 0.0) S.push_back(k);
+    const Eigen::MatrixXd& inverse = solver.inverse_gram();
+    const Eigen::Index n = static_cast<Eigen::Index>(S.size());
+    Eigen::MatrixXd M(n, n);
+    Eigen::VectorXd wS(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      wS[i] = w[S[static_cast<size_t>(i)]];
+      for (Eigen::Index j = 0; j < n; ++j)
+        M(i, j) = inverse(S[static_cast<size_t>(i)], S[static_cast<size_t>(j)]);
+    }
+    const Eigen::LLT<Eigen::MatrixXd> llt(M);
+    if (llt.info() != Eigen::Success) return 0.0;  // no bound: the leaf is solved
+    return std::max(0.0, 0.5 * wS.dot(llt.solve(wS)));
   }
 
   // A lower bound on the objective increase from r's solution w to the child holding members
