@@ -3,7 +3,10 @@
 // relaxed solution violates (not by a greedy second pass that zeroes the weaker shape):
 //   solve the box relaxation; if a group has two or more weights > 0, branch on it — one child
 //   per member, the others' upper bound set to 0 — and recurse; a child whose relaxation is no
-//   better than the best exclusive solution found is pruned.
+//   better than the best exclusive solution found is pruned. The root branches on all its
+//   violated groups at once (one leaf per combination of kept members, up to k groups), solving
+//   the leaves in order of a lower bound on holding their members at 0 and skipping, unsolved,
+//   those whose bound reaches the incumbent; a leaf that violates other groups recurses.
 // At most `max_branch_depth` (k) groups are branched on along any path, so at most ∏ |group|
 // over k groups relaxations per frame (3⁴ = 81 for k = 4 groups of three; pairs: 2ᵏ). A path
 // that still violates a group below depth k keeps each violated group's largest weight
