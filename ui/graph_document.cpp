@@ -97,16 +97,18 @@ GraphDocument::GraphDocument(const graph::Registry& registry, QObject* parent)
       undo_stack_(new QUndoStack(this)),
       worker_(std::make_unique<EvaluationWorker>(cache_)) {
   install(std::make_unique<graph::Graph>(registry_));
-  connect(undo_stack_, &QUndoStack::cleanChanged, this,
-          [this](bool clean) { emit modified_changed(!clean); });
+  connect(undo_stack_, &QUndoStack::cleanChanged, this, &GraphDocument::update_modified);
+  connect(undo_stack_, &QUndoStack::indexChanged, this, &GraphDocument::update_modified);
   connect(&autosave_timer_, &QTimer::timeout, this, &GraphDocument::autosave_now);
   bool ok = false;
   const int interval = qEnvironmentVariableIntValue("FACEGRAPH_EDITOR_AUTOSAVE_MS", &ok);
   set_autosave_interval(ok ? interval : kDefaultAutosaveMs);
+  mark_saved();
 }
 
 GraphDocument::~GraphDocument() {
   worker_.reset();  // no worker thread may outlive the document its callbacks post to
+  undo_stack_->disconnect(this);
   undo_stack_->clear();
 }
 
@@ -293,11 +295,26 @@ void GraphDocument::set_file_path(const QString& path) {
   emit file_path_changed(path);
 }
 
+void GraphDocument::update_modified() {
+  // A clean stack is the saved preset; past it, only the preset's text can tell.
+  const bool now = !undo_stack_->isClean() && preset_text() != saved_preset_;
+  if (now == modified_) return;
+  modified_ = now;
+  emit modified_changed(now);
+}
+
+void GraphDocument::mark_saved() {
+  saved_preset_ = preset_text();
+  undo_stack_->setClean();
+  update_modified();
+}
+
 void GraphDocument::new_document() {
   view_path_.clear();
   install(std::make_unique<graph::Graph>(registry_));
   undo_stack_->clear();
   set_file_path({});
+  mark_saved();
   autosaved_once_ = false;
 }
 
@@ -308,6 +325,7 @@ void GraphDocument::open(const QString& path) {
   install(std::move(graph));
   undo_stack_->clear();
   set_file_path(QFileInfo(path).absoluteFilePath());
+  mark_saved();
   autosaved_once_ = false;
 }
 
@@ -319,7 +337,7 @@ void GraphDocument::save_as(const QString& path) {
   graph::save_preset_file(graph(), absolute.toStdString());
   const QString old = file_path_;
   set_file_path(absolute);
-  undo_stack_->setClean();
+  mark_saved();
   discard_recovery_of(old);
   discard_recovery();
 }
@@ -367,8 +385,9 @@ void GraphDocument::recover(const QString& path) {
                              base_dir));
   undo_stack_->clear();
   set_file_path(path.isEmpty() ? QString() : QFileInfo(path).absoluteFilePath());
-  undo_stack_->resetClean();  // modified: the recovered edits are not in the preset yet
-  emit modified_changed(true);
+  saved_preset_.clear();  // modified: the recovered edits are not in the preset yet
+  undo_stack_->resetClean();
+  update_modified();
   autosaved_once_ = false;
 }
 

@@ -47,7 +47,9 @@ class GraphDocument : public QObject {
   void save_as(const QString& path);
   void save();  // to file_path(); EditError if the document has none yet
   QString file_path() const { return file_path_; }
-  bool is_modified() const { return !undo_stack_->isClean(); }
+  // The preset differs from the one last opened or saved. Edits of the files nodes read (a rig's
+  // description, WriteFileCommand) are on disk already and leave it unmodified, though undoable.
+  bool is_modified() const { return modified_; }
   std::string preset_text() const;
 
   // --- autosave and crash recovery (ui/autosave.hpp says where the files go) ---
@@ -207,6 +209,12 @@ class GraphDocument : public QObject {
   QTimer autosave_timer_;
   int autosaved_index_ = 0;
   bool autosaved_once_ = false;
+  // The preset as last opened or saved (empty: none, e.g. a recovered copy), and whether the
+  // graph's preset differs from it, checked at every step of the undo history.
+  std::string saved_preset_;
+  bool modified_ = false;
+  void update_modified();
+  void mark_saved();
   std::unique_ptr<EvaluationWorker> worker_;  // last member: joined first on destruction
 };
 

@@ -259,6 +259,29 @@ TEST_F(UiRigDescription, UndoKeepsAFileChangedOnDiskSinceTheEdit) {
   EXPECT_EQ(failed.count(), 1);
 }
 
+// A description edit is written at once: the preset is still as saved, so the document is not
+// modified (no prompt to save on close), though the edit is undoable. A preset edit still is.
+TEST_F(UiRigDescription, AFileEditLeavesThePresetUnmodified) {
+  QSignalSpy modified(&doc, &GraphDocument::modified_changed);
+  doc.save_as(QString::fromStdString((dir / "graph.json").string()));
+  ASSERT_FALSE(doc.is_modified());
+  const int signals_before = modified.count();
+  type_into_cell(section().shapes_table(), row_of("jawOpen"), Editor::kMax, "1.4");
+  ASSERT_TRUE(doc.undo_stack()->canUndo());
+  EXPECT_FALSE(doc.is_modified());
+  EXPECT_EQ(modified.count(), signals_before);
+  EXPECT_TRUE(doc.set_param(QString::fromStdString(sub_node), "levels", std::int64_t{1}));
+  EXPECT_TRUE(doc.is_modified());
+  ASSERT_EQ(modified.count(), signals_before + 1);
+  EXPECT_TRUE(modified.last().at(0).toBool());
+  doc.undo_stack()->undo();  // the preset edit: as saved again
+  EXPECT_FALSE(doc.is_modified());
+  doc.undo_stack()->undo();  // the file edit
+  settle();
+  EXPECT_FALSE(doc.is_modified());
+  EXPECT_FALSE(fs::exists(file));
+}
+
 TEST_F(UiRigDescription, GroupsPairsAndTheDefaultsSwitchAreUndoableFileEdits) {
   QStringList picked;
   int minimum = -1, maximum = -1;
