@@ -35,8 +35,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <random>
@@ -470,16 +468,19 @@ void BM_Spacetime10k(benchmark::State& state) {
   fg::BoundedLsqOptions bo;
   bo.l2 = p.l2;
   const MatrixXd warm = fg::solve_bounded_lsq_batch(fg::BoundedLsqSolver(p.B, bo), D).W.transpose();
+  so.admm = state.range(1) != 0;
   double kkt = 0;
-  int iterations = 0;
+  int iterations = 0, admm_iterations = 0;
   for (auto _ : state) {
     const fg::SpacetimeResult r = fg::solve_spacetime_lsq(sp, so, &warm);
     kkt = r.kkt_residual;
     iterations = r.iterations;
+    admm_iterations = r.admm_iterations;
     benchmark::DoNotOptimize(r.W.data());
   }
   state.counters["kkt"] = kkt;
   state.counters["newton_steps"] = iterations;
+  state.counters["admm_steps"] = admm_iterations;
 }
 
 }  // namespace
@@ -502,12 +503,18 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("FrameWarm/exclusive_pairs+symmetry/ict_204x53",
                                BM_FrameWarmPairsSymmetry)
       ->Unit(benchmark::kMicrosecond);
+  // Args: threads, ADMM (1) or the exact steps alone (0: minutes; run it by its own name).
   for (int threads : {1, 2})
     benchmark::RegisterBenchmark("Spacetime/10000x53", BM_Spacetime10k)
-        ->Arg(threads)
+        ->Args({threads, 1})
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime()
         ->Iterations(2);
+  benchmark::RegisterBenchmark("ExactStepsOnly/10000x53", BM_Spacetime10k)
+      ->Args({1, 0})
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->Iterations(1);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

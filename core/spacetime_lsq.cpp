@@ -3,11 +3,14 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <numeric>
 #include <string>
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/spacetime_admm.hpp"
 
 namespace fg {
 namespace {
@@ -22,6 +25,7 @@ using Eigen::VectorXd;
 struct Temporal {
   MatrixXd t0, t1, t2;       // #K×#F
   std::vector<char> has_t2;  // #F: column f of t2 has a non-zero
+  Pentadiagonal pattern;     // the one T₀ of every shape when Ω is uniform (empty otherwise)
 
   Temporal(Eigen::Index F, double s2, double s1, const VectorXd& scale, Eigen::Index K,
            const MatrixXd& omega = MatrixXd()) {
@@ -34,6 +38,7 @@ struct Temporal {
       t0 = c * d0.transpose();
       t1 = c * d1.transpose();
       t2 = c * d2.transpose();
+      pattern = {d0, d1, d2};
     } else {
       t0.setZero(K, F), t1.setZero(K, F), t2.setZero(K, F);
       VectorXd d0(F), d1(F), d2(F);
@@ -229,10 +234,11 @@ class BandedNewton {
 
 // Primal-dual active set steps (Hintermüller, Ito & Kunisch 2003): the bound set predicted by
 // one diagonally scaled gradient step, x − g / A_ii, then the exact minimiser on that face. From
-// the per-frame solution this usually settles in a few steps; it is not monotone, so the
-// projected Newton method takes over from the best feasible point it saw (and finishes at once
-// when the set was right). W (#K×#F, feasible) and g = ∇f(W) are updated in place; returns the
-// steps taken.
+// the per-frame solution this usually settles in a few steps; it is not monotone and can cycle
+// (at 10⁴ frames it did, through ~30 variables), so it stops once a step changes no fewer
+// statuses than the fewest before, and the projected Newton method takes over from the best
+// feasible point it saw (and finishes at once when the set was right). W (#K×#F, feasible) and g =
+// ∇f(W) are updated in place; returns the steps taken.
 int primal_dual_active_set(const SpacetimeProblem& p, const Temporal& t, BandedNewton& newton,
                            int max_steps, MatrixXd& W, MatrixXd& g) {
   const Eigen::Index K = p.H.rows(), F = p.G.cols();
@@ -241,6 +247,7 @@ int primal_dual_active_set(const SpacetimeProblem& p, const Temporal& t, BandedN
   std::vector<VectorXd> step(static_cast<size_t>(F));
   MatrixXd best = W, X = W;
   double best_value = objective_from_gradient(p, W, g);
+  size_t fewest_changes = status.size() + 1;
   int steps = 0;
   for (; steps < max_steps; ++steps) {
     previous = status;
@@ -263,7 +270,15 @@ int primal_dual_active_set(const SpacetimeProblem& p, const Temporal& t, BandedN
         }
       }
     }
-    if (steps > 0 && status == previous) break;  // the face repeats: X is its minimiser
+    if (steps > 0) {
+      // The face repeats: X is its minimiser. Or PDAS stopped converging (it can cycle): the
+      // projected Newton method takes over.
+      const size_t changes = static_cast<size_t>(
+          std::inner_product(status.begin(), status.end(), previous.begin(), std::ptrdiff_t(0),
+                             std::plus<>(), std::not_equal_to<>()));
+      if (changes == 0 || changes >= fewest_changes) break;
+      fewest_changes = changes;
+    }
     g = gradient(p, t, X);
     for (Eigen::Index f = 0; f < F; ++f) {
       const std::vector<int>& ff = free[static_cast<size_t>(f)];
@@ -286,6 +301,66 @@ int primal_dual_active_set(const SpacetimeProblem& p, const Temporal& t, BandedN
   W = best;
   g = gradient(p, t, W);
   return steps;
+}
+
+// The projected Newton direction D (#K×#F) at the feasible W with gradient g. The bound set is
+// the one the primal-dual active set steps predict (a diagonally scaled gradient step w − g/A_ii
+// that reaches a bound moves the variable onto it), and the free variables take the Newton step
+// of the reduced problem with the bound ones already moved (−(g + A·D) on the free set), so the
+// full step is the minimiser on that face. A free variable on its bound whose step points out of
+// the box is bound too and the step recomputed (the projection arc would only clip it). Before,
+// Bertsekas's ε-binding set (1982) with a free step that ignored the bound moves stalled at 10⁴
+// frames: the inconsistent step held the Armijo search at 2⁻⁷ for a hundred steps (KKT 7e-5).
+// free and step are workspaces. Returns false if a factorisation fails.
+bool newton_direction(const SpacetimeProblem& p, const Temporal& t, BandedNewton& newton,
+                      const MatrixXd& W, const MatrixXd& g, std::vector<std::vector<int>>& free,
+                      std::vector<VectorXd>& step, MatrixXd& D) {
+  const Eigen::Index K = p.H.rows(), F = p.G.cols();
+  std::vector<char> pinned(static_cast<size_t>(K * F), 0);
+  for (bool repinned = true; repinned;) {
+    D.setZero();
+    for (Eigen::Index f = 0; f < F; ++f) {
+      std::vector<int>& ff = free[static_cast<size_t>(f)];
+      ff.clear();
+      for (Eigen::Index k = 0; k < K; ++k) {
+        const double w = W(k, f), lo = p.lower(k, f), hi = p.upper(k, f), gk = g(k, f);
+        if (lo == hi || pinned[static_cast<size_t>(f * K + k)]) continue;
+        const double y = w - gk / (p.H(k, k) + t.t0(k, f));
+        if (y <= lo) {
+          D(k, f) = lo - w;
+        } else if (y >= hi) {
+          D(k, f) = hi - w;
+        } else {
+          ff.push_back(static_cast<int>(k));
+        }
+      }
+    }
+    // The free variables' step sees the binding ones on their bounds: g + A·D on the free set.
+    MatrixXd moved_gradient = g + p.H * D;
+    t.apply_add(D, moved_gradient);
+    for (Eigen::Index f = 0; f < F; ++f) {
+      const std::vector<int>& ff = free[static_cast<size_t>(f)];
+      VectorXd& b = step[static_cast<size_t>(f)];
+      b.resize(static_cast<Eigen::Index>(ff.size()));
+      for (size_t i = 0; i < ff.size(); ++i) b[Eigen::Index(i)] = -moved_gradient(ff[i], f);
+    }
+    if (!newton.factor(free)) return false;
+    newton.solve(step);
+    repinned = false;
+    for (Eigen::Index f = 0; f < F; ++f) {
+      const std::vector<int>& ff = free[static_cast<size_t>(f)];
+      for (size_t i = 0; i < ff.size(); ++i) {
+        const int k = ff[i];
+        const double d = step[static_cast<size_t>(f)][Eigen::Index(i)];
+        D(k, f) = d;
+        if ((W(k, f) <= p.lower(k, f) && d < 0) || (W(k, f) >= p.upper(k, f) && d > 0)) {
+          pinned[static_cast<size_t>(f * K + k)] = 1;
+          repinned = true;
+        }
+      }
+    }
+  }
+  return true;
 }
 
 void check(const SpacetimeProblem& p, const SpacetimeOptions& o, const MatrixXd* warm) {
@@ -329,6 +404,17 @@ SpacetimeResult solve_spacetime_lsq(const SpacetimeProblem& p, const SpacetimeOp
   SpacetimeResult r;
   r.W = warm ? *warm : MatrixXd::Zero(K, F);
   r.W = r.W.cwiseMax(p.lower).cwiseMin(p.upper);
+  const VectorXd c = p.smoothing_scale.size() ? p.smoothing_scale : VectorXd::Ones(K);
+  if (o.admm && t.pattern.main.size() == F && (c.array() > 0).all() &&
+      (o.second_difference > 0 || o.first_difference > 0)) {
+    SpacetimeAdmmOptions ao;
+    ao.tolerance = o.admm_tolerance;
+    ao.max_iterations = o.max_admm_iterations;
+    SpacetimeAdmmResult admm =
+        solve_spacetime_admm(p.H, c, t.pattern, p.G, p.lower, p.upper, r.W, ao);
+    r.W.swap(admm.W);
+    r.admm_iterations = admm.iterations;
+  }
   const double scale = std::max(p.G.lpNorm<Eigen::Infinity>(), std::numeric_limits<double>::min());
   BandedNewton newton(p.H, t);
   std::vector<std::vector<int>> free(static_cast<size_t>(F));
@@ -345,36 +431,8 @@ SpacetimeResult solve_spacetime_lsq(const SpacetimeProblem& p, const SpacetimeOp
       break;
     }
     if (r.iterations >= o.max_iterations) break;
-    // ε-binding set: near a bound with the gradient pushing out of the box.
-    const double eps = std::min(
-        1e-3, (r.W - (r.W - g).cwiseMax(p.lower).cwiseMin(p.upper)).lpNorm<Eigen::Infinity>());
-    D.setZero();
-    for (Eigen::Index f = 0; f < F; ++f) {
-      std::vector<int>& ff = free[static_cast<size_t>(f)];
-      ff.clear();
-      for (Eigen::Index k = 0; k < K; ++k) {
-        const double w = r.W(k, f), lo = p.lower(k, f), hi = p.upper(k, f), gk = g(k, f);
-        if (lo == hi) continue;
-        if (w <= lo + eps && gk > 0) {
-          D(k, f) = lo - w;
-        } else if (w >= hi - eps && gk < 0) {
-          D(k, f) = hi - w;
-        } else {
-          ff.push_back(static_cast<int>(k));
-        }
-      }
-      VectorXd& b = step[static_cast<size_t>(f)];
-      b.resize(static_cast<Eigen::Index>(ff.size()));
-      for (size_t i = 0; i < ff.size(); ++i) b[Eigen::Index(i)] = -g(ff[i], f);
-    }
-    if (!newton.factor(free))
+    if (!newton_direction(p, t, newton, r.W, g, free, step, D))
       throw InputError("spacetime solve: the Hessian is not positive definite");
-    newton.solve(step);
-    for (Eigen::Index f = 0; f < F; ++f) {
-      const std::vector<int>& ff = free[static_cast<size_t>(f)];
-      for (size_t i = 0; i < ff.size(); ++i)
-        D(ff[i], f) = step[static_cast<size_t>(f)][Eigen::Index(i)];
-    }
     // Armijo along the projection arc: sufficient decrease against the first-order prediction
     // gᵀ(W(α) − W) of the projected step.
     double alpha = 1.0;
@@ -411,6 +469,9 @@ SpacetimeResult solve_spacetime_causal(const SpacetimeProblem& p, const Spacetim
   out.W.resize(K, F);
   out.converged = true;
   MatrixXd warm;
+  // A window is a few frames, warm-started from the output: the exact steps alone.
+  SpacetimeOptions window_options = o;
+  window_options.admm = false;
   for (Eigen::Index t = 0; t < F; ++t) {
     const Eigen::Index first = std::max<Eigen::Index>(0, t - 2);
     const Eigen::Index last = std::min<Eigen::Index>(F - 1, t + lookahead);
@@ -428,7 +489,7 @@ SpacetimeResult solve_spacetime_causal(const SpacetimeProblem& p, const Spacetim
     warm = MatrixXd::Zero(K, n);
     for (Eigen::Index f = first; f <= last; ++f)
       warm.col(f - first) = f < t ? out.W.col(f) : (t > 0 ? out.W.col(t - 1) : warm.col(0));
-    const SpacetimeResult r = solve_spacetime_lsq(window, o, &warm);
+    const SpacetimeResult r = solve_spacetime_lsq(window, window_options, &warm);
     out.W.col(t) = r.W.col(t - first);
     out.kkt_residual = std::max(out.kkt_residual, r.kkt_residual);
     out.iterations += r.iterations;

@@ -7,14 +7,20 @@
 // with W = [w_0 … w_{F−1}] (#K×#F). H (#K×#K, e.g. BᵀB + λI + symmetry terms) is the same for
 // every frame, so the Hessian is block pentadiagonal: H on the diagonal blocks and multiples of
 // the diagonal C = diag(c) (per-shape smoothing factors, ‖x‖²_C = xᵀCx) and Ω_f (per-shape,
-// per-frame factors, all 1 unless given) off it. A few
-// primal-dual active set steps (Hintermüller, Ito & Kunisch 2003: the bound set predicted by a
-// diagonally scaled gradient step, then the exact minimiser on that face) find the bound set; a
-// projected Newton method (Bertsekas 1982: ε-binding set, reduced Newton step, Armijo search along
-// the projection arc) safeguards and finishes. Every Newton system is solved exactly by a
-// block-pentadiagonal Cholesky factorisation of the free variables (O(F·n³) for n free variables
-// per frame, memory 2·n² doubles per frame). It stops at a relative KKT residual below
-// `tolerance`.
+// per-frame factors, all 1 unless given) off it.
+//
+// With Ω uniform and C ≻ 0, ADMM (core/spacetime_admm.hpp: the Hessian decouples into #K banded
+// systems, a few milliseconds a step at 10⁴ frames) first brings the warm start near the optimum
+// and its bound set. Then a few primal-dual active set steps (Hintermüller, Ito & Kunisch 2003:
+// the bound set predicted by a diagonally scaled gradient step, then the exact minimiser on that
+// face; stopped when they stop converging, they can cycle) and a projected Newton method
+// (Bertsekas 1982: the same predicted bound set, the reduced Newton step to the minimiser on that
+// face, Armijo search along the projection arc) find the bound set exactly and finish. Every
+// Newton system is solved exactly by a block-pentadiagonal Cholesky factorisation of the free
+// variables (O(F·n³) for n free variables per frame, memory 2·n² doubles per frame, about 1 s at
+// 10⁴ frames × 53 shapes: it is most of the time). It stops at a relative KKT residual below
+// `tolerance`. On the ICT capture at 10⁴ frames × 53 shapes: 28 ADMM steps, 10 exact steps, KKT
+// 2e-15 (bench_spacetime).
 //
 // Causal (live) mode: frame t is the solution of the window [t−2, t+L] with frames before t held
 // at what was output for them — a latency of L frames (L/fps seconds).
@@ -29,7 +35,13 @@ struct SpacetimeOptions {
   double first_difference = 0.0;   // s₁ ≥ 0
   double tolerance = 1e-10;        // relative KKT residual to reach (see SpacetimeResult)
   int max_iterations = 100;        // projected Newton steps
-  int max_pdas_iterations = 20;    // primal-dual active set steps before them
+  int max_pdas_iterations = 20;    // primal-dual active set steps before them (fewer if they cycle)
+  // With Ω uniform (smoothing_weight empty), every c_k > 0 and some smoothing: ADMM
+  // (core/spacetime_admm.hpp) finds the bound set first, at a few milliseconds a step at 10⁴
+  // frames, and the exact steps above polish its answer. Off: the exact steps from the warm start.
+  bool admm = true;
+  double admm_tolerance = 1e-4;    // its relative primal and dual residuals at the hand-over
+  int max_admm_iterations = 1000;  // a safeguard; the polish certifies whatever it hands over
 };
 
 struct SpacetimeProblem {
@@ -52,7 +64,8 @@ struct SpacetimeResult {
   // ‖projected gradient‖∞ / max(‖G‖∞, tiny): the KKT conditions' violation relative to the
   // gradient at W = 0.
   double kkt_residual = 0.0;
-  int iterations = 0;
+  int iterations = 0;       // primal-dual active set and projected Newton steps
+  int admm_iterations = 0;  // ADMM steps before them
   bool converged = false;
 };
 

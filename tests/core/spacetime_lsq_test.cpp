@@ -197,6 +197,51 @@ TEST(SpacetimeLsq, BadInputIsAnInputError) {
   EXPECT_THROW(solve_spacetime_causal(problem_of(s, 0.0), {}, -1), InputError);
 }
 
+// A long shot (2000 frames): the ADMM hand-over and the exact steps alone reach the same
+// minimiser, with bounds active, weights held (lower = upper) and uniform or per-shape c.
+TEST(SpacetimeLsq, LongShotAdmmMatchesTheExactPath) {
+  const Shot s = random_shot(12, 5, 2000, 21);
+  SpacetimeProblem p = problem_of(s, 1e-3);
+  p.upper.row(3).setConstant(0.6);
+  for (Eigen::Index f = 500; f < 520; ++f) p.lower.col(f) = p.upper.col(f) = p.G.col(f) * 0.0;
+  p.lower(1, 900) = p.upper(1, 900) = 0.4;
+  SpacetimeOptions o;
+  o.second_difference = 30;
+  o.first_difference = 0.5;
+  o.tolerance = 1e-10;
+  SpacetimeOptions exact = o;
+  exact.admm = false;
+  for (const bool per_shape : {false, true}) {
+    p.smoothing_scale = per_shape ? VectorXd::LinSpaced(5, 0.5, 2.0) : VectorXd();
+    const SpacetimeResult a = solve_spacetime_lsq(p, o);
+    const SpacetimeResult e = solve_spacetime_lsq(p, exact);
+    EXPECT_TRUE(a.converged && e.converged) << per_shape;
+    EXPECT_LE(a.kkt_residual, o.tolerance);
+    EXPECT_GT(a.admm_iterations, 0);
+    EXPECT_EQ(e.admm_iterations, 0);
+    EXPECT_LE((a.W - e.W).lpNorm<Eigen::Infinity>(), 1e-8 * e.W.lpNorm<Eigen::Infinity>());
+    EXPECT_TRUE((a.W.array() >= p.lower.array()).all() && (a.W.array() <= p.upper.array()).all());
+    EXPECT_TRUE((a.W.middleCols(500, 20).array() == 0.0).all());
+    EXPECT_EQ(a.W(1, 900), 0.4);
+    EXPECT_GT(((a.W.array() == 0.0) || (a.W.array() == 1.0) || (a.W.array() == 0.6)).count(), 1000);
+  }
+}
+
+// Per-frame smoothing factors (Ω not uniform) take the exact path whatever `admm` says.
+TEST(SpacetimeLsq, NonUniformSmoothingWeightsSkipTheAdmm) {
+  const Shot s = random_shot(12, 4, 300, 22);
+  SpacetimeProblem p = problem_of(s, 1e-3);
+  p.smoothing_weight = MatrixXd::Constant(4, 300, 0.5);
+  p.smoothing_weight.middleCols(100, 10).setConstant(0.01);
+  SpacetimeOptions o;
+  o.second_difference = 20;
+  const SpacetimeResult r = solve_spacetime_lsq(p, o);
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.admm_iterations, 0);
+  o.admm = false;
+  EXPECT_EQ(solve_spacetime_lsq(p, o).W, r.W);
+}
+
 // The exact optimum with at most one weight > 0 per group, by solving every combination of
 // "which member may be positive" (including none) directly.
 double brute_force_exclusive(const MatrixXd& B, const VectorXd& d,
