@@ -150,19 +150,19 @@ class BandedNewton {
       if (has_x) {
         selection_transpose(f - 2, f, t_.t2, X_t);
         diag_[f - 2].triangularView<Eigen::Lower>().solveInPlace(X_t);
-        S.noalias() -= X_t.transpose() * X_t;
+        S.selfadjointView<Eigen::Lower>().rankUpdate(X_t.transpose(), -1.0);
       }
       if (f >= 1 && !free[f - 1].empty() && n > 0) {
         selection_transpose(f - 1, f, t_.t1, Y_t);
         if (has_x && !free[f - 2].empty()) Y_t.noalias() -= sub_[f - 1] * X_t;
         diag_[f - 1].triangularView<Eigen::Lower>().solveInPlace(Y_t);
-        S.noalias() -= Y_t.transpose() * Y_t;
+        S.selfadjointView<Eigen::Lower>().rankUpdate(Y_t.transpose(), -1.0);
         sub_[f] = Y_t.transpose();
       } else {
         sub_[f].resize(n, f >= 1 ? static_cast<Eigen::Index>(free[f - 1].size()) : 0);
         sub_[f].setZero();
       }
-      Eigen::LLT<MatrixXd> llt(S);
+      Eigen::LLT<MatrixXd> llt(S);  // reads the lower triangle, all the rank updates write
       if (llt.info() != Eigen::Success) return false;
       diag_[f] = llt.matrixL();
     }
