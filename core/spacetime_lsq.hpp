@@ -10,12 +10,12 @@
 // per-frame factors, all 1 unless given) off it.
 //
 // With Ω uniform and C ≻ 0, ADMM (core/spacetime_admm.hpp: the Hessian decouples into #K banded
-// systems, a few milliseconds a step at 10⁴ frames) first brings the warm start near the optimum
-// and its bound set. Then a few primal-dual active set steps (Hintermüller, Ito & Kunisch 2003:
-// the bound set predicted by a diagonally scaled gradient step, then the exact minimiser on that
-// face; stopped when they stop converging, they can cycle) and a projected Newton method
-// (Bertsekas 1982: the same predicted bound set, the reduced Newton step to the minimiser on that
-// face, Armijo search along the projection arc) find the bound set exactly and finish. Every
+// systems, a step is two #K×#K by #K×#F products and #K banded solves) first brings the warm start
+// near the optimum and its bound set. Then a few primal-dual active set steps (Hintermüller, Ito &
+// Kunisch 2003: the bound set predicted by a diagonally scaled gradient step, then the exact
+// minimiser on that face; stopped when they stop converging, they can cycle) and a projected Newton
+// method (Bertsekas 1982: the same predicted bound set, the reduced Newton step to the minimiser on
+// that face, Armijo search along the projection arc) find the bound set exactly and finish. Every
 // Newton system is solved exactly by a block-pentadiagonal Cholesky factorisation of the free
 // variables (O(F·n³) for n free variables per frame, memory 2·n² doubles per frame, about 1 s at
 // 10⁴ frames × 53 shapes: it is most of the time). It stops at a relative KKT residual below
@@ -37,11 +37,14 @@ struct SpacetimeOptions {
   int max_iterations = 100;        // projected Newton steps
   int max_pdas_iterations = 20;    // primal-dual active set steps before them (fewer if they cycle)
   // With Ω uniform (smoothing_weight empty), every c_k > 0 and some smoothing: ADMM
-  // (core/spacetime_admm.hpp) finds the bound set first, at a few milliseconds a step at 10⁴
-  // frames, and the exact steps above polish its answer. Off: the exact steps from the warm start.
+  // (core/spacetime_admm.hpp, cheap steps) brings the warm start near the optimum first and the
+  // exact steps above finish from there. Off: the exact steps from the warm start.
   bool admm = true;
-  double admm_tolerance = 1e-4;    // its relative primal and dual residuals at the hand-over
-  int max_admm_iterations = 1000;  // a safeguard; the polish certifies whatever it hands over
+  // ADMM's relative primal and dual residuals at the hand-over. On the ICT capture at 2000
+  // frames, 1e-3 / 1e-4 / 1e-5 took 18 / 28 / 342 ADMM steps, then 19 / 10 / 9 exact steps:
+  // 3.9 / 2.3 / 2.8 s. Any value gives the same answer; only the time changes.
+  double admm_tolerance = 1e-4;
+  int max_admm_iterations = 1000;  // a safeguard; the exact steps certify whatever it hands over
 };
 
 struct SpacetimeProblem {
