@@ -1,6 +1,7 @@
 #include "core/spacetime_admm.hpp"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <random>
 
@@ -74,7 +75,11 @@ TEST(SpacetimeAdmm, SameAnswerOnAnyNumberOfThreads) {
   const SpacetimeAdmmOptions o;
   const MatrixXd warm = MatrixXd::Constant(4, 1000, 0.5);
   const SpacetimeAdmmResult a = solve_spacetime_admm(c.H, c.c, T, c.G, c.lower, c.upper, warm, o);
-  const SpacetimeAdmmResult b = solve_spacetime_admm(c.H, c.c, T, c.G, c.lower, c.upper, warm, o);
+  SpacetimeAdmmResult b;
+  {
+    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    b = solve_spacetime_admm(c.H, c.c, T, c.G, c.lower, c.upper, warm, o);
+  }
   EXPECT_EQ(a.W, b.W);
   EXPECT_EQ(a.iterations, b.iterations);
 }
