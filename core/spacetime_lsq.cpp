@@ -409,7 +409,11 @@ SpacetimeResult solve_spacetime_lsq(const SpacetimeProblem& p, const SpacetimeOp
       (o.second_difference > 0 || o.first_difference > 0)) {
     SpacetimeAdmmOptions ao;
     ao.tolerance = o.admm_tolerance;
-    ao.max_iterations = o.max_admm_iterations;
+    // At most about one exact step's work: a step factors ~4·K³ flops per frame, an ADMM
+    // iteration costs ~4·K² (two #K×#K products), so K iterations. Past that ADMM's linear tail
+    // costs more than the exact steps it would save (180-frame shots took 100–300 iterations to
+    // its tolerance, 2.4× the exact path's time; the 10⁴-frame bench needs 28).
+    ao.max_iterations = std::min<int>(o.max_admm_iterations, static_cast<int>(K));
     SpacetimeAdmmResult admm =
         solve_spacetime_admm(p.H, c, t.pattern, p.G, p.lower, p.upper, r.W, ao);
     r.W.swap(admm.W);

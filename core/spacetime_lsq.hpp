@@ -44,7 +44,9 @@ struct SpacetimeOptions {
   // frames, 1e-3 / 1e-4 / 1e-5 took 18 / 28 / 342 ADMM steps, then 19 / 10 / 9 exact steps:
   // 3.9 / 2.3 / 2.8 s. Any value gives the same answer; only the time changes.
   double admm_tolerance = 1e-4;
-  int max_admm_iterations = 1000;  // a safeguard; the exact steps certify whatever it hands over
+  // At most this many ADMM steps, and never more than #K: about one exact step's work (the exact
+  // steps certify whatever it hands over).
+  int max_admm_iterations = 1000;
 };
 
 struct SpacetimeProblem {
