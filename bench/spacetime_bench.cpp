@@ -354,6 +354,18 @@ void print_table() {
         return fg::solve_shape_weights(cap.B, D, o, rel, &rep);
       }));
     };
+    // The relations one at a time: the symmetry pull toward the other eye is what holds a
+    // one-eyed closure down (the capture winks).
+    for (int relations = 0; relations < 2; ++relations) {
+      fg::WeightSolveOptions o = spacetime(6.0);
+      o.exclusive = relations == 1;
+      o.symmetry = 0.0;
+      rows.push_back(timed(relations ? "spacetime 6 Hz, exclusive, no symmetry (ours)"
+                                     : "spacetime 6 Hz, no relations (ours)",
+                           [&](fg::WeightSolveReport& rep) {
+                             return fg::solve_shape_weights(cap.B, cap.D, o, rel, &rep);
+                           }));
+    }
     for (double hz : {4.0, 6.0, 8.0}) {
       spacetime_row("spacetime %.0f Hz, exclusive, symmetry 0.01 (ours)", hz, cap.D);
       fg::WeightSolveOptions o = spacetime(hz);
