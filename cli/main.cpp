@@ -4,9 +4,11 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "core/blas_threads.hpp"
 #include "core/error.hpp"
 
 int main(int argc, char** argv) {
+  fg::keep_blas_on_calling_thread();
   CLI::App app{"facegraph: facial retargeting with supplemental blendshapes (Kim et al. 2011)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "facegraph 0.1.0");

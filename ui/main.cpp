@@ -7,10 +7,12 @@
 #include <QTimer>
 #include <cstdio>
 
+#include "core/blas_threads.hpp"
 #include "ui/main_window.hpp"
 #include "ui/theme.hpp"
 
 int main(int argc, char** argv) {
+  fg::keep_blas_on_calling_thread();
   QApplication app(argc, argv);
   QApplication::setApplicationName("facegraph-editor");
   QApplication::setOrganizationName("facegraph");

@@ -7,6 +7,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/blas_threads.hpp"
 #include "core/error.hpp"
 #include "core/laplacian.hpp"
 #include "tests/support/grid_mesh.hpp"
@@ -113,10 +114,9 @@ TEST(SparseCholesky, SolvesFromSeveralThreadsAtOnceAgreeWithOneThread) {
     EXPECT_EQ(parallel[static_cast<size_t>(t)], serial[static_cast<size_t>(t)]);
 }
 
-// The shell factors regions on several threads: factorisations at once must agree too. (This and
-// the test above fail with a BLAS that is not safe to call from several threads, such as
-// OpenBLAS's serial build; its threaded one is.)
-TEST(SparseCholesky, FactorisationsOnSeveralThreadsAgreeWithOneThread) {
+// Factorisations and solves of the same system on several threads at once, each compared with
+// one thread's.
+void expect_concurrent_factorisations_agree() {
   const Eigen::SparseMatrix<double> A = shell_like(60);
   const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 3);
   SparseCholesky one;
@@ -133,6 +133,19 @@ TEST(SparseCholesky, FactorisationsOnSeveralThreadsAgreeWithOneThread) {
     });
   for (std::thread& t : threads) t.join();
   for (const Eigen::MatrixXd& X : solved) EXPECT_EQ(X, expected);
+}
+
+// The shell factors regions on several threads: factorisations at once must agree too. (This and
+// the test above fail with a BLAS that is not safe to call from several threads, such as
+// OpenBLAS's serial build; its threaded one is.)
+TEST(SparseCholesky, FactorisationsOnSeveralThreadsAgreeWithOneThread) {
+  expect_concurrent_factorisations_agree();
+}
+
+// The programs keep the BLAS on its calling thread (core/blas_threads.hpp): still safe then.
+TEST(SparseCholesky, FactorisationsOnSeveralThreadsAgreeWithTheBlasOnCallingThreads) {
+  keep_blas_on_calling_thread();
+  expect_concurrent_factorisations_agree();
 }
 
 }  // namespace
