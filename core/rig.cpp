@@ -3,6 +3,7 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "core/fresh_memory.hpp"
 
 namespace fg {
 
@@ -46,6 +47,24 @@ void Rig::add_shape_positions(const std::string& name, const Positions& position
   add_shape_delta(name, positions - neutral.V, context);
 }
 
+Rig::Rig(const Rig& other)
+    : neutral(other.neutral),
+      shape_names(other.shape_names),
+      regions(other.regions),
+      description(other.description) {
+  deltas.reserve(other.deltas.size());
+  for (const Positions& delta : other.deltas) {
+    Positions& copy = deltas.emplace_back(delta.rows(), delta.cols());
+    prepare_fresh_memory(copy.data(), static_cast<size_t>(copy.size()) * sizeof(double));
+    copy = delta;
+  }
+}
+
+Rig& Rig::operator=(const Rig& other) {
+  if (this != &other) *this = Rig(other);
+  return *this;
+}
+
 Positions Rig::evaluate(const Eigen::VectorXd& w) const {
   Positions P = neutral.V;
   for (int k = 0; k < num_shapes(); ++k)
@@ -53,7 +72,9 @@ Positions Rig::evaluate(const Eigen::VectorXd& w) const {
   return P;
 }
 
-Positions Rig::shape_positions(int k) const { return neutral.V + deltas[static_cast<size_t>(k)]; }
+Positions Rig::shape_positions(int k) const {
+  return neutral.V + deltas[static_cast<size_t>(k)];
+}
 
 void Rig::validate(const std::string& context) const {
   neutral.validate(context + " (neutral)");
@@ -68,9 +89,8 @@ void Rig::validate(const std::string& context) const {
     if (!seen.insert(name).second)
       throw InputError(context + ": shape '" + name + "' appears twice");
     if (deltas[k].rows() != neutral.V.rows()) {
-      throw InputError(context + ": shape '" + name + "' has " +
-                       std::to_string(deltas[k].rows()) + " vertices but the neutral has " +
-                       std::to_string(neutral.V.rows()));
+      throw InputError(context + ": shape '" + name + "' has " + std::to_string(deltas[k].rows()) +
+                       " vertices but the neutral has " + std::to_string(neutral.V.rows()));
     }
     require_finite(deltas[k], context + ": shape '" + name + "'");
   }

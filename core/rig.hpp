@@ -32,6 +32,15 @@ struct Rig {
   // defaults: weights in [0, 1].
   RigDescription description;
 
+  Rig() = default;
+  // A copy's deltas (tens of MB) are made resident at once (prepare_fresh_memory) before they are
+  // written, rather than faulted in 4 KB at a time: a copy is written in full.
+  Rig(const Rig& other);
+  Rig& operator=(const Rig& other);
+  Rig(Rig&&) noexcept = default;
+  Rig& operator=(Rig&&) noexcept = default;
+  ~Rig() = default;
+
   int num_shapes() const { return static_cast<int>(deltas.size()); }
   int num_vertices() const { return neutral.num_vertices(); }
 
