@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/fresh_memory.hpp"
 #include "core/io/atomic_file.hpp"
 
 namespace fg {
@@ -99,7 +100,11 @@ class FbxNode {
     append(
         std::uint32_t{0});  // encoding: raw (readers take zlib too; raw keeps this dependency-free)
     append(static_cast<std::uint32_t>(v.size() * sizeof(T)));
-    props_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    // Grown once to its size and made resident at once (a shape's arrays are MBs).
+    const size_t bytes = v.size() * sizeof(T);
+    props_.reserve(props_.size() + bytes);
+    prepare_fresh_memory(props_.data() + props_.size(), bytes);
+    props_.append(reinterpret_cast<const char*>(v.data()), bytes);
     ++count_;
     return *this;
   }
@@ -365,6 +370,7 @@ std::string fbx_binary(const fs::path& path, const std::list<FbxNode>& top) {
   size_t total = out.size() + 13 + 200;
   for (const FbxNode& node : top) total += node.bytes();
   out.reserve(total);
+  prepare_fresh_memory(out.data(), total);
   try {
     for (const FbxNode& node : top) node.write(out);
   } catch (const InputError& e) {

@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "core/error.hpp"
+#include "core/fresh_memory.hpp"
 #include "core/io/atomic_file.hpp"
 #include "core/io/gltf.hpp"
 
@@ -103,6 +104,13 @@ class BufferBuilder {
     return static_cast<int>(accessors_.size()) - 1;
   }
 
+  // Room for `size` bytes in all, resident at once: growing by doubling would copy the shapes'
+  // MBs into fresh memory each time.
+  void reserve(size_t size) {
+    bytes_.reserve(size);
+    prepare_fresh_memory(bytes_.data(), size);
+  }
+
   const std::string& bytes() const { return bytes_; }
   ordered_json& views() { return views_; }
   ordered_json& accessors() { return accessors_; }
@@ -180,11 +188,13 @@ void append_u32(std::string& out, uint32_t value) {
 }
 
 // GLB container: 12-byte header, JSON chunk padded with spaces, BIN chunk padded with zeros.
-std::string glb_container(std::string json_text, std::string bin) {
+std::string glb_container(std::string json_text, const std::string& bin) {
   while (json_text.size() % 4 != 0) json_text.push_back(' ');
-  while (bin.size() % 4 != 0) bin.push_back('\0');
+  const size_t bin_padded = (bin.size() + 3) / 4 * 4;
+  const size_t total = 12 + 8 + json_text.size() + (bin.empty() ? 0 : 8 + bin_padded);
   std::string out;
-  const size_t total = 12 + 8 + json_text.size() + (bin.empty() ? 0 : 8 + bin.size());
+  out.reserve(total);  // the shapes' MBs: one allocation, resident at once, one copy
+  prepare_fresh_memory(out.data(), total);
   append_u32(out, 0x46546C67);  // "glTF"
   append_u32(out, 2);
   append_u32(out, static_cast<uint32_t>(total));
@@ -192,11 +202,22 @@ std::string glb_container(std::string json_text, std::string bin) {
   append_u32(out, 0x4E4F534A);  // "JSON"
   out += json_text;
   if (!bin.empty()) {
-    append_u32(out, static_cast<uint32_t>(bin.size()));
+    append_u32(out, static_cast<uint32_t>(bin_padded));
     append_u32(out, 0x004E4942);  // "BIN\0"
     out += bin;
+    out.append(bin_padded - bin.size(), '\0');
   }
   return out;
+}
+
+// The binary buffer's size at most: dense float32 positions for the neutral and every shape,
+// `indices` triangle corners, `frames` keyframes of every weight (sparse targets only take less;
+// views are padded to 4 bytes).
+size_t buffer_bytes(const Rig& rig, size_t indices, size_t frames) {
+  const size_t shapes = static_cast<size_t>(rig.num_shapes());
+  return 4 * (static_cast<size_t>(rig.neutral.V.size()) * (1 + shapes) + indices +
+              frames * (1 + shapes)) +
+         4 * (4 + 2 * shapes);
 }
 
 // Rows of `animation` as #F×#K weights in the rig's shape order (shapes it lacks stay 0).
@@ -227,9 +248,11 @@ void write_gltf(const fs::path& path, const Rig& rig, const Weights* animation,
   }
 
   BufferBuilder buffer;
+  const Triangles T = rig.neutral.triangulate();
+  buffer.reserve(buffer_bytes(rig, static_cast<size_t>(T.size()),
+                              animation ? animation->frame_numbers.size() : 0));
   const int position = buffer.add_floats(to_float32(rig.neutral.V, path, "the neutral"), 3, "VEC3",
                                          kArrayBuffer, true);
-  const Triangles T = rig.neutral.triangulate();
   std::vector<uint32_t> indices(T.data(), T.data() + T.size());
   const int index_accessor = buffer.add_indices(indices);
 

@@ -202,6 +202,7 @@ Positions read_obj_positions(const std::filesystem::path& path) {
 std::string obj_text(const Mesh& mesh) {
   std::string out;
   out.reserve(static_cast<size_t>(mesh.V.rows()) * 64 + mesh.face_vertices.size() * 8);
+  prepare_fresh_memory(out.data(), out.capacity());  // written nearly in full
   out += "# facegraph\n";
   for (Eigen::Index i = 0; i < mesh.V.rows(); ++i) {
     out += "v ";
