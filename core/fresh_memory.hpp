@@ -14,4 +14,11 @@ namespace fg {
 // nothing happens where the kernel lacks these or declines, or on other systems.
 void prepare_fresh_memory(void* data, std::size_t bytes);
 
+// The same over the whole storage of a freshly sized Eigen matrix about to be written in full.
+template <class Matrix>
+void prepare_fresh_matrix(Matrix& M) {
+  prepare_fresh_memory(M.data(),
+                       static_cast<std::size_t>(M.size()) * sizeof(typename Matrix::Scalar));
+}
+
 }  // namespace fg

@@ -16,6 +16,7 @@
 #include "core/dense_expression_residual.hpp"
 #include "core/error.hpp"
 #include "core/error_stats.hpp"
+#include "core/fresh_memory.hpp"
 #include "core/head_stabilisation.hpp"
 #include "core/limit_marker_error.hpp"
 #include "core/marker_basis.hpp"
@@ -96,6 +97,7 @@ struct DenseNormalEquations {
     row_weights = dense_row_weights(dense.vertex_weights, false);
     const Eigen::Index K = deformed.num_shapes();
     Eigen::MatrixXd MB(3 * static_cast<Eigen::Index>(deformed.num_vertices()), K);
+    prepare_fresh_matrix(MB);
     for (Eigen::Index k = 0; k < K; ++k) MB.col(k) = weighted_column(deformed, k);
     G.resize(K, K);
     for (Eigen::Index k = 0; k < K; ++k) fill_gram_row(deformed, k, MB.col(k));
@@ -870,7 +872,10 @@ Eigen::MatrixXd DenseSource::project(const Eigen::MatrixXd& B) const {
   tbb::parallel_for(0, (F + kBlock - 1) / kBlock, [&](int block) {
     const int first = block * kBlock, count = std::min(kBlock, F - first);
     Eigen::MatrixXd& D = buffers.local();
-    D.resize(rows(), kBlock);
+    if (D.size() == 0) {
+      D.resize(rows(), kBlock);
+      prepare_fresh_matrix(D);
+    }
     for (int i = 0; i < count; ++i)
       correspondence.interpolate_difference(source->frames[static_cast<size_t>(first + i)], neutral,
                                             D.col(i).data());

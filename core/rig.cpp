@@ -44,7 +44,10 @@ void Rig::add_shape_positions(const std::string& name, const Positions& position
     throw InputError(context + ": shape '" + name + "' has " + std::to_string(positions.rows()) +
                      " vertices but the neutral has " + std::to_string(neutral.V.rows()));
   }
-  add_shape_delta(name, positions - neutral.V, context);
+  Positions delta(positions.rows(), 3);
+  prepare_fresh_matrix(delta);
+  delta = positions - neutral.V;
+  add_shape_delta(name, std::move(delta), context);
 }
 
 Rig::Rig(const Rig& other)
@@ -55,7 +58,7 @@ Rig::Rig(const Rig& other)
   deltas.reserve(other.deltas.size());
   for (const Positions& delta : other.deltas) {
     Positions& copy = deltas.emplace_back(delta.rows(), delta.cols());
-    prepare_fresh_memory(copy.data(), static_cast<size_t>(copy.size()) * sizeof(double));
+    prepare_fresh_matrix(copy);
     copy = delta;
   }
 }

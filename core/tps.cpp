@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/fresh_memory.hpp"
 
 namespace fg {
 namespace {
@@ -195,7 +196,10 @@ Rig warp_rig(const TpsWarp& warp, const Rig& rig) {
   out.description = rig.description;
   // Allocated here, first written inside the parallel loop (no serial zero fill).
   out.deltas.assign(static_cast<size_t>(K), Positions());
-  for (int k = 0; k < K; ++k) out.deltas[static_cast<size_t>(k)].resize(V, 3);
+  for (Positions& delta : out.deltas) {
+    delta.resize(V, 3);
+    prepare_fresh_matrix(delta);
+  }
 
   const Positions& neutral = rig.neutral.V;
   const Positions& warped_neutral = out.neutral.V;
