@@ -34,7 +34,8 @@ struct Rig {
 
   Rig() = default;
   // A copy's deltas (tens of MB) are made resident at once (prepare_fresh_memory) before they are
-  // written, rather than faulted in 4 KB at a time: a copy is written in full.
+  // written, rather than faulted in 4 KB at a time: a copy is written in full. It copies every
+  // member by name (rig.cpp): a new member is added there too.
   Rig(const Rig& other);
   Rig& operator=(const Rig& other);
   Rig(Rig&&) noexcept = default;
