@@ -8,15 +8,20 @@
 
 namespace fg {
 
+namespace {
+// Errors come back as status and exceptions, never on stdout.
+void start_quietly(cholmod_common& common) {
+  cholmod_start(&common);
+  common.print = 0;
+  common.error_handler = nullptr;
+}
+}  // namespace
+
 struct SparseCholesky::Impl {
   cholmod_common common;
   cholmod_factor* factor = nullptr;
 
-  Impl() {
-    cholmod_start(&common);
-    common.print = 0;  // errors come back as status and exceptions, never on stdout
-    common.error_handler = nullptr;
-  }
+  Impl() { start_quietly(common); }
   ~Impl() {
     release();
     cholmod_finish(&common);
@@ -134,9 +139,7 @@ Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd& B) const {
   // A Common of its own per call: CHOLMOD writes its status and workspace there, so sharing the
   // factor's would race when solves run on several threads.
   cholmod_common common;
-  cholmod_start(&common);
-  common.print = 0;
-  common.error_handler = nullptr;
+  start_quietly(common);
   cholmod_dense rhs = view_dense(B);
   cholmod_dense* x = cholmod_solve(CHOLMOD_A, impl_->factor, &rhs, &common);
   if (!x) {

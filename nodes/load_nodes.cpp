@@ -31,6 +31,12 @@ fs::path required_path(const ComputeContext& ctx, const std::string& name) {
   return path;
 }
 
+// The `optional` parameter's case: set, and the path empty or missing (the node outputs nothing).
+bool optional_and_absent(const ComputeContext& ctx) {
+  const std::string& path = ctx.param_as<std::string>("path");
+  return ctx.param_as<bool>("optional") && (path.empty() || !fs::exists(path));
+}
+
 class LoadMesh final : public graph::Node {
  public:
   LoadMesh() {
@@ -139,8 +145,7 @@ class LoadAnimation final : public graph::Node {
                             "frames' solves"));
   }
   void compute(ComputeContext& ctx) const override {
-    const std::string& path = ctx.param_as<std::string>("path");
-    if (ctx.param_as<bool>("optional") && (path.empty() || !fs::exists(path))) {
+    if (optional_and_absent(ctx)) {
       ctx.output(port::animation, Animation{});
       return;
     }
@@ -174,8 +179,7 @@ class OpenSequence final : public graph::Node {
                             "error (e.g. a ground truth that may be absent)"));
   }
   void compute(ComputeContext& ctx) const override {
-    const std::string& path = ctx.param_as<std::string>("path");
-    if (ctx.param_as<bool>("optional") && (path.empty() || !fs::exists(path))) {
+    if (optional_and_absent(ctx)) {
       ctx.output(port::frames, ObjSequence{});
       return;
     }

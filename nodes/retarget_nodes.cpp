@@ -160,11 +160,17 @@ class NnlsSolve final : public graph::Node {
           ctx.has_input(port::supplement)
               ? ctx.input_as<SupplementInfo>(port::supplement).options.dense_marker_slack
               : RetargetOptions{}.dense_marker_slack;
-      // Shell Sculpt's dense source when wired (the same deltas), with this node's own mask.
-      DenseSource dense = *dense_input(ctx, match, deformed);
-      dense.vertex_weights = read_dense_mask(o, ctx.input_as<Rig>(port::target));
-      W = solve_dense_weights(dense, match, deformed, shape_regions, weight_solve_options(o, match),
-                              slack);
+      // Shell Sculpt's dense source when wired (the same deltas), with this node's own mask:
+      // copied only where the masks differ.
+      std::shared_ptr<const DenseSource> dense = dense_input(ctx, match, deformed);
+      Eigen::VectorXd mask = read_dense_mask(o, ctx.input_as<Rig>(port::target));
+      if (mask.size() != dense->vertex_weights.size() || mask != dense->vertex_weights) {
+        auto masked = std::make_shared<DenseSource>(*dense);
+        masked->vertex_weights = std::move(mask);
+        dense = std::move(masked);
+      }
+      W = solve_dense_weights(*dense, match, deformed, shape_regions,
+                              weight_solve_options(o, match), slack);
     } else {
       // An explicit marker fit with a mask asks for something that cannot happen; with fit = auto
       // the mask applies whenever the fit turns out dense (as its description says).
