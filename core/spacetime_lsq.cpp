@@ -232,6 +232,16 @@ class BandedNewton {
   std::vector<MatrixXd> sub_;   // L_f,f−1
 };
 
+// The bound a diagonally scaled gradient step w − g/A_kk from W(k, f) reaches: −1 the lower
+// (and every held weight, lower = upper), +1 the upper, 0 neither (free).
+int predicted_bound(const SpacetimeProblem& p, const Temporal& t, const MatrixXd& W,
+                    const MatrixXd& g, Eigen::Index k, Eigen::Index f) {
+  const double lo = p.lower(k, f), hi = p.upper(k, f);
+  const double y = W(k, f) - g(k, f) / (p.H(k, k) + t.t0(k, f));
+  if (lo == hi || y <= lo) return -1;
+  return y >= hi ? 1 : 0;
+}
+
 // Primal-dual active set steps (Hintermüller, Ito & Kunisch 2003): the bound set predicted by
 // one diagonally scaled gradient step, x − g / A_ii, then the exact minimiser on that face. From
 // the per-frame solution this usually settles in a few steps; it is not monotone and can cycle
@@ -255,17 +265,13 @@ int primal_dual_active_set(const SpacetimeProblem& p, const Temporal& t, BandedN
       std::vector<int>& ff = free[static_cast<size_t>(f)];
       ff.clear();
       for (Eigen::Index k = 0; k < K; ++k) {
-        const double lo = p.lower(k, f), hi = p.upper(k, f);
-        const double y = X(k, f) - g(k, f) / (p.H(k, k) + t.t0(k, f));
         signed char& st = status[static_cast<size_t>(f * K + k)];
-        if (lo == hi || y <= lo) {
-          st = -1;
-          X(k, f) = lo;
-        } else if (y >= hi) {
-          st = 1;
-          X(k, f) = hi;
+        st = static_cast<signed char>(predicted_bound(p, t, X, g, k, f));
+        if (st < 0) {
+          X(k, f) = p.lower(k, f);
+        } else if (st > 0) {
+          X(k, f) = p.upper(k, f);
         } else {
-          st = 0;
           ff.push_back(static_cast<int>(k));
         }
       }
@@ -323,12 +329,12 @@ bool newton_direction(const SpacetimeProblem& p, const Temporal& t, BandedNewton
       std::vector<int>& ff = free[static_cast<size_t>(f)];
       ff.clear();
       for (Eigen::Index k = 0; k < K; ++k) {
-        const double w = W(k, f), lo = p.lower(k, f), hi = p.upper(k, f), gk = g(k, f);
+        const double w = W(k, f), lo = p.lower(k, f), hi = p.upper(k, f);
         if (lo == hi || pinned[static_cast<size_t>(f * K + k)]) continue;
-        const double y = w - gk / (p.H(k, k) + t.t0(k, f));
-        if (y <= lo) {
+        const int bound = predicted_bound(p, t, W, g, k, f);
+        if (bound < 0) {
           D(k, f) = lo - w;
-        } else if (y >= hi) {
+        } else if (bound > 0) {
           D(k, f) = hi - w;
         } else {
           ff.push_back(static_cast<int>(k));
