@@ -12,7 +12,8 @@
 // Figures: full-face RMS against the truth (mean over frames of the per-frame RMS over every
 // target vertex), its ratio to the base retarget of the same source and to the oracle (the target
 // with all 53 shapes, base solve at the markers), frames more than 5% worse than the base, shapes
-// added, wall time of retarget().
+// added, wall time of retarget(), surface jitter (mean RMS of the second time difference) relative
+// to the truth's, and the spacetime cutoff the final solve ran with (auto: chosen per shot).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -42,6 +43,7 @@ RetargetOptions base_options() {
   o.strategy = fg::SupplementalStrategy::None;
   o.residuals = fg::ResidualMode::Markers;
   o.mirror_shapes = false;
+  o.smoothing_hz = 0;
   return o;
 }
 
@@ -69,6 +71,7 @@ const std::vector<Variant>& variants() {
       {"mocap base", true, [](RetargetOptions& o) { o = base_options(); }},
       {"mocap paper", true, [](RetargetOptions& o) { o = fg::paper_options(); }},
       {"mocap default", true, [](RetargetOptions&) {}},
+      {"mocap default unsmoothed", true, [](RetargetOptions& o) { o.smoothing_hz = 0; }},
       {"mocap greedy", true, [](RetargetOptions& o) { o.strategy = SupplementalStrategy::Greedy; }},
       {"mocap base, expr. stab.", true,
        [](RetargetOptions& o) {
@@ -107,6 +110,21 @@ double mean_surface(const RetargetResult& r) {
   return fg::summarize(r, fg::ErrorKind::SurfaceFinal).mean;
 }
 
+// Mean over frames of the RMS over vertices of the second time difference of the frames.
+double jitter(const std::vector<fg::Positions>& P) {
+  double sum = 0;
+  for (size_t f = 1; f + 1 < P.size(); ++f)
+    sum += std::sqrt((P[f - 1] - 2 * P[f] + P[f + 1]).rowwise().squaredNorm().mean());
+  return P.size() > 2 ? sum / double(P.size() - 2) : 0.0;
+}
+
+// The retarget's surface jitter relative to the truth's.
+double jitter_ratio(const RetargetResult& r, const fg::Animation& truth) {
+  std::vector<fg::Positions> frames;
+  for (int f = 0; f < r.weights.num_frames(); ++f) frames.push_back(r.target_frame(f));
+  return jitter(frames) / jitter(truth.frames);
+}
+
 // Spearman rank correlation of two equally long series (ties by order; the series are continuous).
 double spearman(const std::vector<double>& a, const std::vector<double>& b) {
   auto ranks = [](const std::vector<double>& x) {
@@ -127,6 +145,8 @@ struct Row {
   double held_out_base = 0, held_out_final = 0;  // mean held-out marker RMS
   double rho = 0;  // held-out marker error against the true full-face error, per frame
   double rms = 0;
+  double jitter = 0;     // surface jitter relative to the truth's
+  double cutoff_hz = 0;  // the spacetime cutoff the final solve ran with
   double ms = 0;
   int worse = 0;
   size_t added = 0;
@@ -146,6 +166,8 @@ Row run(const fg::RetargetCase& c, RetargetOptions o, const fg::testing::IctPair
   row.ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   row.rms = mean_surface(r);
+  row.jitter = jitter_ratio(r, *c.truth);
+  row.cutoff_hz = r.weights.smoothing_hz;
   row.added = r.added.size();
   for (const fg::AddedShape& a : r.added)
     if (!a.mirror_of.empty()) {
@@ -204,8 +226,9 @@ int main(int argc, char** argv) {
     else
       seeds.assign(fg::testing::kHeldOutPairSeeds.begin(), fg::testing::kHeldOutPairSeeds.end());
   }
-  std::printf("%-8s %-24s %9s %7s %7s %6s %5s %6s %8s %8s %8s\n", "pair", "method", "surface",
-              "/base", "/oracle", "worse", "new", "rho", "ms", "heldout", "/base");
+  std::printf("%-8s %-24s %9s %7s %7s %6s %5s %6s %8s %8s %8s %7s %5s\n", "pair", "method",
+              "surface", "/base", "/oracle", "worse", "new", "rho", "ms", "heldout", "/base",
+              "jitter", "hz");
   for (std::uint64_t seed : seeds) {
     const fg::testing::IctPair p = fg::testing::make_ict_pair(seed);
     const fg::RetargetResult oracle =
@@ -226,10 +249,10 @@ int main(int argc, char** argv) {
       v.set(o);
       const RetargetResult& base = v.mocap ? mocap_base : mesh_base;
       const Row row = run(v.mocap ? p.mocap : p.mesh, o, p, v.mocap, &base, per_frame);
-      std::printf("%-8s %-24s %9.5f %7.3f %7.3f %6d %5zu %6.3f %8.0f %8.4f %8.3f\n", "",
+      std::printf("%-8s %-24s %9.5f %7.3f %7.3f %6d %5zu %6.3f %8.0f %8.4f %8.3f %7.3f %5.1f\n", "",
                   v.label.c_str(), row.rms, row.rms / mean_surface(base), row.rms / oracle_rms,
                   row.worse, row.added, row.rho, row.ms, row.held_out_final,
-                  row.held_out_final / row.held_out_base);
+                  row.held_out_final / row.held_out_base, row.jitter, row.cutoff_hz);
       if (!row.mirrors.empty()) std::printf("%-8s   mirror images:%s\n", "", row.mirrors.c_str());
       std::fputs(row.per_frame.c_str(), stdout);
     }

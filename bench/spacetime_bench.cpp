@@ -13,6 +13,8 @@
 //                              two passes (zero the weaker, re-solve), multipliers after the solve
 //   spacetime (ours)           exact exclusive pairs, symmetry, second-difference smoothing at a
 //                              cutoff frequency, one bounded problem for the shot
+//   auto cutoff                the cutoff chosen per shot by markers held out of the solve
+//                              (core/smoothing_cutoff.hpp, RetargetOptions::smoothing_hz auto)
 //   causal (ours, L frames)    the same in live mode, latency L frames
 //   expression-aware head fit  the stable markers fitted onto where the rig's expression puts
 //                              them, not onto the neutral (core/head_stabilisation.hpp)
@@ -37,6 +39,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -45,10 +48,12 @@
 #include "core/bounded_lsq.hpp"
 #include "core/exclusive_lsq.hpp"
 #include "core/head_stabilisation.hpp"
+#include "core/marker_validation.hpp"
 #include "core/retarget_stages.hpp"
 #include "core/rig_description.hpp"
 #include "core/rigid_fit.hpp"
 #include "core/shape_weights.hpp"
+#include "core/smoothing_cutoff.hpp"
 #include "core/spacetime_lsq.hpp"
 #include "tests/support/ict_case.hpp"
 
@@ -315,6 +320,7 @@ void print_table() {
   std::vector<Metrics> sums;
   std::vector<double> times;
   std::vector<fg::WeightSolveReport> reports;
+  std::map<std::string, std::string> chosen_cutoffs;  // auto rows: the cutoff of each seed
   MatrixXd B;            // the capture's basis (the same for every seed)
   int blink = -1;        // eyeBlink_L's column
   VectorXd blink_peaks;  // the truth's eyeBlink peaks (those `measure` checks)
@@ -377,6 +383,28 @@ void print_table() {
                              }));
       }
     }
+    // The cutoff chosen per shot by markers held out of the solve (smoothing_hz auto; 5 folds
+    // dealt over all markers), then the solve at it: the time is both.
+    auto auto_row = [&](const char* label, const MatrixXd& D) {
+      rows.push_back(timed(label, [&](fg::WeightSolveReport& rep) {
+        fg::WeightSolveOptions o;
+        o.exclusive = true;
+        o.symmetry = 0.01;
+        o.fps = cap.fps;
+        const Eigen::Index M = static_cast<Eigen::Index>(cap.landmarks.size());
+        std::vector<int> all(static_cast<size_t>(M));
+        for (Eigen::Index m = 0; m < M; ++m) all[static_cast<size_t>(m)] = static_cast<int>(m);
+        o.smoothing_hz =
+            fg::choose_smoothing_cutoff(cap.B, D, MatrixXd::Ones(M, D.cols()),
+                                        fg::marker_folds(static_cast<int>(M), {all}, 5), o, rel)
+                .hz;
+        char hz[16];
+        std::snprintf(hz, sizeof hz, " %.1f", o.smoothing_hz);
+        chosen_cutoffs[label] += hz;
+        return fg::solve_shape_weights(cap.B, D, o, rel, &rep);
+      }));
+    };
+    auto_row("spacetime auto cutoff, exclusive, symmetry 0.01 (ours)", cap.D);
     // Head motion removed with the expression (RetargetOptions::expression_stabilisation).
     rows.push_back(
         timed("per-frame BVLS, expression-aware head fit", [&](fg::WeightSolveReport& rep) {
@@ -384,6 +412,7 @@ void print_table() {
         }));
     for (double hz : {6.0, 8.0})
       spacetime_row("spacetime %.0f Hz, expression-aware head fit (ours)", hz, cap.D_expression);
+    auto_row("spacetime auto cutoff, expression-aware head fit (ours)", cap.D_expression);
     // Robust smoothing: Huber's penalty on the second differences, its scale from the noise.
     auto robust_row = [&](const char* format, double hz, const MatrixXd& D) {
       char label[96];
@@ -405,6 +434,8 @@ void print_table() {
                          }));
     spacetime_row("spacetime %.0f Hz, expression-aware head fit, 1 s neutral take (ours)", 6.0,
                   cap.D_take);
+    auto_row("spacetime auto cutoff, expression-aware head fit, 1 s neutral take (ours)",
+             cap.D_take);
     robust_row("robust spacetime %.0f Hz, expression-aware head fit, 1 s neutral take (ours)", 4.0,
                cap.D_take);
     // Gains: jawOpen and the blinks × 1.25 (a TD's exaggeration).
@@ -448,6 +479,9 @@ void print_table() {
                 labels[i].c_str(), sums[i].violations, sums[i].out_of_range, sums[i].jitter_ratio,
                 10 * sums[i].rms, 100 * sums[i].blink_error, 1e6 * times[i],
                 reports[i].kkt_residual, reports[i].newton_iterations, reports[i].smooth_rounds);
+  for (const auto& [label, cutoffs] : chosen_cutoffs)
+    std::printf("\n%s: cutoffs chosen (Hz, per seed):%s", label.c_str(), cutoffs.c_str());
+  std::printf("\n");
   print_blink_information(B, blink, 0.05, blink_peaks);
 }
 

@@ -112,10 +112,15 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& options) {
 
   res.shape_regions = assign_shapes_to_regions(res.deformed, m.marker_vertices, m.regions,
                                                o.shared_region_fraction);
+  // Auto smoothing: chosen once on the base rig, and every later solve smooths alike (as the
+  // graph's base NNLS Solve passes its cutoff on with its weights).
+  o.smoothing_hz = resolve_smoothing_cutoff(m, res.deformed, res.shape_regions, o).hz;
+  timer.lap("smoothing_cutoff");
   const Eigen::MatrixXd W_base =
       solve_marker_weights(m, res.deformed, res.shape_regions, weight_solve_options(o, m));
   const Eigen::MatrixXd R_base = marker_residuals(m, res.deformed, W_base);
   res.base_weights = make_weights(c.target, c.source.frame_numbers, W_base);
+  res.base_weights.smoothing_hz = o.smoothing_hz;
   timer.lap("base_solve");
 
   const bool dense_fit = o.residuals == ResidualMode::Dense && o.dense_fit;
@@ -141,6 +146,7 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& options) {
   const Eigen::MatrixXd R_final =
       (res.added.empty() && !dense_fit) ? R_base : marker_residuals(m, res.deformed, W);
   res.weights = make_weights(res.target, c.source.frame_numbers, W);
+  res.weights.smoothing_hz = o.smoothing_hz;
   timer.lap("final_solve");
 
   res.has_truth = c.truth.has_value();

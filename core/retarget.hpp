@@ -74,6 +74,9 @@ SupplementalStrategy parse_strategy(const std::string& text, const std::string& 
 std::string to_string(ResidualMode mode);
 std::string to_string(SupplementalStrategy strategy);
 
+// RetargetOptions::smoothing_hz: the cutoff chosen per shot.
+inline constexpr double kAutoSmoothing = -1;
+
 struct RetargetOptions {
   TpsOptions tps;               // the proportion-matching warp (λ = 0: interpolating)
   double variance_kept = 0.95;  // PCA compare: fraction of target variance kept
@@ -90,8 +93,10 @@ struct RetargetOptions {
   double symmetry = 0.0;
   // Spacetime smoothing: the cutoff frequency (Hz) of a second-difference penalty on the weights
   // over the whole shot, solved as one bounded problem (0: frame by frame); lookahead ≥ 0 solves
-  // it live with that many frames of latency (-1: offline).
-  double smoothing_hz = 0.0;
+  // it live with that many frames of latency (-1: offline). kAutoSmoothing: for a marker-only
+  // source the cutoff the held-out markers choose for the shot (resolve_smoothing_cutoff,
+  // core/smoothing_cutoff.hpp; 0 where they show no clear gain), for a full-mesh source 0.
+  double smoothing_hz = kAutoSmoothing;
   bool robust_smoothing = false;  // Huber's penalty instead (offline; see core/shape_weights.hpp)
   int lookahead = -1;
   ResidualMode residuals = ResidualMode::Auto;

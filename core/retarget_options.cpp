@@ -1,6 +1,9 @@
 #include "core/retarget_options.hpp"
 
+#include <string>
 #include <vector>
+
+#include "core/error.hpp"
 
 namespace fg {
 namespace {
@@ -39,9 +42,11 @@ std::vector<RetargetOption> make_table() {
     option<&O::symmetry>("symmetry", Solve, {0, 1e6},
       "pull of each symmetry pair of the rig description together, relative to the mean diagonal "
       "of BᵀB"),
-    option<&O::smoothing_hz>("smoothing_hz", Solve, {0, 1000},
+    option<&O::smoothing_hz>("smoothing_hz", Solve, {kAutoSmoothing, 1000},
       "spacetime smoothing: cutoff frequency (Hz) of a second-difference penalty over the whole "
-      "shot, solved as one bounded problem (0: frame by frame)"),
+      "shot, solved as one bounded problem (0: frame by frame); -1 (auto): for a marker-only "
+      "source the cutoff whose solve best predicts markers held out of it (0, or 16 down to 2 Hz; "
+      "the least smoothing within one standard error of the best), for a full-mesh source 0"),
     option<&O::robust_smoothing>("robust_smoothing", Solve, {},
       "spacetime smoothing offline: Huber's penalty on the second differences, scaled by the "
       "marker noise, so events the noise cannot explain (a blink's onset) are not flattened"),
@@ -118,6 +123,12 @@ std::span<const RetargetOption> retarget_option_table() {
 
 void validate_retarget_options(const RetargetOptions& options) {
   validate_options(retarget_option_table(), options);
+  check_smoothing_hz(options.smoothing_hz);
+}
+
+void check_smoothing_hz(double hz) {
+  if (hz < 0 && hz != kAutoSmoothing)
+    throw InputError("smoothing_hz must be -1 (auto) or >= 0, not " + std::to_string(hz));
 }
 
 }  // namespace fg

@@ -26,6 +26,9 @@ std::span<const RetargetOption> retarget_option_table();
 // Throws InputError naming the first option outside its range (retarget() and
 // add_supplemental_shapes() both start with it).
 void validate_retarget_options(const RetargetOptions& options);
+// InputError unless `hz` is kAutoSmoothing or ≥ 0 (RetargetOptions::smoothing_hz: the range
+// holds the values between them too).
+void check_smoothing_hz(double hz);
 
 // The spellings of the enum options, index = enum value (the node's choices, the CLI's values).
 std::span<const std::string_view> option_spellings(ResidualMode);

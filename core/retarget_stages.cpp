@@ -634,12 +634,18 @@ Positions neutral_capture_markers(const Animation& capture, const MarkerSet& mar
 }
 
 WeightSolveOptions weight_solve_options(const RetargetOptions& o, const ProportionMatch& m) {
+  check_smoothing_hz(o.smoothing_hz);
+  const bool full_mesh = m.source->kind == Animation::Kind::FullMesh;
+  if (o.smoothing_hz == kAutoSmoothing && !full_mesh)
+    throw InputError(
+        "smoothing_hz: auto (-1) is chosen by the marker solve on the base rig; this stage was "
+        "given no cutoff");
   WeightSolveOptions w;
   w.l2 = o.l2;
   w.temporal = o.temporal;
   w.exclusive = o.exclusive;
   w.symmetry = o.symmetry;
-  w.smoothing_hz = o.smoothing_hz;
+  w.smoothing_hz = std::max(o.smoothing_hz, 0.0);
   w.robust_smoothing = o.robust_smoothing;
   w.lookahead = o.lookahead;
   w.fps = m.source->fps;
@@ -812,6 +818,26 @@ std::vector<RegionExpressionSpace> compare_region_spaces(const ProportionMatch& 
     spaces.push_back(std::move(space));
   }
   return spaces;
+}
+
+SmoothingCutoffChoice resolve_smoothing_cutoff(const ProportionMatch& m, const Rig& deformed,
+                                               const std::vector<std::vector<int>>& shape_regions,
+                                               const RetargetOptions& o) {
+  check_smoothing_hz(o.smoothing_hz);
+  SmoothingCutoffChoice choice;
+  if (o.smoothing_hz != kAutoSmoothing || m.source->kind == Animation::Kind::FullMesh) {
+    choice.hz = std::max(o.smoothing_hz, 0.0);
+    return choice;
+  }
+  RetargetOptions unsmoothed = o;
+  unsmoothed.smoothing_hz = 0;
+  const WeightSolveOptions so = weight_solve_options(unsmoothed, m);
+  const Eigen::MatrixXd B = marker_basis(deformed, m.marker_vertices, m.regions, shape_regions);
+  const ShapeRelations relations =
+      resolve_shape_relations(deformed.description, deformed.shape_names);
+  return choose_smoothing_cutoff(
+      B, observed_marker_data(m, B, so, relations), observed_marker_mask(m),
+      marker_folds(m.markers.size(), m.regions.markers, kHeldOutFolds), so, relations);
 }
 
 Eigen::MatrixXd solve_marker_weights(const ProportionMatch& m, const Rig& deformed,

@@ -20,6 +20,7 @@
 #include "core/region_assignment.hpp"
 #include "core/retarget.hpp"
 #include "core/shape_weights.hpp"
+#include "core/smoothing_cutoff.hpp"
 #include "core/surface_correspondence.hpp"
 
 namespace fg {
@@ -108,8 +109,19 @@ std::vector<RegionExpressionSpace> compare_region_spaces(const ProportionMatch& 
 // core/shape_weights.hpp: within the limits of the deformed rig's description; shapes whose
 // column is zero keep their rest weight, 0).
 // The weight solve's options for the source of `match` (its frame rate sets smoothing_hz's scale).
+// smoothing_hz's auto is 0 for a full-mesh source; for a marker-only one it must have been
+// resolved (resolve_smoothing_cutoff), else InputError.
 WeightSolveOptions weight_solve_options(const RetargetOptions& options,
                                         const ProportionMatch& match);
+
+// RetargetOptions::smoothing_hz made concrete for the solves on `deformed` (the base rig;
+// shape_regions #K lists): a cutoff given as it is; kAutoSmoothing for a marker-only source the
+// one choose_smoothing_cutoff (core/smoothing_cutoff.hpp) takes from markers held out of the
+// solve (the kHeldOutFolds folds of held_out_marker_errors), for a full-mesh source 0. Throws
+// InputError on a value that is neither.
+SmoothingCutoffChoice resolve_smoothing_cutoff(const ProportionMatch& match, const Rig& deformed,
+                                               const std::vector<std::vector<int>>& shape_regions,
+                                               const RetargetOptions& options);
 
 // At the markers, each shape acting on the markers of its regions (shape_regions, #K lists).
 Eigen::MatrixXd solve_marker_weights(const ProportionMatch& match, const Rig& deformed,

@@ -13,6 +13,9 @@ struct Weights {
   std::vector<std::string> shape_names;  // #K
   std::vector<int> frame_numbers;        // #F
   Eigen::MatrixXd W;                     // #F×#K weights (usually in [0,1])
+  // The spacetime cutoff the solve that made them ran with (Hz; 0: frame by frame or not known),
+  // so that the stages after it solve alike (RetargetOptions::smoothing_hz's auto).
+  double smoothing_hz = 0;
 
   int num_frames() const { return static_cast<int>(W.rows()); }
   int num_shapes() const { return static_cast<int>(W.cols()); }

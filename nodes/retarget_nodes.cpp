@@ -148,10 +148,11 @@ class NnlsSolve final : public graph::Node {
   void compute(ComputeContext& ctx) const override {
     const ProportionMatch& match = ctx.input_as<ProportionMatch>(port::warp);
     const Rig& deformed = ctx.input_as<Rig>(port::deformed);
-    const RetargetOptions o = read_options(ctx, {RetargetStage::Solve});
+    RetargetOptions o = read_options(ctx, {RetargetStage::Solve});
     Eigen::MatrixXd W;
     const auto shape_regions = assign_shapes_to_regions(deformed, match.marker_vertices,
                                                         match.regions, o.shared_region_fraction);
+    o.smoothing_hz = smoothing_cutoff(ctx, match, deformed, shape_regions, o);
     if (dense_fit(ctx)) {
       if (!ctx.has_input(port::target))
         throw graph::PortError(port::target, "fit = dense needs it");
@@ -180,10 +181,22 @@ class NnlsSolve final : public graph::Node {
             "vertex mask does not apply (clear dense_mask or set fit to dense)");
       W = solve_marker_weights(match, deformed, shape_regions, weight_solve_options(o, match));
     }
-    ctx.output(port::weights, make_weights(deformed, match.frame_numbers(), W));
+    Weights weights = make_weights(deformed, match.frame_numbers(), W);
+    weights.smoothing_hz = o.smoothing_hz;
+    ctx.output(port::weights, std::move(weights));
   }
 
  private:
+  // smoothing_hz made concrete: auto after a Shell Sculpt takes the cutoff it ran with (the base
+  // solve's, as retarget() chooses once); otherwise this solve chooses on its own rig.
+  static double smoothing_cutoff(const ComputeContext& ctx, const ProportionMatch& match,
+                                 const Rig& deformed,
+                                 const std::vector<std::vector<int>>& shape_regions,
+                                 const RetargetOptions& o) {
+    if (o.smoothing_hz == kAutoSmoothing && ctx.has_input(port::supplement))
+      return ctx.input_as<SupplementInfo>(port::supplement).options.smoothing_hz;
+    return resolve_smoothing_cutoff(match, deformed, shape_regions, o).hz;
+  }
   static bool dense_fit(const ComputeContext& ctx) {
     const std::string& fit = ctx.param_as<std::string>("fit");
     if (fit != "auto") return fit == "dense";
@@ -230,6 +243,9 @@ class ShellSculpt final : public graph::Node {
     const Rig& deformed = ctx.input_as<Rig>(port::deformed);
     RetargetOptions o = read_options(ctx, {RetargetStage::Sculpt, RetargetStage::Solve});
     o.tps.regularization = match.warp.regularization;
+    // Auto smoothing: the base solve's cutoff (0 for weights that do not say, e.g. read from CSV).
+    if (o.smoothing_hz == kAutoSmoothing)
+      o.smoothing_hz = ctx.input_as<Weights>(port::weights).smoothing_hz;
     // Concrete from here on, so NNLS Solve's fit = auto and the report see what ran.
     o.residuals = resolve_residual_mode(match, target, o.residuals);
     o.strategy = resolve_strategy(o.strategy, o.residuals);
@@ -311,6 +327,8 @@ class ErrorReport final : public graph::Node {
       report.options.strategy = SupplementalStrategy::None;
     }
     report.options.tps.regularization = match.warp.regularization;
+    // The held-out figures solve as the final weights were solved.
+    report.options.smoothing_hz = final_weights.smoothing_hz;
     if (ctx.has_input(port::spaces)) {
       const ExpressionSpaces& spaces = ctx.input_as<ExpressionSpaces>(port::spaces);
       report.options.variance_kept = spaces.variance_kept;
@@ -360,13 +378,17 @@ void register_retarget_nodes(graph::Registry& registry) {
        "Kim et al. §3.2: per region, PCA of the deformed target's marker deltas; source frames "
        "outside the target's range on a kept axis are problematic (Fig. 4)."});
   registry.register_node<NnlsSolve>(
-      {kNnlsSolve, "Retarget", 1,
+      {kNnlsSolve, "Retarget", 2,
        "Per frame, blendshape weights in [0, 1] minimising the marker (or dense) error: a "
        "bounded least-squares active-set solve, frames in parallel."});
   registry.register_node<ShellSculpt>(
-      {kShellSculpt, "Retarget", 1,
+      {kShellSculpt, "Retarget", 2,
        "Kim et al. §3.3: residuals of chosen frames, mapped back by the inverse TPS and spread "
        "by a linear shell, become new named shapes on the target rig."});
+  // Version 2: smoothing_hz's default became auto (-1); a preset saved before meant 0.
+  for (const char* type : {kNnlsSolve, kShellSculpt})
+    registry.register_upgrader(
+        type, 1, [](graph::NodeUpgrade& u) { u.params.try_emplace("smoothing_hz", 0.0); });
   registry.register_node<ApplyWeights>(
       {kApplyWeights, "Retarget", 1, "Poses a rig with weights: one target frame per row."});
   registry.register_node<ErrorReport>(

@@ -102,6 +102,18 @@ TEST(RetargetOptionTable, ValidationNamesTheOptionOutOfRange) {
   }
 }
 
+// smoothing_hz's range holds auto (-1) and the cutoffs; the values between are refused.
+TEST(RetargetOptionTable, SmoothingHzIsAutoOrACutoff) {
+  RetargetOptions o;
+  EXPECT_EQ(o.smoothing_hz, kAutoSmoothing);
+  for (double hz : {kAutoSmoothing, 0.0, 6.0}) {
+    o.smoothing_hz = hz;
+    EXPECT_NO_THROW(validate_retarget_options(o));
+  }
+  o.smoothing_hz = -0.5;
+  EXPECT_INPUT_ERROR(validate_retarget_options(o), "smoothing_hz must be -1 (auto) or >= 0");
+}
+
 TEST(RetargetOptionTable, ABadSpellingNamesTheOptionAndItsChoices) {
   for (const RetargetOption& d : retarget_option_table()) {
     if (d.kind != OptionKind::Choice) continue;

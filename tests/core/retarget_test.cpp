@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -300,6 +301,37 @@ TEST_F(RetargetSynthetic, MarkerOnlySourceRemovesHeadMotion) {
   o.residuals = ResidualMode::Markers;
   o.stable_markers = {"nose_tip"};
   EXPECT_INPUT_ERROR(retarget(mocap, o), "stable_markers", "nose_tip");
+}
+
+// smoothing_hz auto: a full-mesh source is solved frame by frame; a noise-free marker capture,
+// where smoothing could only flatten the sharp peaks of the performance, is too (the held-out
+// markers choose 0), bit for bit as with smoothing_hz 0.
+TEST_F(RetargetSynthetic, AutoSmoothingLeavesNoiseFreeShotsUnsmoothed) {
+  RetargetOptions o;
+  ASSERT_EQ(o.smoothing_hz, kAutoSmoothing);
+  EXPECT_EQ(retarget(sample_->c, o).weights.smoothing_hz, 0);
+  const RetargetCase mocap = marker_capture(*sample_, o);
+  const RetargetResult chosen = retarget(mocap, o);
+  EXPECT_EQ(chosen.weights.smoothing_hz, 0);
+  EXPECT_EQ(chosen.base_weights.smoothing_hz, 0);
+  o.smoothing_hz = 0;
+  EXPECT_EQ(chosen.weights.W, retarget(mocap, o).weights.W);
+  o.smoothing_hz = -0.5;
+  EXPECT_INPUT_ERROR(retarget(mocap, o), "smoothing_hz", "-1 (auto)");
+}
+
+// ... and a noisy capture of the same performance is smoothed: the held-out markers do not share
+// the noise the smoothing removes.
+TEST_F(RetargetSynthetic, AutoSmoothingSmoothsANoisyCapture) {
+  RetargetOptions o;
+  RetargetCase mocap = marker_capture(*sample_, o);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0, 0.02);  // the expressions move markers by ~0.1
+  for (Positions& P : mocap.source.frames)
+    P += Positions::NullaryExpr(P.rows(), 3, [&] { return noise(rng); });
+  const RetargetResult r = retarget(mocap, o);
+  EXPECT_GT(r.weights.smoothing_hz, 0);
+  EXPECT_EQ(r.base_weights.smoothing_hz, r.weights.smoothing_hz);
 }
 
 // Two markers (one of them stable) occluded for 20 frames, longer than the reader's max_gap:

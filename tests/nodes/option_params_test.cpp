@@ -6,6 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <utility>
+
+#include "graph/preset.hpp"
+
 #include "core/retarget_options.hpp"
 #include "nodes/face_nodes.hpp"
 #include "nodes/face_values.hpp"
@@ -83,6 +88,23 @@ TEST(OptionParams, EveryOptionTakesPartInTheSupplementHash) {
       }
     }
     EXPECT_NE(hash(o), defaults) << d.name;
+  }
+}
+
+// smoothing_hz's default became auto in version 2 of NNLS Solve and Shell Sculpt: a preset saved
+// before, which meant frame by frame, still does; one saved now takes the default.
+TEST(OptionParams, PresetsFromBeforeAutoSmoothingStayUnsmoothed) {
+  for (const auto& [version, expected] : {std::pair{1, 0.0}, std::pair{2, kAutoSmoothing}}) {
+    const std::string v = std::to_string(version);
+    const std::string text = R"({"format_version": 1, "nodes": [
+        {"name": "S", "type": "NNLS Solve", "type_version": )" +
+                             v + R"(, "params": {}},
+        {"name": "C", "type": "Shell Sculpt", "type_version": )" +
+                             v + R"(, "params": {}}]})";
+    const auto g = graph::load_preset(testing::face_registry(), text, "test");
+    for (const char* node : {"S", "C"})
+      EXPECT_EQ(std::get<double>(g->param(g->id(node), "smoothing_hz")), expected)
+          << node << " at version " << version;
   }
 }
 
