@@ -8,12 +8,14 @@
 //   bench_retarget_pairs --seed N        one pair
 //   bench_retarget_pairs --per-frame     also each frame: held-out marker RMS (base, final) and
 //                                        true full-face RMS (base, final)
+//   bench_retarget_pairs --noise-mm X    the marker-only captures' noise σ (default 0.2 mm)
 //
 // Figures: full-face RMS against the truth (mean over frames of the per-frame RMS over every
 // target vertex), its ratio to the base retarget of the same source and to the oracle (the target
 // with all 53 shapes, base solve at the markers), frames more than 5% worse than the base, shapes
 // added, wall time of retarget(), surface jitter (mean RMS of the second time difference) relative
-// to the truth's, and the spacetime cutoff the final solve ran with (auto: chosen per shot).
+// to the truth's, and the spacetime cutoff the final solve ran with (auto: chosen per shot) and
+// the milliseconds of retarget() that choosing it took.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -148,6 +150,7 @@ struct Row {
   double jitter = 0;     // surface jitter relative to the truth's
   double cutoff_hz = 0;  // the spacetime cutoff the final solve ran with
   double ms = 0;
+  double cutoff_ms = 0;  // of which choosing the cutoff (auto)
   int worse = 0;
   size_t added = 0;
   std::string mirrors;    // the mirror images kept, by name (and their error against the truth)
@@ -168,6 +171,8 @@ Row run(const fg::RetargetCase& c, RetargetOptions o, const fg::testing::IctPair
   row.rms = mean_surface(r);
   row.jitter = jitter_ratio(r, *c.truth);
   row.cutoff_hz = r.weights.smoothing_hz;
+  for (const auto& [stage, ms] : r.timings_ms)
+    if (stage == "smoothing_cutoff") row.cutoff_ms = ms;
   row.added = r.added.size();
   for (const fg::AddedShape& a : r.added)
     if (!a.mirror_of.empty()) {
@@ -207,6 +212,7 @@ Row run(const fg::RetargetCase& c, RetargetOptions o, const fg::testing::IctPair
 
 int main(int argc, char** argv) {
   bool tuning = false, all = false, per_frame = false;
+  fg::testing::IctPairOptions pair_options;
   std::string filter;
   std::vector<std::uint64_t> seeds;
   for (int i = 1; i < argc; ++i) {
@@ -215,6 +221,8 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--per-frame")) per_frame = true;
     if (!std::strcmp(argv[i], "--filter") && i + 1 < argc) filter = argv[++i];
     if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seeds.push_back(std::stoull(argv[++i]));
+    if (!std::strcmp(argv[i], "--noise-mm") && i + 1 < argc)
+      pair_options.noise_cm = std::stod(argv[++i]) / 10;
   }
   if (!fg::testing::ict_data_available()) {
     std::printf("ICT data not found under %s: nothing to measure\n", FACEGRAPH_DATA_DIR);
@@ -226,11 +234,11 @@ int main(int argc, char** argv) {
     else
       seeds.assign(fg::testing::kHeldOutPairSeeds.begin(), fg::testing::kHeldOutPairSeeds.end());
   }
-  std::printf("%-8s %-24s %9s %7s %7s %6s %5s %6s %8s %8s %8s %7s %5s\n", "pair", "method",
+  std::printf("%-8s %-24s %9s %7s %7s %6s %5s %6s %8s %8s %8s %7s %5s %6s\n", "pair", "method",
               "surface", "/base", "/oracle", "worse", "new", "rho", "ms", "heldout", "/base",
-              "jitter", "hz");
+              "jitter", "hz", "hz ms");
   for (std::uint64_t seed : seeds) {
-    const fg::testing::IctPair p = fg::testing::make_ict_pair(seed);
+    const fg::testing::IctPair p = fg::testing::make_ict_pair(seed, pair_options);
     const fg::RetargetResult oracle =
         fg::retarget(fg::testing::ict_pair_oracle_case(p), base_options());
     const double oracle_rms = mean_surface(oracle);
@@ -249,10 +257,11 @@ int main(int argc, char** argv) {
       v.set(o);
       const RetargetResult& base = v.mocap ? mocap_base : mesh_base;
       const Row row = run(v.mocap ? p.mocap : p.mesh, o, p, v.mocap, &base, per_frame);
-      std::printf("%-8s %-24s %9.5f %7.3f %7.3f %6d %5zu %6.3f %8.0f %8.4f %8.3f %7.3f %5.1f\n", "",
-                  v.label.c_str(), row.rms, row.rms / mean_surface(base), row.rms / oracle_rms,
-                  row.worse, row.added, row.rho, row.ms, row.held_out_final,
-                  row.held_out_final / row.held_out_base, row.jitter, row.cutoff_hz);
+      std::printf(
+          "%-8s %-24s %9.5f %7.3f %7.3f %6d %5zu %6.3f %8.0f %8.4f %8.3f %7.3f %5.1f %6.0f\n", "",
+          v.label.c_str(), row.rms, row.rms / mean_surface(base), row.rms / oracle_rms, row.worse,
+          row.added, row.rho, row.ms, row.held_out_final, row.held_out_final / row.held_out_base,
+          row.jitter, row.cutoff_hz, row.cutoff_ms);
       if (!row.mirrors.empty()) std::printf("%-8s   mirror images:%s\n", "", row.mirrors.c_str());
       std::fputs(row.per_frame.c_str(), stdout);
     }

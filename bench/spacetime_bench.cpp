@@ -48,7 +48,6 @@
 #include "core/bounded_lsq.hpp"
 #include "core/exclusive_lsq.hpp"
 #include "core/head_stabilisation.hpp"
-#include "core/marker_validation.hpp"
 #include "core/retarget_stages.hpp"
 #include "core/rig_description.hpp"
 #include "core/rigid_fit.hpp"
@@ -392,12 +391,8 @@ void print_table() {
         o.symmetry = 0.01;
         o.fps = cap.fps;
         const Eigen::Index M = static_cast<Eigen::Index>(cap.landmarks.size());
-        std::vector<int> all(static_cast<size_t>(M));
-        for (Eigen::Index m = 0; m < M; ++m) all[static_cast<size_t>(m)] = static_cast<int>(m);
         o.smoothing_hz =
-            fg::choose_smoothing_cutoff(cap.B, D, MatrixXd::Ones(M, D.cols()),
-                                        fg::marker_folds(static_cast<int>(M), {all}, 5), o, rel)
-                .hz;
+            fg::choose_smoothing_cutoff(cap.B, D, MatrixXd::Ones(M, D.cols()), o, rel).hz;
         char hz[16];
         std::snprintf(hz, sizeof hz, " %.1f", o.smoothing_hz);
         chosen_cutoffs[label] += hz;

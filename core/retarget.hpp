@@ -94,8 +94,9 @@ struct RetargetOptions {
   // Spacetime smoothing: the cutoff frequency (Hz) of a second-difference penalty on the weights
   // over the whole shot, solved as one bounded problem (0: frame by frame); lookahead ≥ 0 solves
   // it live with that many frames of latency (-1: offline). kAutoSmoothing: for a marker-only
-  // source the cutoff the held-out markers choose for the shot (resolve_smoothing_cutoff,
-  // core/smoothing_cutoff.hpp; 0 where they show no clear gain), for a full-mesh source 0.
+  // source the cutoff that best predicts the markers of frames held out of the solve
+  // (resolve_smoothing_cutoff, core/smoothing_cutoff.hpp; 0 where they show no clear gain), for a
+  // full-mesh source 0.
   double smoothing_hz = kAutoSmoothing;
   bool robust_smoothing = false;  // Huber's penalty instead (offline; see core/shape_weights.hpp)
   int lookahead = -1;

@@ -835,9 +835,8 @@ SmoothingCutoffChoice resolve_smoothing_cutoff(const ProportionMatch& m, const R
   const Eigen::MatrixXd B = marker_basis(deformed, m.marker_vertices, m.regions, shape_regions);
   const ShapeRelations relations =
       resolve_shape_relations(deformed.description, deformed.shape_names);
-  return choose_smoothing_cutoff(
-      B, observed_marker_data(m, B, so, relations), observed_marker_mask(m),
-      marker_folds(m.markers.size(), m.regions.markers, kHeldOutFolds), so, relations);
+  return choose_smoothing_cutoff(B, observed_marker_data(m, B, so, relations),
+                                 observed_marker_mask(m), so, relations);
 }
 
 Eigen::MatrixXd solve_marker_weights(const ProportionMatch& m, const Rig& deformed,

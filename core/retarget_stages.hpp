@@ -116,9 +116,8 @@ WeightSolveOptions weight_solve_options(const RetargetOptions& options,
 
 // RetargetOptions::smoothing_hz made concrete for the solves on `deformed` (the base rig;
 // shape_regions #K lists): a cutoff given as it is; kAutoSmoothing for a marker-only source the
-// one choose_smoothing_cutoff (core/smoothing_cutoff.hpp) takes from markers held out of the
-// solve (the kHeldOutFolds folds of held_out_marker_errors), for a full-mesh source 0. Throws
-// InputError on a value that is neither.
+// one choose_smoothing_cutoff (core/smoothing_cutoff.hpp) takes from frames held out of the
+// marker solve, for a full-mesh source 0. Throws InputError on a value that is neither.
 SmoothingCutoffChoice resolve_smoothing_cutoff(const ProportionMatch& match, const Rig& deformed,
                                                const std::vector<std::vector<int>>& shape_regions,
                                                const RetargetOptions& options);

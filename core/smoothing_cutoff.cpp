@@ -7,48 +7,39 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "core/solve_without_markers.hpp"
 
 namespace fg {
 namespace {
 
-// What every candidate is scored on: the folds' held-out markers and the (fold, block) cells.
-struct Folds {
-  std::vector<std::vector<int>> held_out;  // per fold, its marker indices
-  Eigen::Index block_frames = 1;           // frames per cell (about one second)
-  Eigen::Index blocks = 1;                 // cells per fold
-};
-
-Folds folds_of(const std::vector<int>& fold_of, Eigen::Index frames, double fps) {
-  Folds f;
-  int count = 0;
-  for (int k : fold_of) count = std::max(count, k + 1);
-  f.held_out.resize(static_cast<size_t>(count));
-  for (size_t mk = 0; mk < fold_of.size(); ++mk)
-    f.held_out[static_cast<size_t>(fold_of[mk])].push_back(static_cast<int>(mk));
-  f.block_frames = std::max<Eigen::Index>(1, std::lround(fps));
-  f.blocks = (frames + f.block_frames - 1) / f.block_frames;
-  return f;
-}
-
-// #folds·#blocks squared errors at the held-out markers of the solve at cutoff `hz`, per fold and
-// block of frames.
+// #2·#blocks squared errors at the markers of the held-out frames, per parity and block of about
+// one second: the frames of one parity solved alone (a shot at half the frame rate, at cutoff
+// `hz`), each frame of the other predicted halfway between its solved neighbours.
 Eigen::VectorXd cell_errors(const Eigen::MatrixXd& B, const Eigen::MatrixXd& D,
-                            const Eigen::MatrixXd& observed, const Folds& folds,
-                            WeightSolveOptions o, const ShapeRelations& relations, double hz) {
+                            const Eigen::MatrixXd& observed, WeightSolveOptions o,
+                            const ShapeRelations& relations, double hz) {
+  const double fps = o.fps;
   o.smoothing = 0;
   o.smoothing_hz = hz;
-  const Eigen::Index blocks = folds.blocks;
-  Eigen::VectorXd cells =
-      Eigen::VectorXd::Zero(static_cast<Eigen::Index>(folds.held_out.size()) * blocks);
-  tbb::parallel_for(size_t{0}, folds.held_out.size(), [&](size_t k) {
-    const std::vector<int>& held = folds.held_out[k];
-    if (held.empty()) return;
-    const Eigen::MatrixXd E = D - B * solve_without_markers(B, D, held, o, relations).transpose();
-    for (Eigen::Index f = 0; f < D.cols(); ++f) {
+  o.fps = fps / 2;
+  const Eigen::Index F = D.cols();
+  const Eigen::Index block = std::max<Eigen::Index>(1, std::lround(fps));
+  const Eigen::Index blocks = (F + block - 1) / block;
+  Eigen::VectorXd cells = Eigen::VectorXd::Zero(2 * blocks);
+  tbb::parallel_for(0, 2, [&](int parity) {
+    const Eigen::Index solved = (F - parity + 1) / 2;  // frames parity, parity + 2, ...
+    Eigen::MatrixXd Ds(D.rows(), solved);
+    for (Eigen::Index i = 0; i < solved; ++i) Ds.col(i) = D.col(parity + 2 * i);
+    const Eigen::MatrixXd W = solve_shape_weights(B, Ds, o, relations);  // #solved×#K
+    for (Eigen::Index f = 1 - parity; f < F; f += 2) {
+      const Eigen::Index before = (f - parity) / 2, after = before + 1;  // the neighbours
+      const Eigen::VectorXd w = after < solved && f > 0
+                                    ? Eigen::VectorXd(0.5 * (W.row(before) + W.row(after)))
+                                    : Eigen::VectorXd(W.row(f > 0 ? before : 0));
+      const Eigen::VectorXd e = D.col(f) - B * w;
       double sum = 0;
-      for (int mk : held) sum += E.block(3 * mk, f, 3, 1).squaredNorm() * observed(mk, f);
-      cells[static_cast<Eigen::Index>(k) * blocks + f / folds.block_frames] += sum;
+      for (Eigen::Index m = 0; m < observed.rows(); ++m)
+        sum += e.segment<3>(3 * m).squaredNorm() * observed(m, f);
+      cells[parity * blocks + f / block] += sum;
     }
   });
   return cells;
@@ -70,29 +61,26 @@ std::vector<double> smoothing_cutoff_ladder(double fps) {
   std::vector<double> ladder = {0};
   for (int step = 0; step <= 6; ++step) {
     const double hz = 16 / std::pow(std::sqrt(2.0), step);
-    if (hz < fps / 2) ladder.push_back(hz);
+    if (hz < fps / 4) ladder.push_back(hz);
   }
   return ladder;
 }
 
 SmoothingCutoffChoice choose_smoothing_cutoff(const Eigen::MatrixXd& B, const Eigen::MatrixXd& D,
                                               const Eigen::MatrixXd& observed,
-                                              const std::vector<int>& fold_of,
                                               const WeightSolveOptions& options,
                                               const ShapeRelations& relations) {
-  const Eigen::Index M = static_cast<Eigen::Index>(fold_of.size());
-  if (B.rows() != 3 * M || D.rows() != 3 * M || observed.rows() != M || observed.cols() != D.cols())
-    throw InputError("smoothing cutoff: " + std::to_string(M) + " markers, basis " +
-                     std::to_string(B.rows()) + " rows, data " + std::to_string(D.rows()) + "×" +
-                     std::to_string(D.cols()) + ", mask " + std::to_string(observed.rows()) + "×" +
-                     std::to_string(observed.cols()));
+  const Eigen::Index M = observed.rows();
+  if (B.rows() != 3 * M || D.rows() != 3 * M || observed.cols() != D.cols())
+    throw InputError("smoothing cutoff: basis " + std::to_string(B.rows()) + " rows, data " +
+                     std::to_string(D.rows()) + "×" + std::to_string(D.cols()) + ", mask " +
+                     std::to_string(observed.rows()) + "×" + std::to_string(observed.cols()));
   SmoothingCutoffChoice choice;
-  if (D.cols() < 3 || !(options.fps > 0)) return choice;  // nothing a second difference can see
-  const Folds folds = folds_of(fold_of, D.cols(), options.fps);
+  if (D.cols() < 6 || !(options.fps > 0)) return choice;  // too short to hold frames out
   std::vector<Eigen::VectorXd> cells;
   size_t best = 0;
   for (double hz : smoothing_cutoff_ladder(options.fps)) {
-    cells.push_back(cell_errors(B, D, observed, folds, options, relations, hz));
+    cells.push_back(cell_errors(B, D, observed, options, relations, hz));
     choice.candidates_hz.push_back(hz);
     choice.held_out_error.push_back(cells.back().sum());
     const size_t i = cells.size() - 1;

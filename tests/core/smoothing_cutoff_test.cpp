@@ -1,4 +1,4 @@
-// The spacetime cutoff chosen by held-out markers, on procedural shots with a known answer: smooth
+// The spacetime cutoff chosen by held-out frames, on procedural shots with a known answer: smooth
 // weights through a random marker basis, with and without marker noise.
 #include "core/smoothing_cutoff.hpp"
 
@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "core/marker_validation.hpp"
 
 namespace fg {
 namespace {
@@ -22,7 +21,6 @@ struct Shot {
   Eigen::MatrixXd B;  // #3M×#K
   Eigen::MatrixXd D;  // #3M×#F
   Eigen::MatrixXd observed;
-  std::vector<int> fold_of;
 };
 
 // Weights that move slowly (below 1 Hz) inside [0, 1], seen through a random basis, plus noise
@@ -39,9 +37,6 @@ Shot smooth_shot(double noise) {
   s.D = s.B * W.transpose();
   s.D += Eigen::MatrixXd::NullaryExpr(s.D.rows(), s.D.cols(), [&] { return noise * normal(rng); });
   s.observed = Eigen::MatrixXd::Ones(kMarkers, kFrames);
-  std::vector<int> all(kMarkers);
-  for (int m = 0; m < kMarkers; ++m) all[static_cast<size_t>(m)] = m;
-  s.fold_of = marker_folds(kMarkers, {all}, 5);
   return s;
 }
 
@@ -49,30 +44,30 @@ SmoothingCutoffChoice choose(const Shot& s) {
   WeightSolveOptions o;
   o.fps = kFps;
   const std::vector<std::string> names = {"a", "b", "c", "d", "e", "f"};
-  return choose_smoothing_cutoff(s.B, s.D, s.observed, s.fold_of, o,
-                                 resolve_shape_relations({}, names));
+  return choose_smoothing_cutoff(s.B, s.D, s.observed, o, resolve_shape_relations({}, names));
 }
 
-TEST(SmoothingCutoff, TheLadderStartsUnsmoothedAndStaysBelowNyquist) {
+// The half-rate shots' Nyquist frequency bounds the ladder: at 60 fps it starts at 11.3 Hz.
+TEST(SmoothingCutoff, TheLadderStartsUnsmoothedAndStaysBelowHalfRateNyquist) {
   const std::vector<double> at60 = smoothing_cutoff_ladder(60);
-  ASSERT_EQ(at60.size(), 8u);
+  ASSERT_EQ(at60.size(), 7u);
   EXPECT_EQ(at60.front(), 0);
-  EXPECT_DOUBLE_EQ(at60[1], 16);
+  EXPECT_NEAR(at60[1], 16 / std::sqrt(2.0), 1e-12);
   EXPECT_NEAR(at60.back(), 2, 1e-12);
-  for (double hz : smoothing_cutoff_ladder(24)) EXPECT_LT(hz, 12);
+  EXPECT_EQ(smoothing_cutoff_ladder(130).size(), 8u);  // 16 Hz too
+  for (double hz : smoothing_cutoff_ladder(24)) EXPECT_LT(hz, 6);
 }
 
-// Without noise the unsmoothed solve predicts the held-out markers exactly, and any smoothing
-// only flattens the motion.
+// Without noise every candidate's error is only how far the motion bends between two solved
+// frames, and smoothing only flattens the motion more.
 TEST(SmoothingCutoff, ANoiseFreeShotIsNotSmoothed) {
   const SmoothingCutoffChoice c = choose(smooth_shot(0));
   EXPECT_EQ(c.hz, 0);
-  ASSERT_GE(c.candidates_hz.size(), 3u);  // it stopped after two worse candidates
-  EXPECT_EQ(c.candidates_hz.size(), 3u);
+  EXPECT_EQ(c.candidates_hz.size(), 3u);  // it stopped after two worse candidates
   EXPECT_LT(c.held_out_error[0], c.held_out_error[1]);
 }
 
-// With noise on slow motion, smoothing removes noise the held-out markers do not share.
+// With noise on slow motion, smoothing removes noise the held-out frames do not share.
 TEST(SmoothingCutoff, ANoisySmoothShotIsSmoothed) {
   const SmoothingCutoffChoice c = choose(smooth_shot(0.3));
   EXPECT_GT(c.hz, 0);
@@ -87,6 +82,11 @@ TEST(SmoothingCutoff, MismatchedSizesAreAnInputError) {
   Shot s = smooth_shot(0);
   s.observed = Eigen::MatrixXd::Ones(kMarkers - 1, kFrames);
   EXPECT_THROW(choose(s), InputError);
+  s = smooth_shot(0);
+  s.D = s.D.leftCols(5).eval();  // too short to hold frames out
+  s.observed = s.observed.leftCols(5).eval();
+  EXPECT_EQ(choose(s).hz, 0);
+  EXPECT_TRUE(choose(s).candidates_hz.empty());
 }
 
 }  // namespace
