@@ -4,7 +4,7 @@
 // absent.
 //   - mesh source, defaults: full-face RMS ≤ 1.15 × the oracle's (the target with all 53 shapes);
 //   - marker-only capture, defaults: ≤ 0.9 × the base retarget, with only true missing shapes
-//     added (mirror images).
+//     added (mirror images); smoothing chosen only where the noise calls for it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -73,6 +73,38 @@ TEST_P(RetargetPairs, MarkerOnlyDefaultsBeatTheBaseByTenPercent) {
   EXPECT_LE(worse, static_cast<int>(result.frames.size()) / 10);
   // The estimate without truth is there for every frame.
   for (const FrameReport& fr : result.frames) EXPECT_GT(fr.held_out_final, 0.0);
+}
+
+// Mean squared second time difference of the weights (#F×#K).
+double weight_jitter(const Eigen::MatrixXd& W) {
+  const Eigen::Index F = W.rows();
+  return (W.topRows(F - 2) - 2 * W.middleRows(1, F - 2) + W.bottomRows(F - 2)).squaredNorm() /
+         static_cast<double>((F - 2) * W.cols());
+}
+
+// smoothing_hz auto on the marker-only capture: at the pairs' 0.2 mm noise the held-out frames
+// show no clear gain and the solve stays frame by frame, bit for bit; at 0.5 mm they choose a
+// cutoff, and the full-face error is no worse than unsmoothed while the weights jitter less.
+TEST_P(RetargetPairs, AutoSmoothingSmoothsOnlyWhereTheNoiseCallsForIt) {
+  RetargetOptions unsmoothed;
+  unsmoothed.smoothing_hz = 0;
+  const testing::IctPair quiet = testing::make_ict_pair(GetParam());
+  const RetargetResult chosen = retarget(quiet.mocap, mocap_options(quiet));
+  EXPECT_EQ(chosen.weights.smoothing_hz, 0);
+  EXPECT_EQ(chosen.weights.W, retarget(quiet.mocap, mocap_options(quiet, unsmoothed)).weights.W);
+
+  testing::IctPairOptions noisy_options;
+  noisy_options.noise_cm = 0.05;
+  const testing::IctPair noisy = testing::make_ict_pair(GetParam(), noisy_options);
+  const RetargetResult smoothed = retarget(noisy.mocap, mocap_options(noisy));
+  const RetargetResult plain = retarget(noisy.mocap, mocap_options(noisy, unsmoothed));
+  const double after = summarize(smoothed, ErrorKind::SurfaceFinal).mean;
+  const double before = summarize(plain, ErrorKind::SurfaceFinal).mean;
+  std::cout << noisy.label() << " mocap at 0.5 mm: " << smoothed.weights.smoothing_hz
+            << " Hz chosen, full-face " << before << " unsmoothed, " << after << " smoothed\n";
+  EXPECT_GT(smoothed.weights.smoothing_hz, 0);
+  EXPECT_LE(after, before);
+  EXPECT_LT(weight_jitter(smoothed.weights.W), 0.5 * weight_jitter(plain.weights.W));
 }
 
 // The mirror images the defaults keep are the target's own missing shapes: each kept image is
