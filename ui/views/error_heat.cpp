@@ -41,7 +41,9 @@ std::shared_ptr<ErrorHeat> ErrorHeat::make(ErrorHeatInputs in) {
       h.dense_ = std::make_unique<DenseSource>(dense_source(match, target, *in.deformed));
     } else {
       h.kind_ = ErrorFieldKind::HeldOutMarkers;
-      const RetargetOptions& o = in.report->options;
+      // The held-out solves smooth as the final weights were solved (as Error Report's own).
+      RetargetOptions o = in.report->options;
+      o.smoothing_hz = in.weights->smoothing_hz;
       const Rig& deformed = *in.deformed;
       const auto shape_regions = assign_shapes_to_regions(deformed, match.marker_vertices,
                                                           match.regions, o.shared_region_fraction);
