@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <random>
 
 #include "core/io/animation.hpp"
 #include "core/io/atomic_file.hpp"
@@ -81,6 +83,75 @@ TEST(NodesPipeline, DenseGraphReproducesCoreRetarget) {
   const RetargetResult expected = retarget(read_case(sample_root() / "out" / "sample"), o);
   EXPECT_EQ(weights.shape_names, expected.weights.shape_names);
   EXPECT_EQ(weights.W, expected.weights.W);
+}
+
+// The sample's markers as a noisy capture of a performance 4× slower (frames linearly
+// interpolated; frame 0 its neutral), without truth, as a case folder of its own.
+fs::path noisy_marker_capture_root() {
+  RetargetCase c = read_case(sample_root() / "out" / "sample");
+  const std::vector<int> rows = c.markers.source_vertices();
+  auto at_markers = [&](const Positions& frame) {
+    Positions P(static_cast<Eigen::Index>(rows.size()), 3);
+    for (size_t i = 0; i < rows.size(); ++i)
+      P.row(static_cast<Eigen::Index>(i)) = frame.row(rows[i]);
+    return P;
+  };
+  Animation capture;
+  capture.kind = Animation::Kind::MarkersOnly;
+  capture.fps = c.source.fps;
+  for (const Marker& m : c.markers.markers) capture.marker_names.push_back(m.name);
+  constexpr int kSlower = 4;
+  for (size_t f = 0; f + 1 < c.source.frames.size(); ++f)
+    for (int i = 0; i < kSlower; ++i) {
+      const double t = double(i) / kSlower;
+      capture.frames.push_back(
+          at_markers((1 - t) * c.source.frames[f] + t * c.source.frames[f + 1]));
+      capture.frame_numbers.push_back(static_cast<int>(capture.frames.size()));
+    }
+  double motion = 0;  // mean square of the markers' motion from frame 0
+  for (const Positions& P : capture.frames)
+    motion += (P - capture.frames.front()).squaredNorm() / double(P.size() * capture.frames.size());
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0, 0.3 * std::sqrt(motion));
+  for (Positions& P : capture.frames)
+    P += Positions::NullaryExpr(P.rows(), 3, [&] { return noise(rng); });
+  for (Marker& m : c.markers.markers) {
+    m.source_marker = m.name;
+    m.source_vertex = -1;
+  }
+  c.source = std::move(capture);
+  c.source_neutral.reset();
+  c.truth.reset();
+  const fs::path root = sample_root() / "capture";
+  write_case(root / "out" / "sample", c);
+  fs::create_directories(root / "samples");
+  return root;
+}
+
+// A marker-only source with the default auto smoothing: the base NNLS Solve chooses the cutoff,
+// Shell Sculpt and the final solve take it with the weights, and the graph gives what retarget()
+// gives, bit for bit, at the same nonzero cutoff.
+TEST(NodesPipeline, MarkerOnlyGraphSmoothsAtTheCutoffCoreChooses) {
+  const fs::path root = noisy_marker_capture_root();
+  auto g = load_sample_preset("supplemental_retarget.json", root);
+  g->remove_node(g->id("SourceNeutral"));  // a capture has none: its frame 0 is the neutral
+  g->set_exposed("source_animation", case_source_animation(root / "out" / "sample").string());
+  graph::Cache cache;
+  graph::Evaluator evaluator(*g, cache);
+  const graph::EvalResult final_weights = evaluator.evaluate(g->plug("FinalSolve.weights"));
+  ASSERT_TRUE(final_weights.ok()) << final_weights.error;
+  const Weights& weights = *graph::value_if<Weights>(*final_weights.value);
+  const RetargetResult expected = retarget(read_case(root / "out" / "sample"));
+  EXPECT_GT(expected.weights.smoothing_hz, 0);
+  EXPECT_EQ(weights.smoothing_hz, expected.weights.smoothing_hz);
+  EXPECT_EQ(weights.shape_names, expected.weights.shape_names);
+  EXPECT_EQ(weights.W, expected.weights.W);
+  const graph::EvalResult report = evaluator.evaluate(g->plug("Report.report"));
+  ASSERT_TRUE(report.ok()) << report.error;
+  const auto& frames = graph::value_if<nodes::RetargetReport>(*report.value)->result.frames;
+  ASSERT_EQ(frames.size(), expected.frames.size());
+  for (size_t f = 0; f < frames.size(); ++f)
+    EXPECT_DOUBLE_EQ(frames[f].held_out_final, expected.frames[f].held_out_final) << f;
 }
 
 // NNLS Solve's dense fit with a dense_mask file: unit weights are the plain fit, other weights
