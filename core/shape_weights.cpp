@@ -220,10 +220,10 @@ void reweight_events(const MatrixXd& W, const VectorXd& threshold, MatrixXd& ome
     }
 }
 
-// The whole shot as one problem, warm-started from the per-frame solution W0 (#n×#F), with each
-// exclusive group's losing members of W0 held at 0.
+// The whole shot as one problem, warm-started from the per-frame solution W0 (#n×#F), or from
+// `start` (#n×#F) when given, with each exclusive group's losing members of W0 held at 0.
 MatrixXd solve_smooth(const LiveProblem& p, const WeightSolveOptions& o, double scale,
-                      const MatrixXd& W0, WeightSolveReport& rep) {
+                      const MatrixXd& W0, const MatrixXd* start, WeightSolveReport& rep) {
   const Eigen::Index F = p.D.cols(), n = p.B.cols();
   SpacetimeProblem sp;
   sp.H = p.B.transpose() * p.B;
@@ -255,7 +255,7 @@ MatrixXd solve_smooth(const LiveProblem& p, const WeightSolveOptions& o, double 
   const bool robust = o.robust_smoothing && o.lookahead < 0 && o.smoothing > 0;
   const VectorXd event_scale = robust ? huber_scales(p, o, W0) : VectorXd();
   SpacetimeResult r;
-  MatrixXd warm = W0, previous;
+  MatrixXd warm = start ? *start : W0, previous;
   for (int holds = 0, reweights = 0;;) {
     warm = warm.cwiseMax(sp.lower).cwiseMin(sp.upper);
     r = o.lookahead < 0 ? solve_spacetime_lsq(sp, so, &warm)
@@ -292,7 +292,7 @@ double smoothing_for_cutoff(double hz, double fps) {
 
 Eigen::MatrixXd solve_shape_weights(const Eigen::MatrixXd& B, const Eigen::MatrixXd& D,
                                     const WeightSolveOptions& o, const ShapeRelations& relations,
-                                    WeightSolveReport* report) {
+                                    WeightSolveReport* report, const Eigen::MatrixXd* warm) {
   const Eigen::Index K = B.cols();
   if (relations.size() != K)
     throw InputError("weight solve: limits for " + std::to_string(relations.size()) +
@@ -305,7 +305,7 @@ Eigen::MatrixXd solve_shape_weights(const Eigen::MatrixXd& B, const Eigen::Matri
     WeightSolveOptions by_strength = o;
     by_strength.smoothing += smoothing_for_cutoff(o.smoothing_hz, o.fps);
     by_strength.smoothing_hz = 0;
-    return solve_shape_weights(B, D, by_strength, relations, report);
+    return solve_shape_weights(B, D, by_strength, relations, report, warm);
   }
   require_strengths(o);
   WeightSolveReport local;
@@ -341,7 +341,19 @@ Eigen::MatrixXd solve_shape_weights(const Eigen::MatrixXd& B, const Eigen::Matri
 
   fold_relations(p, B, D, relations, rest, live, pairs, o.symmetry, mean_diagonal);
   MatrixXd W_live = solve_frames(p, o, rep);
-  if (smooth) W_live = solve_smooth(p, o, mean_diagonal, W_live, rep);
+  if (smooth) {
+    MatrixXd start;
+    if (warm) {
+      if (warm->rows() != D.cols() || warm->cols() != K)
+        throw InputError("weight solve: a warm start of " + std::to_string(warm->rows()) + "×" +
+                         std::to_string(warm->cols()) + " for " + std::to_string(D.cols()) +
+                         " frames and " + std::to_string(K) + " shapes");
+      start.resize(n, D.cols());
+      for (Eigen::Index j = 0; j < n; ++j)
+        start.row(j) = warm->col(live[static_cast<size_t>(j)]).transpose();
+    }
+    W_live = solve_smooth(p, o, mean_diagonal, W_live, warm ? &start : nullptr, rep);
+  }
   if (!p.groups.empty()) rep.exclusive_violations = count_violations(W_live, p.groups);
   for (Eigen::Index j = 0; j < n; ++j)
     W.col(live[static_cast<size_t>(j)]) = W_live.row(j).transpose();

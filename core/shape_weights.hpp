@@ -61,9 +61,14 @@ double smoothing_for_cutoff(double hz, double fps);
 // Exclusivity with smoothing: each frame's branch is chosen by the exact per-frame search, the
 // losing members are held at 0 in the spacetime solve, and a group the smooth solve activates
 // twice is held by its larger weight and solved again (no optimality proof across frames).
+//
+// warm (#F×#K, optional): where the spacetime solve starts instead of the per-frame weights, e.g.
+// the solve at a nearby cutoff (the same minimiser to the tolerance, sooner). Ignored frame by
+// frame.
 Eigen::MatrixXd solve_shape_weights(const Eigen::MatrixXd& B, const Eigen::MatrixXd& D,
                                     const WeightSolveOptions& options,
                                     const ShapeRelations& relations,
-                                    WeightSolveReport* report = nullptr);
+                                    WeightSolveReport* report = nullptr,
+                                    const Eigen::MatrixXd* warm = nullptr);
 
 }  // namespace fg

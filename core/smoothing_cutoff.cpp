@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -13,10 +14,13 @@ namespace {
 
 // #2·#blocks squared errors at the markers of the held-out frames, per parity and block of about
 // one second: the frames of one parity solved alone (a shot at half the frame rate, at cutoff
-// `hz`), each frame of the other predicted halfway between its solved neighbours.
+// `hz`), each frame of the other predicted halfway between its solved neighbours. solved[parity]
+// (#frames of that parity×#K) holds the previous candidate's weights, where this one's solve
+// starts (empty: from the per-frame weights), and is left holding this one's.
 Eigen::VectorXd cell_errors(const Eigen::MatrixXd& B, const Eigen::MatrixXd& D,
                             const Eigen::MatrixXd& observed, WeightSolveOptions o,
-                            const ShapeRelations& relations, double hz) {
+                            const ShapeRelations& relations, double hz,
+                            std::array<Eigen::MatrixXd, 2>& solved_weights) {
   const double fps = o.fps;
   o.smoothing = 0;
   o.smoothing_hz = hz;
@@ -29,7 +33,8 @@ Eigen::VectorXd cell_errors(const Eigen::MatrixXd& B, const Eigen::MatrixXd& D,
     const Eigen::Index solved = (F - parity + 1) / 2;  // frames parity, parity + 2, ...
     Eigen::MatrixXd Ds(D.rows(), solved);
     for (Eigen::Index i = 0; i < solved; ++i) Ds.col(i) = D.col(parity + 2 * i);
-    const Eigen::MatrixXd W = solve_shape_weights(B, Ds, o, relations);  // #solved×#K
+    Eigen::MatrixXd& W = solved_weights[static_cast<size_t>(parity)];  // #solved×#K
+    W = solve_shape_weights(B, Ds, o, relations, nullptr, W.size() ? &W : nullptr);
     for (Eigen::Index f = 1 - parity; f < F; f += 2) {
       const Eigen::Index before = (f - parity) / 2, after = before + 1;  // the neighbours
       const Eigen::VectorXd w = after < solved && f > 0
@@ -78,9 +83,10 @@ SmoothingCutoffChoice choose_smoothing_cutoff(const Eigen::MatrixXd& B, const Ei
   SmoothingCutoffChoice choice;
   if (D.cols() < 6 || !(options.fps > 0)) return choice;  // too short to hold frames out
   std::vector<Eigen::VectorXd> cells;
+  std::array<Eigen::MatrixXd, 2> solved;  // each candidate starts from the one before
   size_t best = 0;
   for (double hz : smoothing_cutoff_ladder(options.fps)) {
-    cells.push_back(cell_errors(B, D, observed, options, relations, hz));
+    cells.push_back(cell_errors(B, D, observed, options, relations, hz, solved));
     choice.candidates_hz.push_back(hz);
     choice.held_out_error.push_back(cells.back().sum());
     const size_t i = cells.size() - 1;

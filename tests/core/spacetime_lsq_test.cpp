@@ -390,5 +390,31 @@ TEST(ShapeWeights, RobustSmoothingKeepsAStepThatPlainSmoothingRounds) {
   EXPECT_EQ(live.robust_reweights, 0);
 }
 
+// A warm start (e.g. the solve at a nearby cutoff) reaches the same minimiser; a wrong-sized one is
+// an InputError, and a per-frame solve ignores it.
+TEST(ShapeWeights, AWarmStartReachesTheSameSmoothSolve) {
+  std::mt19937 rng(21);
+  const Eigen::Index rows = 18, K = 4, F = 90;
+  const MatrixXd B = random_matrix(rows, K, rng);
+  MatrixXd D(rows, F);
+  for (Eigen::Index f = 0; f < F; ++f) {
+    const Eigen::Vector4d w(0.5 + 0.4 * std::sin(0.1 * double(f)), 0.2, 0.6, 0.05 * double(f % 3));
+    D.col(f) = B * w + 0.05 * random_matrix(rows, 1, rng);
+  }
+  const ShapeRelations rel = resolve_shape_relations({}, {"a", "b", "c", "d"});
+  WeightSolveOptions o;
+  o.fps = 60;
+  o.smoothing_hz = 8;
+  const MatrixXd nearby = solve_shape_weights(B, D, o, rel);
+  o.smoothing_hz = 5.66;
+  const MatrixXd cold = solve_shape_weights(B, D, o, rel);
+  const MatrixXd warm = solve_shape_weights(B, D, o, rel, nullptr, &nearby);
+  EXPECT_LT((warm - cold).lpNorm<Eigen::Infinity>(), 1e-8);
+  const MatrixXd wrong = nearby.leftCols(K - 1);
+  EXPECT_THROW(solve_shape_weights(B, D, o, rel, nullptr, &wrong), InputError);
+  o.smoothing_hz = 0;
+  EXPECT_EQ(solve_shape_weights(B, D, o, rel, nullptr, &nearby), solve_shape_weights(B, D, o, rel));
+}
+
 }  // namespace
 }  // namespace fg
