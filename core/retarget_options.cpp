@@ -46,8 +46,8 @@ std::vector<RetargetOption> make_table() {
       "spacetime smoothing: cutoff frequency (Hz) of a second-difference penalty over the whole "
       "shot, solved as one bounded problem (0: frame by frame); -1 (auto): for a marker-only "
       "source the cutoff that best predicts the markers of frames held out of the solve (0, or "
-      "16 down to 2 Hz; the least smoothing within one standard error of the best), for a "
-      "full-mesh source 0"),
+      "16 down to 2 Hz below a quarter of the frame rate; the least smoothing within one "
+      "standard error of the best), for a full-mesh source 0"),
     option<&O::robust_smoothing>("robust_smoothing", Solve, {},
       "spacetime smoothing offline: Huber's penalty on the second differences, scaled by the "
       "marker noise, so events the noise cannot explain (a blink's onset) are not flattened"),

@@ -2,10 +2,11 @@
 // for every candidate cutoff (0, frame by frame, first) the even frames are solved alone (a shot
 // at half the frame rate, at that cutoff) and each odd frame's markers are predicted from the
 // weights halfway between its neighbours, then the same with odd and even swapped; the squared
-// error at the predicted markers scores the candidate. A held-out frame shares no noise with the
-// frames solved: neither the markers' own nor what a noisy head-motion fit or neutral adds to
-// every marker of a frame alike, which leave-markers-out folds would see in the held-out markers
-// too (on the ICT capture at 0.5 mm they preferred no smoothing, where the truth wants 4–6 Hz).
+// error at the predicted markers scores the candidate. A held-out frame shares no per-frame noise
+// with the frames solved, not even what a noisy head-motion fit adds to every marker of a frame
+// alike, which held-out markers of the same frame would share (leave-markers-out folds, tried
+// first, preferred no smoothing on the ICT capture at 0.5 mm, where the truth wants 4–6 Hz).
+// Each candidate's solves start from the one before.
 // The candidates run from less smoothing to more and stop once two in a row are worse than the
 // best (more smoothing past its best only flattens more). The least smoothing whose error is
 // within one standard error of the best wins (the one-standard-error rule of cross-validation):
