@@ -162,6 +162,7 @@ void ValueTraits<fg::Weights>::hash(Hasher& h, const fg::Weights& w) {
   hash_strings(h, w.shape_names);
   h.array(w.frame_numbers);
   hash_matrix(h, w.W);
+  h.f64(w.smoothing_hz);  // Shell Sculpt and the final solve smooth at it
 }
 std::size_t ValueTraits<fg::Weights>::byte_size(const fg::Weights& w) {
   return strings_bytes(w.shape_names) + w.frame_numbers.size() * sizeof(int) + matrix_bytes(w.W);
