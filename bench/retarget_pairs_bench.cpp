@@ -42,6 +42,7 @@ RetargetOptions base_options() {
   o.strategy = fg::SupplementalStrategy::None;
   o.residuals = fg::ResidualMode::Markers;
   o.mirror_shapes = false;
+  o.choose_stabilisation = false;  // the base is the rigid head's
   return o;
 }
 
@@ -78,6 +79,8 @@ const std::vector<Variant>& variants() {
        true},
       {"mocap default, expr. stab.", true,
        [](RetargetOptions& o) { o.expression_stabilisation = true; }, true},
+      {"mocap default, rigid head", true,
+       [](RetargetOptions& o) { o.choose_stabilisation = false; }, true},
       {"mocap greedy unvalidated", true,
        [](RetargetOptions& o) {
          o.strategy = SupplementalStrategy::Greedy;
@@ -132,6 +135,7 @@ struct Row {
   size_t added = 0;
   std::string mirrors;    // the mirror images kept, by name (and their error against the truth)
   std::string per_frame;  // with --per-frame: frame, held-out base/final, true base/final
+  std::string chosen;     // the head stabilisation kept, where the defaults chose one
 };
 
 Row run(const fg::RetargetCase& c, RetargetOptions o, const fg::testing::IctPair& p, bool mocap,
@@ -147,6 +151,7 @@ Row run(const fg::RetargetCase& c, RetargetOptions o, const fg::testing::IctPair
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   row.rms = mean_surface(r);
   row.added = r.added.size();
+  if (r.choice) row.chosen = r.choice->chosen_name();
   for (const fg::AddedShape& a : r.added)
     if (!a.mirror_of.empty()) {
       row.mirrors += " " + a.name;
@@ -231,6 +236,8 @@ int main(int argc, char** argv) {
                   row.worse, row.added, row.rho, row.ms, row.held_out_final,
                   row.held_out_final / row.held_out_base);
       if (!row.mirrors.empty()) std::printf("%-8s   mirror images:%s\n", "", row.mirrors.c_str());
+      if (!row.chosen.empty())
+        std::printf("%-8s   head stabilisation: %s\n", "", row.chosen.c_str());
       std::fputs(row.per_frame.c_str(), stdout);
     }
     int oracle_worse = 0;

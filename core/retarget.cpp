@@ -62,6 +62,7 @@ RetargetOptions paper_options() {
   o.min_excursion_fraction = 0;
   o.mirror_shapes = false;
   o.validate_shapes = false;
+  o.choose_stabilisation = false;
   return o;
 }
 
@@ -80,7 +81,10 @@ SupplementalStrategy resolve_strategy(SupplementalStrategy strategy, ResidualMod
                                           : SupplementalStrategy::None;
 }
 
-RetargetResult retarget(const RetargetCase& c, const RetargetOptions& options) {
+namespace {
+
+// The method once, with the head stabilisation `options` ask for.
+RetargetResult retarget_once(const RetargetCase& c, const RetargetOptions& options) {
   RetargetOptions o = options;
   o.residuals = resolve_residual_mode(o.residuals, c.source.kind, c.source_neutral.has_value(),
                                       c.source.points_per_frame(), c.target.num_vertices());
@@ -152,6 +156,46 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& options) {
                          res.shape_regions, weight_solve_options(o, m));
   timer.lap("report");
   return res;
+}
+
+}  // namespace
+
+bool chooses_stabilisation(const RetargetOptions& options, Animation::Kind kind) {
+  return options.choose_stabilisation && !options.expression_stabilisation &&
+         !options.stable_markers.empty() && kind == Animation::Kind::MarkersOnly;
+}
+
+CandidateChoice choose_by_held_out_error(const RetargetResult& first, std::string first_name,
+                                         const RetargetResult& alternative,
+                                         std::string alternative_name) {
+  if (first.frames.size() != alternative.frames.size())
+    throw InputError("choosing between retargets: '" + first_name + "' has " +
+                     std::to_string(first.frames.size()) + " frames, '" + alternative_name + "' " +
+                     std::to_string(alternative.frames.size()));
+  CandidateChoice choice;
+  choice.held_out = {
+      {std::move(first_name), summarize(first, ErrorKind::HeldOutFinal).mean},
+      {std::move(alternative_name), summarize(alternative, ErrorKind::HeldOutFinal).mean}};
+  choice.chosen = choice.held_out[1].second < choice.held_out[0].second ? 1 : 0;
+  return choice;
+}
+
+RetargetResult retarget(const RetargetCase& c, const RetargetOptions& options) {
+  if (!chooses_stabilisation(options, c.source.kind)) return retarget_once(c, options);
+  RetargetOptions expression = options;
+  expression.expression_stabilisation = true;
+  RetargetResult rigid = retarget_once(c, options);
+  RetargetResult aware = retarget_once(c, expression);
+  const CandidateChoice choice = choose_by_held_out_error(rigid, "rigid", aware, "expression");
+  RetargetResult& kept = choice.chosen == 0 ? rigid : aware;
+  // Both runs' stages, each under its candidate's name: the choice cost them both.
+  std::vector<std::pair<std::string, double>> timings;
+  for (const auto* run : {&rigid, &aware})
+    for (const auto& [stage, ms] : run->timings_ms)
+      timings.emplace_back((run == &rigid ? "rigid " : "expression ") + stage, ms);
+  kept.timings_ms = std::move(timings);
+  kept.choice = choice;
+  return std::move(kept);
 }
 
 ErrorSummary summarize(const RetargetResult& result, ErrorKind kind,

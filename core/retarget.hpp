@@ -153,6 +153,12 @@ struct RetargetOptions {
   // whose targets lack 20 shapes, it ranged from 3% better to 6% worse (worse where jawOpen is
   // missing: the stand-in expression moves the stable markers wrongly).
   bool expression_stabilisation = false;
+  // Marker-only sources with stable markers and expression_stabilisation off: retarget the shot
+  // both ways (rigid and expression-aware head stabilisation) and keep the one with the lower mean
+  // error at markers held out of the solve (choose_by_held_out_error). Which is better depends on
+  // the target: on held-out ICT pairs this evidence picked the one nearer the truth on 9 of 10,
+  // and the one wrong pick cost 1.2% (README, Accuracy). Costs a second retarget.
+  bool choose_stabilisation = true;
 };
 
 struct AddedShape {
@@ -179,6 +185,13 @@ struct FrameReport {
   std::vector<std::pair<std::string, double>> held_out_final_regions;
 };
 
+// Two retargets of one shot judged by held-out markers (choose_by_held_out_error).
+struct CandidateChoice {
+  std::vector<std::pair<std::string, double>> held_out;  // per candidate: name, mean held-out RMS
+  int chosen = 0;                                        // index into held_out
+  const std::string& chosen_name() const { return held_out[static_cast<size_t>(chosen)].first; }
+};
+
 struct RetargetResult {
   TpsWarp warp;     // target neutral → source neutral
   Rig target;       // the target rig with the supplemental shapes appended
@@ -192,6 +205,8 @@ struct RetargetResult {
   std::vector<FrameReport> frames;  // #F
   bool has_truth = false;
   std::vector<std::pair<std::string, double>> timings_ms;  // stage name → wall milliseconds
+  // When two retargets of the shot were made and this one kept (choose_stabilisation).
+  std::optional<CandidateChoice> choice;
 
   // The retargeted target frame f (#V×3) with the final (or base) weights.
   Positions target_frame(int f, bool final_weights = true) const;
@@ -211,6 +226,19 @@ ResidualMode resolve_residual_mode(ResidualMode mode, Animation::Kind source_kin
 // SupplementalStrategy::Auto made concrete for the (resolved) residual mode: PerFrame for Dense,
 // None for Markers. Other strategies are returned as they are.
 SupplementalStrategy resolve_strategy(SupplementalStrategy strategy, ResidualMode residuals);
+
+// Whether retarget() makes two retargets of a source of `kind` with `options` and keeps one
+// (RetargetOptions::choose_stabilisation): a marker-only source with stable markers, choosing on,
+// and expression stabilisation not asked for outright.
+bool chooses_stabilisation(const RetargetOptions& options, Animation::Kind kind);
+
+// Of two retargets of one shot, the one with the lower mean RMS at the markers held out of the
+// solve (FrameReport::held_out_final), the only evidence a capture without truth gives; a tie
+// keeps `first`. Each candidate is named in the choice. Throws InputError when the two do not
+// cover the same frames.
+CandidateChoice choose_by_held_out_error(const RetargetResult& first, std::string first_name,
+                                         const RetargetResult& alternative,
+                                         std::string alternative_name);
 
 // Runs the method on `c`. Throws InputError naming the option or case part on bad input (e.g.
 // dense residuals without a full-mesh source, stable markers that do not exist), SolveError on a

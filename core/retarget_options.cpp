@@ -95,6 +95,11 @@ std::vector<RetargetOption> make_table() {
       "dense: greedy's re-solves fit the whole surface (match NNLS Solve fit = dense)"),
     option<&O::shape_prefix>("shape_prefix", Sculpt, {},
       "new shapes are named PREFIX_REGION_fNNNN"),
+
+    option<&O::choose_stabilisation>("choose_stabilisation", Choose, {},
+      "keep the retarget with the lower mean held-out marker error: for mocap with "
+      "stable_markers, of rigid and expression-aware head stabilisation (off: rigid, or "
+      "expression_stabilisation's; Choose Retarget: off keeps the first)"),
   };
   // clang-format on
 }

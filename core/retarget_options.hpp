@@ -14,8 +14,9 @@
 namespace fg {
 
 // The stage of core/retarget_stages.hpp (one node each) that reads an option. The solve's options
-// are also read by Shell Sculpt, whose greedy strategy re-solves.
-enum class RetargetStage { Match, Compare, Solve, Sculpt };
+// are also read by Shell Sculpt, whose greedy strategy re-solves. Choose: between two whole
+// retargets (choose_by_held_out_error; the Choose Retarget node).
+enum class RetargetStage { Match, Compare, Solve, Sculpt, Choose };
 
 using RetargetOption = OptionDescriptor<RetargetOptions, RetargetStage>;
 

@@ -712,10 +712,9 @@ SourceMarkers source_markers(const Animation& anim, const Mesh* source_neutral,
       if (found < 0) throw InputError("stable_markers: no marker is named '" + name + "'");
       stable.push_back(found);
     }
-    if (o.expression_stabilisation) {  // match_proportions fits the head again from these
-      out.captured = out.frames;
-      out.stable = stable;
-    }
+    out.stable = stable;
+    if (o.expression_stabilisation)
+      out.captured = out.frames;  // match_proportions refits from these
     out.frames = remove_rigid_motion(out.frames, out.neutral, stable, {}, out.dropped);
   }
   return out;
@@ -735,6 +734,19 @@ Eigen::MatrixXd warped_marker_deltas(const Rig& target, const ProportionMatch& m
     B.col(k) = Eigen::Map<const Eigen::VectorXd>(twin.data(), twin.size());
   }
   return B;
+}
+
+// The match's frames with the head motion removed again, the target's expression taken into
+// account (stabilise_with_expression from the captured frames, with the warped target's marker
+// deltas and a per-frame solve).
+void stabilise_frames_with_expression(ProportionMatch& m, const Rig& target) {
+  SourceMarkers& p = m.source_points;
+  p.frames =
+      stabilise_with_expression(
+          p.captured, p.neutral, p.stable, p.dropped, warped_marker_deltas(target, m),
+          resolve_shape_relations(target.description, target.shape_names), WeightSolveOptions{})
+          .frames;
+  m.D = marker_delta_columns(p.frames, p.neutral);
 }
 
 }  // namespace
@@ -763,15 +775,24 @@ ProportionMatch match_proportions(const Rig& target, const MarkerSet& markers,
                    tps_options);
   m.swapped = fit_swapped_tps(m.warp);
   m.vertex_regions = target_vertex_regions(target, markers, m.regions);
-  if (!m.source_points.stable.empty() && source_options.expression_stabilisation) {
-    m.source_points.frames =
-        stabilise_with_expression(
-            m.source_points.captured, m.source_points.neutral, m.source_points.stable,
-            m.source_points.dropped, warped_marker_deltas(target, m),
-            resolve_shape_relations(target.description, target.shape_names), WeightSolveOptions{})
-            .frames;
-    m.D = marker_delta_columns(m.source_points.frames, m.source_points.neutral);
-  }
+  if (!m.source_points.captured.empty()) stabilise_frames_with_expression(m, target);
+  return m;
+}
+
+bool can_stabilise_with_expression(const ProportionMatch& match) {
+  return !match.source_points.stable.empty() && match.source_points.captured.empty();
+}
+
+ProportionMatch stabilise_match_with_expression(const ProportionMatch& rigid, const Rig& target) {
+  if (!can_stabilise_with_expression(rigid)) return rigid;
+  SourceMarkerOptions o;
+  o.neutral_markers = rigid.source_points.neutral;  // as the match took it, whichever way
+  for (int i : rigid.source_points.stable)
+    o.stable_markers.push_back(rigid.markers.markers[static_cast<size_t>(i)].name);
+  o.expression_stabilisation = true;
+  ProportionMatch m = rigid;
+  m.source_points = source_markers(*rigid.source, nullptr, rigid.markers, o);
+  stabilise_frames_with_expression(m, target);
   return m;
 }
 

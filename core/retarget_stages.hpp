@@ -52,8 +52,8 @@ struct SourceMarkers {
   // (indices into the marker set, increasing) without data there, which every solve leaves out
   // of that frame. Empty when every marker has data in every frame.
   std::vector<std::vector<int>> dropped;
-  // Marker captures with stable markers and expression_stabilisation: the frames as captured
-  // (#F, head motion in) and the stable markers' indices; `frames` has the head motion removed.
+  // Marker captures with stable markers: their indices; with expression_stabilisation too, the
+  // frames as captured (#F, head motion in). `frames` has the head motion removed.
   std::vector<Positions> captured;
   std::vector<int> stable;
 };
@@ -91,6 +91,15 @@ ProportionMatch match_proportions(const Rig& target, const MarkerSet& markers,
                                   std::optional<Mesh> source_neutral,
                                   const SourceMarkerOptions& source_options,
                                   const TpsOptions& tps_options);
+
+// Whether `match` is of a marker capture with stable markers whose head motion was removed
+// rigidly (so that stabilise_match_with_expression changes it).
+bool can_stabilise_with_expression(const ProportionMatch& match);
+
+// `rigid` (a match_proportions result) as match_proportions makes it with expression_stabilisation
+// on, bit for bit, from the same `target`; `rigid` itself where can_stabilise_with_expression is
+// false. The Stabilise Head node, so that one TPS Match can feed both candidates of a choice.
+ProportionMatch stabilise_match_with_expression(const ProportionMatch& rigid, const Rig& target);
 
 // ResidualMode::Auto made concrete for the match's source (core/retarget.hpp).
 ResidualMode resolve_residual_mode(const ProportionMatch& match, const Rig& target,

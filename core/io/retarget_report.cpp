@@ -70,6 +70,12 @@ std::string retarget_report_json(const RetargetResult& r, const RetargetOptions&
     summary["surface_rms_final"] = summary_json(summarize(r, ErrorKind::SurfaceFinal));
   }
   j["summary"] = summary;
+  if (r.choice) {
+    json candidates = json::array();
+    for (const auto& [name, held_out] : r.choice->held_out)
+      candidates.push_back({{"name", name}, {"held_out_marker_rms_final", held_out}});
+    j["choice"] = {{"candidates", candidates}, {"chosen", r.choice->chosen_name()}};
+  }
 
   json regions = json::array();
   for (const RegionExpressionSpace& s : r.spaces) {
@@ -172,6 +178,15 @@ std::string retarget_summary_table(const RetargetResult& r) {
   }
   if (r.added.size() > 8) out += ", ...";
   out += "\n";
+  if (r.choice) {  // the kept one first, then what it was chosen over
+    out += "kept " + r.choice->chosen_name() + " (held-out mean";
+    for (size_t i = 0; i < r.choice->held_out.size(); ++i) {
+      std::snprintf(buf, sizeof buf, "%s %.6g %s", i ? "," : "", r.choice->held_out[i].second,
+                    r.choice->held_out[i].first.c_str());
+      out += buf;
+    }
+    out += ")\n";
+  }
   return out;
 }
 

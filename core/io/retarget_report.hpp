@@ -19,9 +19,10 @@ struct RetargetCosts {
 };
 
 // The error report as JSON text: options, summary (marker RMS and, with truth, surface RMS —
-// mean and worst frame — before and after), per region the PCA figures and problematic frames
-// with the axes that flagged them, the added shapes, per-frame errors and timings_ms: `costs`'
-// when given (then output_bytes too), else the result's own stage timings.
+// mean and worst frame — before and after), the choice between two retargets if one was made
+// (candidates with their mean held-out marker RMS, and the one kept), per region the PCA figures
+// and problematic frames with the axes that flagged them, the added shapes, per-frame errors and
+// timings_ms: `costs`' when given (then output_bytes too), else the result's own stage timings.
 std::string retarget_report_json(const RetargetResult& result, const RetargetOptions& options,
                                  const RetargetCosts* costs = nullptr);
 

@@ -21,6 +21,7 @@ RetargetOptions base_options() {
   o.strategy = SupplementalStrategy::None;
   o.residuals = ResidualMode::Markers;
   o.mirror_shapes = false;
+  o.choose_stabilisation = false;  // the base is the rigid head's
   return o;
 }
 

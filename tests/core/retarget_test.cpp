@@ -17,7 +17,9 @@
 #include "core/error.hpp"
 #include "core/io/mocap.hpp"
 #include "core/io/retarget_report.hpp"
+#include "core/retarget_stages.hpp"
 #include "core/rigid_fit.hpp"
+#include "tests/support/marker_capture.hpp"
 #include "tests/support/retarget_expectations.hpp"
 #include "tests/support/synthetic_retarget_case.hpp"
 #include "tests/support/temp_folder.hpp"
@@ -248,30 +250,8 @@ TEST_F(RetargetSynthetic, DifferentSourceTopologyUsesClosestPoints) {
 // The sample's performance seen by a mocap system: markers only, with rigid head motion; the
 // options give its neutral (the source neutral at the markers) and stable markers.
 RetargetCase marker_capture(const testing::SyntheticRetargetCase& sample, RetargetOptions& o) {
-  RetargetCase mocap = sample.c;
-  mocap.source_neutral.reset();
-  mocap.source.kind = Animation::Kind::MarkersOnly;
-  const std::vector<int> rows = sample.c.markers.source_vertices();
-  for (const Marker& m : mocap.markers.markers) mocap.source.marker_names.push_back(m.name);
-  for (auto& m : mocap.markers.markers) {
-    m.source_marker = m.name;
-    m.source_vertex = -1;
-  }
-  for (size_t f = 0; f < mocap.source.frames.size(); ++f) {
-    Positions P(static_cast<Eigen::Index>(rows.size()), 3);
-    for (size_t i = 0; i < rows.size(); ++i)
-      P.row(static_cast<Eigen::Index>(i)) = sample.c.source.frames[f].row(rows[i]);
-    RigidTransform head;
-    head.rotation = Eigen::AngleAxisd(0.2 * std::sin(0.3 * static_cast<double>(f)),
-                                      Eigen::Vector3d(0.3, 1, 0.1).normalized())
-                        .toRotationMatrix();
-    head.translation << 0.1 * static_cast<double>(f) / 40, -0.05,
-        0.02 * std::cos(static_cast<double>(f));
-    mocap.source.frames[f] = head.apply(P);
-  }
-  Positions neutral(static_cast<Eigen::Index>(rows.size()), 3);
-  for (size_t i = 0; i < rows.size(); ++i)
-    neutral.row(static_cast<Eigen::Index>(i)) = sample.c.source_neutral->V.row(rows[i]);
+  Positions neutral;
+  RetargetCase mocap = testing::marker_capture(sample.c, &neutral);
   o.neutral_markers = neutral;
   // The grid's corners barely move in any expression.
   o.stable_markers = {"m0_0", "m24_0", "m0_24", "m24_24", "m12_0", "m0_12", "m24_12"};
@@ -300,6 +280,74 @@ TEST_F(RetargetSynthetic, MarkerOnlySourceRemovesHeadMotion) {
   o.residuals = ResidualMode::Markers;
   o.stable_markers = {"nose_tip"};
   EXPECT_INPUT_ERROR(retarget(mocap, o), "stable_markers", "nose_tip");
+}
+
+// A marker capture with stable markers is retargeted with rigid and with expression-aware head
+// stabilisation, and the one whose held-out markers are fitted better is kept: the very result of
+// asking for it outright, named in the report. A mesh source, or no stable markers: one retarget.
+TEST_F(RetargetSynthetic, MarkerCaptureKeepsTheStabilisationWithTheLowerHeldOutError) {
+  RetargetOptions o;
+  const RetargetCase mocap = marker_capture(*sample_, o);
+  const RetargetResult chosen = retarget(mocap, o);
+  ASSERT_TRUE(chosen.choice.has_value());
+  ASSERT_EQ(chosen.choice->held_out.size(), 2u);
+  EXPECT_EQ(chosen.choice->held_out[0].first, "rigid");
+  EXPECT_EQ(chosen.choice->held_out[1].first, "expression");
+
+  RetargetOptions rigid = o;
+  rigid.choose_stabilisation = false;
+  RetargetOptions aware = rigid;
+  aware.expression_stabilisation = true;
+  const RetargetResult r = retarget(mocap, rigid);
+  const RetargetResult e = retarget(mocap, aware);
+  EXPECT_FALSE(r.choice.has_value());
+  EXPECT_FALSE(e.choice.has_value());
+  const double held_out_rigid = summarize(r, ErrorKind::HeldOutFinal).mean;
+  const double held_out_aware = summarize(e, ErrorKind::HeldOutFinal).mean;
+  EXPECT_EQ(chosen.choice->held_out[0].second, held_out_rigid);
+  EXPECT_EQ(chosen.choice->held_out[1].second, held_out_aware);
+  EXPECT_NE(r.weights.W, e.weights.W);  // there is a choice to make
+  const bool aware_kept = held_out_aware < held_out_rigid;
+  EXPECT_EQ(chosen.choice->chosen_name(), aware_kept ? "expression" : "rigid");
+  EXPECT_EQ(chosen.weights.W, (aware_kept ? e : r).weights.W);
+  EXPECT_EQ(chosen.target.shape_names, (aware_kept ? e : r).target.shape_names);
+
+  const auto report = nlohmann::json::parse(retarget_report_json(chosen, o));
+  EXPECT_EQ(report["choice"]["chosen"], chosen.choice->chosen_name());
+  ASSERT_EQ(report["choice"]["candidates"].size(), 2u);
+  EXPECT_EQ(report["choice"]["candidates"][1]["held_out_marker_rms_final"], held_out_aware);
+  EXPECT_NE(retarget_summary_table(chosen).find("kept " + chosen.choice->chosen_name()),
+            std::string::npos);
+  EXPECT_FALSE(retarget(sample_->c).choice.has_value());
+
+  o.stable_markers.clear();
+  EXPECT_FALSE(retarget(mocap, o).choice.has_value());
+}
+
+// Stabilise Head's stage: the rigid match stabilised again with the target's expression is the
+// match made with expression stabilisation, bit for bit; a match already stabilised so, or one
+// without stable markers, is left as it is.
+TEST_F(RetargetSynthetic, ExpressionStabilisationAfterTheMatchIsTheMatchMadeWithIt) {
+  RetargetOptions o;
+  const RetargetCase mocap = marker_capture(*sample_, o);
+  const std::shared_ptr<const Animation> source(std::shared_ptr<const void>(), &mocap.source);
+  auto match = [&](const RetargetOptions& with) {
+    return match_proportions(mocap.target, mocap.markers, source, std::nullopt,
+                             source_marker_options(with), with.tps);
+  };
+  const ProportionMatch rigid = match(o);
+  ASSERT_TRUE(can_stabilise_with_expression(rigid));
+  RetargetOptions aware = o;
+  aware.expression_stabilisation = true;
+  const ProportionMatch expected = match(aware);
+  EXPECT_FALSE(can_stabilise_with_expression(expected));
+  const ProportionMatch after = stabilise_match_with_expression(rigid, mocap.target);
+  EXPECT_EQ(after.D, expected.D);
+  EXPECT_NE(after.D, rigid.D);
+  EXPECT_EQ(stabilise_match_with_expression(expected, mocap.target).D, expected.D);
+  RetargetOptions still = o;
+  still.stable_markers.clear();
+  EXPECT_FALSE(can_stabilise_with_expression(match(still)));
 }
 
 // Two markers (one of them stable) occluded for 20 frames, longer than the reader's max_gap:
