@@ -18,6 +18,8 @@ inline constexpr const char* kNnlsSolve = "NNLS Solve";
 inline constexpr const char* kShellSculpt = "Shell Sculpt";
 inline constexpr const char* kApplyWeights = "Apply Weights";
 inline constexpr const char* kErrorReport = "Error Report";
+inline constexpr const char* kStabiliseHead = "Stabilise Head";
+inline constexpr const char* kChooseRetarget = "Choose Retarget";
 inline constexpr const char* kSubdivide = "Subdivide";
 inline constexpr const char* kExport = "Export";
 

@@ -348,6 +348,80 @@ class ErrorReport final : public graph::Node {
   }
 };
 
+// A second head stabilisation of TPS Match's marker capture, aware of the target's expression, so
+// that one match feeds both candidates of Choose Retarget.
+class StabiliseHead final : public graph::Node {
+ public:
+  StabiliseHead() {
+    add_input<ProportionMatch>(port::warp, "from TPS Match (stable_markers set)");
+    add_input<Rig>(port::target, "the target rig (TPS Match.target)");
+    add_output<ProportionMatch>(port::warp,
+                                "the same match, the head fitted onto the target's expression "
+                                "(as it came where there is nothing to refit)");
+  }
+  void compute(ComputeContext& ctx) const override {
+    const ProportionMatch& rigid = ctx.input_as<ProportionMatch>(port::warp);
+    if (!can_stabilise_with_expression(rigid))
+      return ctx.set_output(port::warp, ctx.input(port::warp));
+    ctx.output(port::warp, stabilise_match_with_expression(rigid, ctx.input_as<Rig>(port::target)));
+  }
+};
+
+// Of two retargets of one shot, passes on the one whose markers held out of the solve are fitted
+// better (choose_by_held_out_error): rig, weights and report as they came, the report naming the
+// choice. Each candidate is the Error Report of a branch and the rig and weights that report saw.
+class ChooseRetarget final : public graph::Node {
+ public:
+  ChooseRetarget() {
+    declare_candidate("", "");
+    declare_candidate(kAlternative, " of the alternative (unwired: the first is passed on)");
+    add_output<RetargetReport>(port::report, "the kept retarget's report, naming the choice");
+    add_output<Rig>(port::target, "the kept retarget's final target rig");
+    add_output<Weights>(port::weights, "the kept retarget's final weights");
+    add_output<Weights>(port::base_weights, "the kept retarget's base weights");
+    for (ParamSpec& spec : option_params({RetargetStage::Choose})) add_param(std::move(spec));
+    add_param(ParamSpec::text("name", "first").describe("the first retarget's name in the report"));
+    add_param(ParamSpec::text("alternative_name", "alternative")
+                  .describe("the alternative's name in the report"));
+  }
+  void compute(ComputeContext& ctx) const override {
+    const RetargetReport& first = ctx.input_as<RetargetReport>(port::report);
+    const std::string alternative_report = std::string(kAlternative) + port::report;
+    std::string prefix;
+    RetargetReport kept = first;
+    if (ctx.has_input(alternative_report) &&
+        read_options(ctx, {RetargetStage::Choose}).choose_stabilisation) {
+      const RetargetReport& alternative = ctx.input_as<RetargetReport>(alternative_report);
+      CandidateChoice choice;
+      try {
+        choice = choose_by_held_out_error(first.result, ctx.param_as<std::string>("name"),
+                                          alternative.result,
+                                          ctx.param_as<std::string>("alternative_name"));
+      } catch (const InputError& e) {
+        throw graph::PortError(alternative_report, e.what());
+      }
+      if (choice.chosen == 1) {
+        kept = alternative;
+        prefix = kAlternative;
+      }
+      kept.result.choice = std::move(choice);
+    }
+    ctx.output(port::report, std::move(kept));
+    for (const char* port : {port::target, port::weights, port::base_weights})
+      ctx.set_output(port, ctx.input(prefix + port));
+  }
+
+ private:
+  static constexpr const char* kAlternative = "alternative_";
+  void declare_candidate(const std::string& prefix, const std::string& of) {
+    add_input<RetargetReport>(prefix + port::report, "Error Report" + of).optional = !of.empty();
+    add_input<Rig>(prefix + port::target, "the final target rig that report saw" + of).optional =
+        !of.empty();
+    add_input<Weights>(prefix + port::weights, "its final weights" + of).optional = !of.empty();
+    add_input<Weights>(prefix + port::base_weights, "its base weights" + of).optional = !of.empty();
+  }
+};
+
 }  // namespace
 
 void register_retarget_nodes(graph::Registry& registry) {
@@ -369,6 +443,16 @@ void register_retarget_nodes(graph::Registry& registry) {
        "by a linear shell, become new named shapes on the target rig."});
   registry.register_node<ApplyWeights>(
       {kApplyWeights, "Retarget", 1, "Poses a rig with weights: one target frame per row."});
+  registry.register_node<StabiliseHead>(
+      {kStabiliseHead, "Retarget", 1,
+       "Mocap with stable markers: removes the head motion again, fitting the stable markers onto "
+       "where the target's expression puts them (an eye corner moves in a blink), re-solving in "
+       "turn; TPS Match's expression_stabilisation does the same inside the match."});
+  registry.register_node<ChooseRetarget>(
+      {kChooseRetarget, "Retarget", 1,
+       "Of two retargets of one shot (the mocap preset: rigid and expression-aware head "
+       "stabilisation), keeps the one with the lower mean marker error at markers held out of the "
+       "solve, the only evidence a capture without truth gives."});
   registry.register_node<ErrorReport>(
       {kErrorReport, "Retarget", 1,
        "Marker error before (base weights) and after (final weights) per frame, and the "

@@ -25,10 +25,12 @@ TEST(OptionParams, EveryRetargetOptionIsANodeParameterWithTheStructsDefault) {
   const auto solve = testing::face_registry().create(nodes::kNnlsSolve);
   const auto compare = testing::face_registry().create(nodes::kPcaCompare);
   const auto match = testing::face_registry().create(nodes::kTpsMatch);
+  const auto choose = testing::face_registry().create(nodes::kChooseRetarget);
   for (const RetargetOption& d : retarget_option_table()) {
     const graph::Node& node = d.group == RetargetStage::Match     ? *match
                               : d.group == RetargetStage::Compare ? *compare
                               : d.group == RetargetStage::Solve   ? *solve
+                              : d.group == RetargetStage::Choose  ? *choose
                                                                   : *sculpt;
     const graph::ParamSpec* spec = find_spec(node, d.name);
     ASSERT_NE(spec, nullptr) << d.name;

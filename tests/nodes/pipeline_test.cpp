@@ -19,7 +19,9 @@
 #include "core/retarget_stages.hpp"
 #include "core/rig_description.hpp"
 #include "nodes/face_values.hpp"
+#include "nodes/option_params.hpp"
 #include "tests/support/gltf_validator.hpp"
+#include "tests/support/marker_capture.hpp"
 #include "tests/support/sample_graph.hpp"
 
 namespace fg {
@@ -70,6 +72,59 @@ TEST(NodesPipeline, GraphReproducesCoreRetarget) {
   }
   EXPECT_TRUE(report.result.has_truth);
   EXPECT_EQ(report.result.added.size(), expected.added.size());
+}
+
+// The sample as a marker capture with head motion (case folder `dir`), and markers on the nose
+// bridge, eye corners and temples to take the head motion out by.
+const char* const kSampleStableMarkers =
+    "nose_bridge,eye_corner_inner_L,eye_corner_inner_R,temple_L,temple_R,forehead_center";
+fs::path write_sample_capture(const fs::path& dir) {
+  write_case(dir, testing::marker_capture(read_case(sample_root() / "out" / "sample")));
+  return dir;
+}
+
+// The mocap preset: one TPS Match feeding a rigid and an expression-aware branch, Choose Retarget
+// keeping the one core's retarget() keeps, bit for bit, and naming it.
+TEST(NodesPipeline, MocapPresetReproducesCoreRetargetsChoice) {
+  const fs::path dir = write_sample_capture(sample_root() / "out" / "capture");
+  const std::unique_ptr<graph::Graph> preset = load_sample_preset("mocap_retarget.json");
+  graph::Graph& g = *preset;
+  graph::Cache cache;
+  graph::Evaluator evaluator(g, cache);
+  g.set_exposed("source_animation", (dir / "source" / "markers.csv").string());
+  g.set_exposed("target_rig", (dir / "target").string());
+  g.set_exposed("markers", (dir / "markers.json").string());
+  g.set_exposed("regions", (dir / "regions.json").string());
+  g.set_exposed("truth", (dir / "truth").string());
+  g.set_exposed("stable_markers", std::string(kSampleStableMarkers));
+  auto get = [&](const std::string& plug) {
+    const graph::EvalResult r = evaluator.evaluate(g.plug(plug));
+    EXPECT_TRUE(r.ok()) << r.error;
+    return r.value;
+  };
+  const auto report = get("Choose.report");
+  const auto weights = get("Choose.weights");
+  const auto& chosen = *graph::value_if<nodes::RetargetReport>(*report);
+
+  RetargetOptions o;
+  o.stable_markers = std::get<std::vector<std::string>>(
+      nodes::to_option_value(std::string(kSampleStableMarkers), OptionKind::Names));
+  const RetargetResult expected = retarget(read_case(dir), o);
+  ASSERT_TRUE(expected.choice.has_value());
+  ASSERT_TRUE(chosen.result.choice.has_value());
+  EXPECT_EQ(chosen.result.choice->held_out, expected.choice->held_out);
+  EXPECT_EQ(chosen.result.choice->chosen_name(), expected.choice->chosen_name());
+  EXPECT_EQ(graph::value_if<Weights>(*weights)->W, expected.weights.W);
+  // The kept branch's own values pass through untouched.
+  const std::string branch = expected.choice->chosen == 1 ? "Expression" : "";
+  EXPECT_EQ(weights.get(), get(branch + "FinalSolve.weights").get());
+
+  // Without stable markers there is nothing to choose: both branches are the same retarget.
+  g.set_exposed("stable_markers", std::string());
+  const auto& same = *graph::value_if<nodes::RetargetReport>(*get("Choose.report"));
+  ASSERT_TRUE(same.result.choice.has_value());
+  EXPECT_EQ(same.result.choice->held_out[0].second, same.result.choice->held_out[1].second);
+  EXPECT_EQ(same.result.choice->chosen, 0);
 }
 
 TEST(NodesPipeline, DenseGraphReproducesCoreRetarget) {
