@@ -11,10 +11,13 @@ target_link_libraries(facegraph_runner PUBLIC facegraph_nodes facegraph_graph fa
 file(GLOB FACEGRAPH_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 list(REMOVE_ITEM FACEGRAPH_CLI_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/graph_runner.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/path_policy.cpp")
-# The supplemental preset compiled in for `facegraph retarget` (re-generated when the preset changes).
-set(_preset "${PROJECT_SOURCE_DIR}/samples/supplemental_retarget.json")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_preset}")
-file(READ "${_preset}" FACEGRAPH_SUPPLEMENTAL_PRESET)
+# The presets compiled in for `facegraph retarget` (re-generated when a preset changes).
+foreach(_name supplemental mocap)
+  set(_preset "${PROJECT_SOURCE_DIR}/samples/${_name}_retarget.json")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_preset}")
+  string(TOUPPER "${_name}" _upper)
+  file(READ "${_preset}" FACEGRAPH_${_upper}_PRESET)
+endforeach()
 configure_file(embedded_presets.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/embedded_presets.cpp" @ONLY)
 add_executable(facegraph ${FACEGRAPH_CLI_SOURCES} "${CMAKE_CURRENT_BINARY_DIR}/embedded_presets.cpp")
 target_link_libraries(facegraph PRIVATE facegraph_runner facegraph_core facegraph_io facegraph_samples

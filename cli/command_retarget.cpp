@@ -1,5 +1,6 @@
 // `facegraph retarget CASE_DIR --out DIR [options]`: the shortcut for the supplemental preset
-// (samples/supplemental_retarget.json, compiled in) on a case folder. The case's files fill the
+// (samples/supplemental_retarget.json, compiled in; samples/mocap_retarget.json for a marker
+// capture) on a case folder. The case's files fill the
 // preset's exposed paths and every option sets a node parameter, so the command and `facegraph
 // run` are one implementation, and the option docs are the parameters' own.
 #include <CLI/CLI.hpp>
@@ -32,7 +33,10 @@ namespace fs = std::filesystem;
 // it): every option of core's table is a flag (--name-with-dashes) setting the parameter of the
 // same name on every node of these types that declares it.
 constexpr const char* kOptionNodeTypes[] = {nodes::kShellSculpt, nodes::kPcaCompare,
-                                            nodes::kTpsMatch, nodes::kNnlsSolve};
+                                            nodes::kTpsMatch, nodes::kNnlsSolve,
+                                            nodes::kChooseRetarget};
+constexpr const char* kSupplementalPreset = "samples/supplemental_retarget.json (built in)";
+constexpr const char* kMocapPreset = "samples/mocap_retarget.json (built in)";
 
 std::string flag_of(std::string_view option) {
   std::string flag = "--" + std::string(option);
@@ -65,14 +69,39 @@ void set_on_type(graph::Graph& g, const std::string& type, const std::string& pa
     if (g.type(id) == type) g.set_param(id, param, value);
 }
 
+// A case without source/neutral.obj is marker-only mocap: its neutral is a frame of the capture
+// (or --neutral-capture), and it runs the mocap preset.
+bool has_source_neutral(const fs::path& dir) {
+  return fs::exists(dir / "source" / "neutral.obj");
+}
+
+// The options of TPS Match and Choose Retarget as the graph `g` has them (one node each).
+RetargetOptions match_and_choice_options(const graph::Graph& g) {
+  RetargetOptions o;
+  for (const RetargetOption& d : retarget_option_table())
+    if (d.group == RetargetStage::Match || d.group == RetargetStage::Choose)
+      d.set(o, nodes::to_option_value(
+                   g.param(g.id(d.group == RetargetStage::Match ? "Match" : "Choose"), d.name),
+                   d.kind));
+  return o;
+}
+
+// The mocap preset retargets twice only where there is a choice to make (chooses_stabilisation):
+// else its expression-aware branch goes, and Choose Retarget passes the rigid one on.
+void drop_alternative_without_choice(graph::Graph& g) {
+  if (chooses_stabilisation(match_and_choice_options(g), Animation::Kind::MarkersOnly)) return;
+  std::vector<graph::NodeId> branch;
+  for (graph::NodeId id : g.nodes())
+    if (g.type(id) == nodes::kStabiliseHead || g.name(id).starts_with("Expression"))
+      branch.push_back(id);
+  for (graph::NodeId id : branch) g.remove_node(id);
+}
+
 // The case folder's files (core/io/retarget_case.hpp) as the preset's exposed paths.
 void point_at_case(graph::Graph& g, const fs::path& dir) {
-  const fs::path source = dir / "source";
   g.set_exposed("source_animation", case_source_animation(dir).string());
-  if (fs::exists(source / "neutral.obj"))
-    g.set_exposed("source_neutral", (source / "neutral.obj").string());
-  else  // marker-only mocap: the neutral is a frame of the capture (or --neutral-capture)
-    g.remove_node(g.id("SourceNeutral"));
+  if (has_source_neutral(dir))
+    g.set_exposed("source_neutral", (dir / "source" / "neutral.obj").string());
   g.set_exposed("target_rig", (dir / "target").string());
   g.set_exposed("markers", (dir / "markers.json").string());
   g.set_exposed("regions", fs::exists(dir / "regions.json") ? (dir / "regions.json").string() : "");
@@ -86,8 +115,10 @@ void point_at_case(graph::Graph& g, const fs::path& dir) {
 int run_retarget(RetargetArgs& a) {
   std::unique_ptr<graph::Graph> g;
   try {
-    g = graph::load_preset(face_registry(), supplemental_preset_text(),
-                           "samples/supplemental_retarget.json (built in)");
+    const bool mesh = has_source_neutral(a.case_dir);
+    a.run.graph_file = mesh ? kSupplementalPreset : kMocapPreset;
+    g = graph::load_preset(face_registry(), mesh ? supplemental_preset_text() : mocap_preset_text(),
+                           a.run.graph_file);
     point_at_case(*g, a.case_dir);
     if (a.paper) {  // core's paper_options(), where they differ from the defaults
       const RetargetOptions paper = paper_options();
@@ -118,7 +149,7 @@ int run_retarget(RetargetArgs& a) {
       g->set_param(capture, "path", a.neutral_capture);
       g->connect({capture, "animation"}, {g->id("Match"), "neutral_capture"});
     }
-    a.run.graph_file = "samples/supplemental_retarget.json (built in)";
+    if (!mesh) drop_alternative_without_choice(*g);
     apply_run_options(*g, a.run);
   } catch (const std::exception& e) {
     std::cerr << "facegraph retarget: error: " << e.what() << "\n";

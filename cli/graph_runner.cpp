@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <tbb/global_control.h>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -35,6 +36,20 @@ std::vector<graph::NodeId> nodes_of_type(const graph::Graph& g, const char* type
   std::vector<graph::NodeId> out;
   for (graph::NodeId id : g.nodes())
     if (g.type(id) == type) out.push_back(id);
+  return out;
+}
+
+// The reports a run prints: every Choose Retarget's, and every Error Report's that does not feed
+// one (a candidate's report is part of the choice, not a result of its own).
+std::vector<graph::NodeId> result_reports(const graph::Graph& g) {
+  std::vector<graph::NodeId> out = nodes_of_type(g, nodes::kChooseRetarget);
+  const std::vector<graph::Wire> wires = g.wires();
+  for (graph::NodeId id : nodes_of_type(g, nodes::kErrorReport)) {
+    const bool candidate = std::any_of(wires.begin(), wires.end(), [&](const graph::Wire& w) {
+      return w.from.node == id && g.type(w.to.node) == nodes::kChooseRetarget;
+    });
+    if (!candidate) out.push_back(id);
+  }
   return out;
 }
 
@@ -399,7 +414,7 @@ int run_prepared_graph(graph::Graph& graph, const RunOptions& o, const std::stri
 
   std::vector<graph::Plug> targets;
   const std::vector<graph::NodeId> exports = nodes_of_type(*g, nodes::kExport);
-  const std::vector<graph::NodeId> reports = nodes_of_type(*g, nodes::kErrorReport);
+  const std::vector<graph::NodeId> reports = result_reports(*g);
   for (graph::NodeId id : exports) targets.push_back({id, "path"});
   for (graph::NodeId id : reports) targets.push_back({id, "report"});
   const size_t first_loader = targets.size();

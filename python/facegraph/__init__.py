@@ -245,8 +245,16 @@ class Graph:
     def retarget(self, progress=None, cancel: Optional[CancelToken] = None,
                  report_node: Optional[str] = None) -> Retarget:
         """Evaluates what the preset's Error Report node sees: final weights, the target rig with
-        the supplemental shapes, base weights and the report."""
+        the supplemental shapes, base weights and the report. A preset with a Choose Retarget
+        node (the mocap preset) gives the retarget it keeps."""
         if report_node is None:
+            chosen = [n for n, t in self.nodes() if t == "Choose Retarget"]
+            if chosen:
+                ports = {"weights": "weights", "base_weights": "base_weights", "rig": "target",
+                         "report": "report"}
+                values = self.evaluate([f"{chosen[0]}.{p}" for p in ports.values()],
+                                       progress=progress, cancel=cancel)
+                return Retarget(**{k: values[f"{chosen[0]}.{p}"] for k, p in ports.items()})
             reports = [n for n, t in self.nodes() if t == "Error Report"]
             if not reports:
                 raise InputError("the preset has no Error Report node")

@@ -10,10 +10,12 @@
 
 #include "core/io/gltf.hpp"
 #include "core/io/obj.hpp"
+#include "core/io/retarget_case.hpp"
 #include "core/io/rig.hpp"
 #include "core/io/vertex_mask.hpp"
 #include "core/io/weights.hpp"
 #include "core/subdivision.hpp"
+#include "tests/support/marker_capture.hpp"
 #include "tests/support/sample_graph.hpp"
 
 namespace fg {
@@ -221,6 +223,44 @@ TEST_F(RunCommand, RetargetIsTheSupplementalPreset) {
     run_report.erase(varying);
   }
   EXPECT_EQ(shortcut_report, run_report);
+}
+
+// A marker capture (no source/neutral.obj) runs the mocap preset: with stable markers, a rigid and
+// an expression-aware retarget, keeping the one whose held-out markers fit better, as the report
+// and the summary say; told not to choose, or to stabilise with the expression outright, one.
+TEST_F(RunCommand, RetargetOfAMarkerCaptureKeepsTheBetterHeadStabilisation) {
+  const fs::path c = out_ / "capture";
+  write_case(c, testing::marker_capture(read_case(sample_root() / "out" / "sample")));
+  const std::string stable =
+      " --stable-markers nose_bridge,eye_corner_inner_L,eye_corner_inner_R,temple_L,temple_R";
+  auto retarget = [&](const std::string& name, const std::string& options) {
+    const Outcome o = run("retarget " + c.string() + stable + options + " --frames 1-20 --out " +
+                          (out_ / name).string());
+    EXPECT_EQ(o.code, 0) << o.output;
+    return std::make_pair(o.output,
+                          nlohmann::json::parse(read_file(out_ / name / "report.json")));
+  };
+  const auto [printed, report] = retarget("chosen", "");
+  ASSERT_TRUE(report.contains("choice")) << report.dump(2);
+  const auto& candidates = report["choice"]["candidates"];
+  ASSERT_EQ(candidates.size(), 2u);
+  EXPECT_EQ(candidates[0]["name"], "rigid");
+  EXPECT_EQ(candidates[1]["name"], "expression");
+  const bool aware = candidates[1]["held_out_marker_rms_final"].get<double>() <
+                     candidates[0]["held_out_marker_rms_final"].get<double>();
+  EXPECT_EQ(report["choice"]["chosen"], aware ? "expression" : "rigid");
+  // One summary, the choice's (its candidates' reports are part of it).
+  EXPECT_NE(printed.find("Choose:\n"), std::string::npos) << printed;
+  EXPECT_EQ(printed.find("Report:\n"), std::string::npos) << printed;
+  EXPECT_NE(printed.find(aware ? "kept expression" : "kept rigid"), std::string::npos) << printed;
+
+  const auto [rigid_printed, rigid] = retarget("rigid", " --choose-stabilisation false");
+  const auto [aware_printed, outright] = retarget("aware", " --expression-stabilisation true");
+  EXPECT_FALSE(rigid.contains("choice"));
+  EXPECT_FALSE(outright.contains("choice"));
+  EXPECT_EQ(read_file(out_ / "chosen" / "weights.csv"),
+            read_file(out_ / (aware ? "aware" : "rigid") / "weights.csv"));
+  EXPECT_NE(read_file(out_ / "rigid" / "weights.csv"), read_file(out_ / "aware" / "weights.csv"));
 }
 
 // case.json's fps keys the rigs too (rig.glb's animation, rig.fbx's curves), not only the source.
