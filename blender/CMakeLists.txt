@@ -7,6 +7,7 @@ set(_addon "${_stage}/facegraph_blender")
 set(_zip "${CMAKE_CURRENT_BINARY_DIR}/facegraph_blender.zip")
 file(GLOB _addon_files CONFIGURE_DEPENDS "${_addon_src}/*.py")
 set(_presets "${PROJECT_SOURCE_DIR}/samples/supplemental_retarget.json"
+             "${PROJECT_SOURCE_DIR}/samples/mocap_retarget.json"
              "${PROJECT_SOURCE_DIR}/samples/base_retarget.json")
 file(GLOB _package_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/python/facegraph/*.py")
 

@@ -202,7 +202,8 @@ class Graph:
                  vertex_region: Sequence[int] = (), truth: Optional[dict] = None):
         """Feeds a whole retargeting case to the preset's Load nodes.
         target_rig: {vertices, faces | face_sizes + face_vertices, shape_names, shapes | deltas};
-        source_animation: {frames, frame_numbers?, fps?}; source_neutral: {vertices, faces...};
+        source_animation: {frames, frame_numbers?, fps?, marker_names?} (marker_names: a mocap
+        capture, frames F×M×3); source_neutral: {vertices, faces...};
         truth: ground-truth target frames {frames, frame_numbers?} or None (none)."""
         def faces(d):
             return {k: d.get(k) for k in ("faces", "face_sizes", "face_vertices")}
@@ -211,7 +212,8 @@ class Graph:
                      target_rig["shape_names"], shapes=target_rig.get("shapes"),
                      deltas=target_rig.get("deltas"), **faces(target_rig))
         self.set_animation(self.node_for("source_animation"), source_animation["frames"],
-                           source_animation.get("frame_numbers"), source_animation.get("fps", 30.0))
+                           source_animation.get("frame_numbers"), source_animation.get("fps", 30.0),
+                           source_animation.get("marker_names"))
         if source_neutral is not None:
             self.set_mesh(self.node_for("source_neutral"), source_neutral["vertices"],
                           **faces(source_neutral))

@@ -20,6 +20,7 @@ import facegraph
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 PRESET = os.path.join(ROOT, "samples", "supplemental_retarget.json")
+MOCAP_PRESET = os.path.join(ROOT, "samples", "mocap_retarget.json")
 FRAMES = 12
 FACEGRAPH = None  # set from the command line
 
@@ -104,6 +105,35 @@ class ModuleTest(unittest.TestCase):
         np.testing.assert_allclose(result.rig["deltas"], expected_rig["deltas"], atol=1e-6)
         self.assertEqual(result.report["summary"]["frames"], FRAMES)
         self.assertEqual(result.report["summary"]["shapes_added"], len(result.added_shapes()))
+
+    def test_mocap_preset_keeps_the_better_head_stabilisation(self):
+        """The sample seen by a mocap system (its markers only, the head turning): the mocap preset
+        retargets it with rigid and with expression-aware head stabilisation and gives the one
+        whose held-out markers fit better."""
+        case = dict(self.case)
+        del case["source_neutral"]
+        markers = case["markers"]
+        at_markers = case["source_animation"]["frames"][:, [m[1] for m in markers], :]
+        angles = 0.2 * np.sin(0.3 * np.arange(len(at_markers)))
+        turned = np.empty_like(at_markers)
+        for f, a in enumerate(angles):  # about the vertical axis, then a drift
+            c, s = np.cos(a), np.sin(a)
+            turned[f] = at_markers[f] @ np.array([[c, 0, -s], [0, 1, 0], [s, 0, c]]) + 0.01 * f
+        case["source_animation"] = {"frames": turned, "fps": 30.0,
+                                    "frame_numbers": case["source_animation"]["frame_numbers"],
+                                    "marker_names": [m[0] for m in markers]}
+        case["markers"] = [(name, name, target, region) for name, _, target, region in markers]
+        g = facegraph.Graph.load(MOCAP_PRESET)
+        g.set_case(**case)
+        g.set("stable_markers", "nose_bridge,eye_corner_inner_L,eye_corner_inner_R,temple_L,temple_R")
+        result = g.retarget()
+        choice = result.report["choice"]
+        held_out = {c["name"]: c["held_out_marker_rms_final"] for c in choice["candidates"]}
+        self.assertEqual(list(held_out), ["rigid", "expression"])
+        self.assertEqual(choice["chosen"], min(held_out, key=held_out.get))
+        self.assertEqual(result.report["summary"]["held_out_marker_rms_final"]["mean"],
+                         held_out[choice["chosen"]])
+        self.assertEqual(result.weights["weights"].shape[0], FRAMES)
 
     def test_in_memory_truth_gives_the_surface_errors(self):
         """The presets' truth is read frame by frame from files (Open Sequence); frames from
