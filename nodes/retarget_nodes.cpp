@@ -387,25 +387,24 @@ class ChooseRetarget final : public graph::Node {
   void compute(ComputeContext& ctx) const override {
     const RetargetReport& first = ctx.input_as<RetargetReport>(port::report);
     const std::string alternative_report = std::string(kAlternative) + port::report;
-    std::string prefix;
-    RetargetReport kept = first;
-    if (ctx.has_input(alternative_report) &&
-        read_options(ctx, {RetargetStage::Choose}).choose_stabilisation) {
-      const RetargetReport& alternative = ctx.input_as<RetargetReport>(alternative_report);
-      CandidateChoice choice;
-      try {
-        choice = choose_by_held_out_error(first.result, ctx.param_as<std::string>("name"),
-                                          alternative.result,
-                                          ctx.param_as<std::string>("alternative_name"));
-      } catch (const InputError& e) {
-        throw graph::PortError(alternative_report, e.what());
-      }
-      if (choice.chosen == 1) {
-        kept = alternative;
-        prefix = kAlternative;
-      }
-      kept.result.choice = std::move(choice);
+    if (!ctx.has_input(alternative_report) ||
+        !read_options(ctx, {RetargetStage::Choose}).choose_stabilisation) {
+      for (const char* port : {port::report, port::target, port::weights, port::base_weights})
+        ctx.set_output(port, ctx.input(port));
+      return;
     }
+    const RetargetReport& alternative = ctx.input_as<RetargetReport>(alternative_report);
+    CandidateChoice choice;
+    try {
+      choice = choose_by_held_out_error(first.result, ctx.param_as<std::string>("name"),
+                                        alternative.result,
+                                        ctx.param_as<std::string>("alternative_name"));
+    } catch (const InputError& e) {
+      throw graph::PortError(alternative_report, e.what());
+    }
+    const std::string prefix = choice.chosen == 1 ? kAlternative : "";
+    RetargetReport kept = choice.chosen == 1 ? alternative : first;
+    kept.result.choice = std::move(choice);
     ctx.output(port::report, std::move(kept));
     for (const char* port : {port::target, port::weights, port::base_weights})
       ctx.set_output(port, ctx.input(prefix + port));
