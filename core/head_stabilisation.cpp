@@ -18,11 +18,8 @@ namespace {
 Eigen::MatrixXd solve_observed(const Eigen::MatrixXd& B, const Eigen::MatrixXd& D,
                                const std::vector<std::vector<int>>& left_out,
                                const WeightSolveOptions& options, const ShapeRelations& relations) {
-  std::map<std::vector<int>, std::vector<int>> frames_of;
-  for (int f = 0; f < static_cast<int>(D.cols()); ++f)
-    frames_of[left_out.empty() ? std::vector<int>{} : left_out[static_cast<size_t>(f)]].push_back(
-        f);
-  if (frames_of.size() == 1 && frames_of.begin()->first.empty())
+  const auto frames_of = frames_by_left_out_markers(left_out);
+  if (frames_of.size() <= 1 && (frames_of.empty() || frames_of.begin()->first.empty()))
     return solve_shape_weights(B, D, options, relations);
   Eigen::MatrixXd W(D.cols(), B.cols());
   for (const auto& [markers, frames] : frames_of) {

@@ -498,9 +498,8 @@ Eigen::MatrixXd observed_marker_data(const ProportionMatch& m, const Eigen::Matr
                                      const ShapeRelations& relations) {
   const std::vector<std::vector<int>>& dropped = m.source_points.dropped;
   if (dropped.empty()) return m.D;
-  std::map<std::vector<int>, std::vector<int>> frames_of;
-  for (size_t f = 0; f < dropped.size(); ++f)
-    if (!dropped[f].empty()) frames_of[dropped[f]].push_back(static_cast<int>(f));
+  std::map<std::vector<int>, std::vector<int>> frames_of = frames_by_left_out_markers(dropped);
+  frames_of.erase(std::vector<int>{});  // frames with every marker keep their data
   WeightSolveOptions per_frame = options;
   per_frame.temporal = per_frame.smoothing = per_frame.smoothing_first = 0;
   per_frame.smoothing_hz = 0;

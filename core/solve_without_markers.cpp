@@ -27,4 +27,12 @@ Eigen::MatrixXd solve_without_markers(const Eigen::MatrixXd& B, const Eigen::Mat
   return solve_without_markers(B, std::move(columns), markers, options, relations);
 }
 
+std::map<std::vector<int>, std::vector<int>> frames_by_left_out_markers(
+    const std::vector<std::vector<int>>& left_out) {
+  std::map<std::vector<int>, std::vector<int>> frames_of;
+  for (size_t f = 0; f < left_out.size(); ++f)
+    frames_of[left_out[f]].push_back(static_cast<int>(f));
+  return frames_of;
+}
+
 }  // namespace fg

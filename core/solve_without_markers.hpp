@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <map>
 #include <vector>
 
 #include "core/shape_weights.hpp"
@@ -22,5 +23,11 @@ Eigen::MatrixXd solve_without_markers(const Eigen::MatrixXd& B, const Eigen::Mat
                                       const std::vector<int>& frames,
                                       const WeightSolveOptions& options,
                                       const ShapeRelations& relations);
+
+// The frames of `left_out` (#F lists of the marker indices each frame leaves out, increasing) by
+// the markers they leave out: list → its frames, increasing; frames leaving out none are under the
+// empty list. Each group is one batch of solve_without_markers.
+std::map<std::vector<int>, std::vector<int>> frames_by_left_out_markers(
+    const std::vector<std::vector<int>>& left_out);
 
 }  // namespace fg
