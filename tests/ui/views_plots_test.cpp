@@ -364,6 +364,25 @@ TEST_F(ViewsPlots, ClickingAFrameInThePlotsNamesIt) {
   EXPECT_EQ(picked[0][0].toInt(), scatter.problematic_frames.front());
 }
 
+// Choose Retarget: the chart of the kept retarget's report, and the target posed with what the
+// node passes on (the kept candidate's rig and weights), not with its first candidate's inputs.
+TEST_F(ViewsPlots, InspectorPosesWhatChooseRetargetKeeps) {
+  const RetargetResult& r = data_->result;
+  InspectorPanel panel;
+  panel.resize(900, 800);
+  panel.inspect(inspection(
+      "Choose", "Choose Retarget",
+      {{"target", "Rig", as_value(r.target)}, {"weights", "Weights", as_value(r.base_weights)}},
+      {InspectedPort{"report", "Report", data_->report_value},
+       InspectedPort{"target", "Rig", as_value(r.target)},
+       InspectedPort{"weights", "Weights", as_value(r.weights)}}));
+  EXPECT_TRUE(panel.error_plot()->isVisibleTo(&panel));
+  ASSERT_EQ(panel.viewport()->num_panes(), 1);
+  panel.timeline()->set_frame(7);
+  EXPECT_TRUE(panel.viewport()->drawn_positions(0).isApprox(r.target_frame(7)));
+  EXPECT_FALSE(panel.viewport()->drawn_positions(0).isApprox(r.target_frame(7, false)));
+}
+
 TEST_F(ViewsPlots, InspectorPaintsTheHeatMapWithABAndTheWorstFrames) {
   const RetargetCase& c = data_->c;
   const RetargetResult& r = data_->result;

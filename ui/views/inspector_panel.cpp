@@ -50,6 +50,16 @@ std::shared_ptr<const T> port_value(const std::vector<InspectedPort>& ports,
   return nullptr;
 }
 
+// The value a node passes on at `name` when it has such an output (Choose Retarget: the kept
+// candidate's), else the one it reads there (Error Report: what its report measured).
+template <class T>
+std::shared_ptr<const T> passed_on_or_read(const std::vector<InspectedPort>& outputs,
+                                           const std::vector<InspectedPort>& inputs,
+                                           const std::string& name) {
+  if (auto passed_on = port_value<T>(outputs, name)) return passed_on;
+  return port_value<T>(inputs, name);
+}
+
 // Region index of each name in `names` within `regions` (−1 where missing).
 std::vector<int> region_indices(const std::vector<std::string>& names, const Regions& regions) {
   std::vector<int> out;
@@ -326,9 +336,9 @@ void InspectorPanel::inspect(const Inspection& inspection) {
   if (const auto report = port_value<RetargetReport>(out)) {
     p.errors->set_report(report);
     plot = p.errors;
-    const auto rig = port_value<Rig>(in, "target");
-    const auto weights = port_value<Weights>(in, "weights");
-    const auto base = port_value<Weights>(in, "base_weights");
+    const auto rig = passed_on_or_read<Rig>(out, in, "target");
+    const auto weights = passed_on_or_read<Weights>(out, in, "weights");
+    const auto base = passed_on_or_read<Weights>(out, in, "base_weights");
     p.heat = ErrorHeat::make({report, match, rig, port_value<Rig>(in, "deformed"), base, weights,
                               port_value<Animation>(in, "truth"),
                               port_value<ObjSequence>(in, "truth_frames")});
