@@ -100,21 +100,23 @@ Animation read_any_animation(const fs::path& path, double fps, int max_gap) {
   return read_obj_sequence(path, given.value_or(30.0));
 }
 
-// The frames of `a` whose numbers lie in `range`.
+// The frames of `a` whose numbers lie in `range` (moved, never copied: a long shot is most of
+// the process's memory).
 Animation select_frames(Animation a, const FrameRange& range, const std::string& text) {
-  Animation out = a;
-  out.frames.clear();
-  out.frame_numbers.clear();
-  for (size_t i = 0; i < a.frame_numbers.size(); ++i)
-    if (range.contains(a.frame_numbers[i])) {
-      out.frame_numbers.push_back(a.frame_numbers[i]);
-      out.frames.push_back(std::move(a.frames[i]));
+  std::vector<Positions> frames = std::move(a.frames);
+  const std::vector<int> numbers = std::move(a.frame_numbers);
+  a.frames.clear();
+  a.frame_numbers.clear();
+  for (size_t i = 0; i < numbers.size(); ++i)
+    if (range.contains(numbers[i])) {
+      a.frame_numbers.push_back(numbers[i]);
+      a.frames.push_back(std::move(frames[i]));
     }
-  if (out.frames.empty())
+  if (a.frames.empty())
     throw InputError("parameter 'frames': no frame of the animation lies in " + text +
-                     " (it has frames " + std::to_string(a.frame_numbers.front()) + "-" +
-                     std::to_string(a.frame_numbers.back()) + ")");
-  return out;
+                     " (it has frames " + std::to_string(numbers.front()) + "-" +
+                     std::to_string(numbers.back()) + ")");
+  return a;
 }
 
 class LoadAnimation final : public graph::Node {
