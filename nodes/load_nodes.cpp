@@ -87,17 +87,21 @@ class LoadRig final : public graph::Node {
   }
 };
 
-Animation read_any_animation(const fs::path& path, double fps, int max_gap) {
-  const std::string ext = path.extension().string();
-  const std::optional<double> given = fps > 0 ? std::optional<double>(fps) : std::nullopt;
-  if (ext == ".gltf" || ext == ".glb") return read_gltf_animation(path, given);
-  if (ext == ".csv") return read_marker_csv(path, given, max_gap);
-  if (ext == ".trc") {
-    Animation a = read_marker_trc(path, max_gap);
-    if (given) a.fps = *given;
-    return a;
-  }
-  return read_obj_sequence(path, given.value_or(30.0));
+// The files of `all` whose frame numbers lie in `range` (`text`, the parameter's value; `what`
+// names the input in the message).
+ObjSequence select_files(const ObjSequence& all, const FrameRange& range, const std::string& text,
+                         const char* what) {
+  ObjSequence kept;
+  for (int f = 0; f < all.num_frames(); ++f)
+    if (range.contains(all.frame_numbers[static_cast<size_t>(f)])) {
+      kept.frame_numbers.push_back(all.frame_numbers[static_cast<size_t>(f)]);
+      kept.files.push_back(all.files[static_cast<size_t>(f)]);
+    }
+  if (kept.files.empty())
+    throw InputError(std::string("parameter 'frames': no frame of the ") + what + " lies in " +
+                     text + " (it has frames " + std::to_string(all.frame_numbers.front()) + "-" +
+                     std::to_string(all.frame_numbers.back()) + ")");
+  return kept;
 }
 
 // The frames of `a` whose numbers lie in `range` (moved, never copied: a long shot is most of
@@ -152,11 +156,33 @@ class LoadAnimation final : public graph::Node {
       return;
     }
     const std::string& frames = ctx.param_as<std::string>("frames");
-    const FrameRange range = parse_frame_range(frames, "frames");
-    Animation a = read_any_animation(required_path(ctx, "path"), ctx.param_as<double>("fps"),
-                                     static_cast<int>(ctx.param_as<std::int64_t>("max_gap")));
-    if (range.first || range.last) a = select_frames(std::move(a), range, frames);
-    ctx.output(port::animation, std::move(a));
+    ctx.output(port::animation,
+               read_kept_frames(required_path(ctx, "path"), ctx.param_as<double>("fps"),
+                                static_cast<int>(ctx.param_as<std::int64_t>("max_gap")),
+                                parse_frame_range(frames, "frames"), frames));
+  }
+
+ private:
+  // The animation at `path` (fps ≤ 0: the file's), its frames in `range` only (`text`, the
+  // parameter's value); of an OBJ sequence, only those frames are read.
+  static Animation read_kept_frames(const fs::path& path, double fps, int max_gap,
+                                    const FrameRange& range, const std::string& text) {
+    const std::optional<double> given = fps > 0 ? std::optional<double>(fps) : std::nullopt;
+    const bool selects = range.first || range.last;
+    const std::string ext = path.extension().string();
+    Animation a;
+    if (ext == ".gltf" || ext == ".glb") {
+      a = read_gltf_animation(path, given);
+    } else if (ext == ".csv" || ext == ".trc") {
+      a = ext == ".csv" ? read_marker_csv(path, given, max_gap) : read_marker_trc(path, max_gap);
+      if (given) a.fps = *given;
+    } else {
+      const ObjSequence all = open_obj_sequence(path);
+      return read_obj_sequence(selects ? select_files(all, range, text, "animation") : all,
+                               given.value_or(30.0), path);
+    }
+    if (selects) return select_frames(std::move(a), range, text);
+    return a;
   }
 };
 
@@ -187,18 +213,8 @@ class OpenSequence final : public graph::Node {
     }
     const std::string& frames = ctx.param_as<std::string>("frames");
     const FrameRange range = parse_frame_range(frames, "frames");
-    const ObjSequence all = open_obj_sequence(required_path(ctx, "path"));
-    ObjSequence kept;
-    for (int f = 0; f < all.num_frames(); ++f)
-      if (range.contains(all.frame_numbers[static_cast<size_t>(f)])) {
-        kept.frame_numbers.push_back(all.frame_numbers[static_cast<size_t>(f)]);
-        kept.files.push_back(all.files[static_cast<size_t>(f)]);
-      }
-    if (kept.files.empty())
-      throw InputError("parameter 'frames': no frame of the sequence lies in " + frames +
-                       " (it has frames " + std::to_string(all.frame_numbers.front()) + "-" +
-                       std::to_string(all.frame_numbers.back()) + ")");
-    ctx.output(port::frames, std::move(kept));
+    ctx.output(port::frames, select_files(open_obj_sequence(required_path(ctx, "path")), range,
+                                          frames, "sequence"));
   }
 };
 

@@ -110,7 +110,13 @@ std::vector<NumberedFile> find_frames(const fs::path& pattern_or_folder) {
 
 Animation read_obj_sequence(const fs::path& pattern_or_folder, double fps) {
   if (!(fps > 0.0)) throw InputError(pattern_or_folder.string() + ": fps must be positive");
-  const ObjSequence sequence = open_obj_sequence(pattern_or_folder);
+  return read_obj_sequence(open_obj_sequence(pattern_or_folder), fps, pattern_or_folder);
+}
+
+Animation read_obj_sequence(const ObjSequence& sequence, double fps,
+                            const fs::path& pattern_or_folder) {
+  if (!(fps > 0.0)) throw InputError(pattern_or_folder.string() + ": fps must be positive");
+  if (sequence.files.empty()) throw InputError(pattern_or_folder.string() + ": no frames");
   Animation animation;
   animation.kind = Animation::Kind::FullMesh;
   animation.fps = fps;

@@ -32,6 +32,11 @@ struct ObjSequence {
 // The files read_obj_sequence would read (the same errors when none match), none of them read.
 ObjSequence open_obj_sequence(const std::filesystem::path& pattern_or_folder);
 
+// Every frame of an opened sequence (all of it, or the frames a caller kept), read as
+// read_obj_sequence reads them; `pattern_or_folder` names it in messages.
+Animation read_obj_sequence(const ObjSequence& sequence, double fps,
+                            const std::filesystem::path& pattern_or_folder);
+
 // Writes every frame of a FullMesh `animation` as folder/<prefix><NNNN>.obj (frame number
 // zero-padded to 4 digits) with the faces of `topology`, atomically. Throws InputError naming
 // `folder` if the animation is not FullMesh or a frame's vertex count differs from `topology`'s.

@@ -360,6 +360,30 @@ TEST(NodesPipeline, LoadAnimationFramesAndOptional) {
   EXPECT_EQ(run.get<ObjSequence>("Truth.frames").num_frames(), 0);
 }
 
+// An OBJ sequence with a frame range reads the frames kept only: a damaged file outside the range
+// is never opened (a shot's first frames retarget in a fraction of its time and memory), and the
+// same range of the whole sequence read gives the same frames.
+TEST(NodesPipeline, LoadAnimationReadsOnlyTheKeptFramesOfASequence) {
+  const fs::path frames = sample_root() / "out" / "partial_frames";
+  fs::remove_all(frames);
+  fs::copy(sample_root() / "out" / "sample" / "source" / "frames", frames);
+  write_file_atomically(frames / "frame_0030.obj", std::string("v 1 2\n"));
+  SampleRun run;
+  graph::Graph& g = *run.graph;
+  g.set_param(g.id("SourceAnimation"), "path", frames.string());
+  g.set_param(g.id("SourceAnimation"), "frames", std::string("5-9"));
+  const Animation& kept = run.get<Animation>("SourceAnimation.animation");
+  EXPECT_EQ(kept.frame_numbers, (std::vector<int>{5, 6, 7, 8, 9}));
+  const Animation whole = read_obj_sequence(sample_root() / "out" / "sample" / "source" / "frames");
+  for (int i = 0; i < 5; ++i)
+    EXPECT_EQ(kept.frames[static_cast<size_t>(i)], whole.frames[static_cast<size_t>(4 + i)]);
+  g.set_param(g.id("SourceAnimation"), "frames", std::string());
+  const graph::EvalResult all = run.evaluator.evaluate(g.plug("SourceAnimation.animation"));
+  ASSERT_FALSE(all.ok());
+  EXPECT_NE(all.error.find("frame_0030.obj"), std::string::npos) << all.error;
+  fs::remove_all(frames);
+}
+
 // Shell Sculpt's dense source feeds the final solve (the preset's Sculpt.dense wire): the weights
 // are those the solve makes from its own, bit for bit; the wire only saves making it again.
 TEST(NodesPipeline, FinalSolveTakesSculptsDenseSource) {
