@@ -151,6 +151,14 @@ class ComputeContext {
                                            std::string(v->type()));
   }
 
+  // The payload of input `port` as an owning pointer sharing the wire's value, for a result that
+  // keeps it (shared_payload: the result's hash reuses the wire value's); errors as input_as.
+  template <class T>
+  std::shared_ptr<const T> shared_input(std::string_view port) const {
+    input_as<T>(port);
+    return shared_payload<T>(input(port));
+  }
+
   const ParamValue& param(std::string_view name) const;
   // T is bool, std::int64_t, double, std::string (String, Path, Enum) or std::vector<double>.
   // Path parameters arrive resolved against the graph's base folder.

@@ -49,6 +49,15 @@ using ValuePtr = std::shared_ptr<const Value>;
 template <class T>
 struct ValueTraits;
 
+// The content hash of a wire value holding `data`: its type name, then ValueTraits<T>::hash.
+template <class T>
+Hash128 content_hash(const T& data) {
+  Hasher h;
+  h.string(ValueTraits<T>::name);
+  ValueTraits<T>::hash(h, data);
+  return h.finish();
+}
+
 template <class T>
 class TypedValue final : public Value {
  public:
@@ -61,12 +70,7 @@ class TypedValue final : public Value {
   }
 
  private:
-  Hash128 compute_hash() const override {
-    Hasher h;
-    h.string(ValueTraits<T>::name);
-    ValueTraits<T>::hash(h, data_);
-    return h.finish();
-  }
+  Hash128 compute_hash() const override { return content_hash(data_); }
 
   T data_;
 };
@@ -81,6 +85,37 @@ template <class T>
 const T* value_if(const Value& value) {
   if (value.type() != ValueTraits<T>::name) return nullptr;
   return &static_cast<const TypedValue<T>&>(value).get();
+}
+
+namespace detail {
+// The deleter of a shared_payload pointer: it keeps the wire value alive (letting it go when the
+// last pointer to the payload does) and, read back with std::get_deleter, names it.
+struct WireValueOwner {
+  ValuePtr value;
+  void operator()(const void*) { value.reset(); }
+};
+}  // namespace detail
+
+// The payload of wire value `value` as an owning pointer (no copy), or null if it holds another
+// type. A value built around it (a stage result keeping its source frames) hashes it with
+// payload_hash, by the wire value's own hash: computed once per wire value, however many values
+// share it.
+template <class T>
+std::shared_ptr<const T> shared_payload(ValuePtr value) {
+  const T* payload = value ? value_if<T>(*value) : nullptr;
+  if (!payload) return nullptr;
+  return std::shared_ptr<const T>(payload, detail::WireValueOwner{std::move(value)});
+}
+
+// content_hash(*payload) (payload not null): the hash of the wire value it was shared from
+// where shared_payload made it (copies and aliases to the whole payload included), else hashed
+// here. A pointer aliased to a part of a payload is hashed here, as the part it points at.
+template <class T>
+Hash128 payload_hash(const std::shared_ptr<const T>& payload) {
+  const auto* owner = std::get_deleter<detail::WireValueOwner>(payload);
+  if (owner && owner->value && value_if<T>(*owner->value) == payload.get())
+    return owner->value->hash();
+  return content_hash(*payload);
 }
 
 // Built-in wire types. "Any" is not a value type: a port of type Any accepts every type.

@@ -1,8 +1,6 @@
 #include "nodes/face_values.hpp"
 
 #include <filesystem>
-#include <memory>
-#include <mutex>
 #include <vector>
 
 #include "core/io/retarget_report.hpp"
@@ -108,37 +106,6 @@ std::size_t ValueTraits<fg::Animation>::byte_size(const fg::Animation& a) {
          strings_bytes(a.marker_names);
 }
 
-namespace {
-
-// The content hash of a source animation shared by several wire values (Load Animation's own,
-// TPS Match's warp, Shell Sculpt's dense source all point at the same frames, tens of MB): each
-// animation object is hashed once and its digest reused while it lives. Values are immutable, so
-// a live object at a remembered address is the object that was hashed; an expired entry (whose
-// address may be reused) is dropped.
-Hash128 shared_animation_digest(const std::shared_ptr<const fg::Animation>& animation) {
-  struct Entry {
-    std::weak_ptr<const fg::Animation> animation;
-    const fg::Animation* address;
-    Hash128 digest;
-  };
-  static std::mutex mutex;
-  static std::vector<Entry> entries;
-  {
-    const std::lock_guard lock(mutex);
-    std::erase_if(entries, [](const Entry& e) { return e.animation.expired(); });
-    for (const Entry& e : entries)
-      if (e.address == animation.get()) return e.digest;
-  }
-  Hasher h;
-  ValueTraits<fg::Animation>::hash(h, *animation);
-  const Hash128 digest = h.finish();
-  const std::lock_guard lock(mutex);
-  entries.push_back({animation, animation.get(), digest});
-  return digest;
-}
-
-}  // namespace
-
 // Its frames are not read, so their files stand for them: names, sizes and modification times,
 // as the evaluator keys a tracked input file.
 void ValueTraits<fg::ObjSequence>::hash(Hasher& h, const fg::ObjSequence& s) {
@@ -182,7 +149,7 @@ std::size_t ValueTraits<fg::nodes::CaseMarkers>::byte_size(const fg::nodes::Case
 void ValueTraits<fg::ProportionMatch>::hash(Hasher& h, const fg::ProportionMatch& m) {
   hash_markers(h, m.markers);
   hash_regions(h, m.vertex_regions);
-  h.hash(shared_animation_digest(m.source));
+  h.hash(payload_hash(m.source));  // Load Animation's hash, not the frames again
   h.boolean(m.source_neutral.has_value());
   if (m.source_neutral) ValueTraits<fg::Mesh>::hash(h, *m.source_neutral);
   hash_matrix(h, m.source_points.neutral);
@@ -203,7 +170,7 @@ void ValueTraits<fg::DenseSource>::hash(Hasher& h, const fg::DenseSource& d) {
   if (d.empty()) return;
   hash_matrix(h, d.correspondence.corners);
   hash_matrix(h, d.correspondence.barycentric);
-  h.hash(shared_animation_digest(d.source));
+  h.hash(payload_hash(d.source));
   hash_matrix(h, d.neutral);
 }
 std::size_t ValueTraits<fg::DenseSource>::byte_size(const fg::DenseSource& d) {

@@ -47,13 +47,6 @@ RetargetOptions read_options(const ComputeContext& ctx,
   return o;
 }
 
-// The input `port` as an owning pointer to its payload (shares the wire's value, no copy).
-template <class T>
-std::shared_ptr<const T> shared_input(const ComputeContext& ctx, const char* port) {
-  const T& payload = ctx.input_as<T>(port);
-  return std::shared_ptr<const T>(ctx.input(port), &payload);
-}
-
 // The weights on input `port` in the shape order of `rig` (weights_in_rig_order); a column the
 // rig lacks is an error naming the port.
 Eigen::MatrixXd weights_for_rig(const Weights& w, const Rig& rig, const std::string& port) {
@@ -96,7 +89,7 @@ class TpsMatch final : public graph::Node {
     std::optional<Mesh> neutral;
     if (ctx.has_input(port::source_neutral)) neutral = ctx.input_as<Mesh>(port::source_neutral);
     ProportionMatch match =
-        match_proportions(target, markers.markers, shared_input<Animation>(ctx, port::source),
+        match_proportions(target, markers.markers, ctx.shared_input<Animation>(port::source),
                           std::move(neutral), so, o.tps);
     Rig labelled = with_match_regions(std::move(target), match);
     ctx.output(port::deformed, deform_rig(match, labelled));
@@ -196,7 +189,7 @@ class NnlsSolve final : public graph::Node {
                                                         const ProportionMatch& match,
                                                         const Rig& deformed) {
     if (ctx.has_input(port::dense) && !ctx.input_as<DenseSource>(port::dense).empty()) {
-      auto wired = shared_input<DenseSource>(ctx, port::dense);
+      auto wired = ctx.shared_input<DenseSource>(port::dense);
       if (wired->rows() != 3 * static_cast<Eigen::Index>(deformed.num_vertices()))
         throw graph::PortError(port::dense, "it is for another rig (" +
                                                 std::to_string(wired->rows() / 3) + " vertices)");
@@ -343,7 +336,7 @@ class ErrorReport final : public graph::Node {
       throw graph::PortError(port::truth_frames, "a truth is wired to 'truth' as well");
     if (resident) return resident_truth(ctx.input_as<Animation>(port::truth));
     if (!streamed) return std::nullopt;
-    auto frames = shared_input<ObjSequence>(ctx, port::truth_frames);
+    auto frames = ctx.shared_input<ObjSequence>(port::truth_frames);
     return TruthFrames{frames->num_frames(), [frames](int f) { return frames->read_frame(f); }};
   }
 };

@@ -92,7 +92,11 @@ struct Points {
 template <>
 struct fg::graph::ValueTraits<fg::graph::testing_custom::Points> {
   static constexpr std::string_view name = "Points";
-  static void hash(Hasher& h, const testing_custom::Points& p) { h.array(p.xyz); }
+  static inline int hashed = 0;  // how many times a Points payload was hashed
+  static void hash(Hasher& h, const testing_custom::Points& p) {
+    ++hashed;
+    h.array(p.xyz);
+  }
   static std::size_t byte_size(const testing_custom::Points& p) {
     return p.xyz.capacity() * sizeof(double);
   }
@@ -115,6 +119,42 @@ TEST(GraphValue, CustomTypesRegisterByName) {
   EXPECT_EQ(value_if<Points>(*v)->xyz.size(), 3u);
   EXPECT_EQ(v->hash(), make_value(Points{{1, 2, 3}})->hash());
   EXPECT_NE(v->hash(), make_value(std::vector<double>{1, 2, 3})->hash());
+}
+
+// A payload shared out of a wire value is hashed by that value's hash, which is computed once:
+// the same as hashing the payload itself, and following its content.
+TEST(GraphValue, SharedPayloadsHashByTheirWireValue) {
+  using testing_custom::Points;
+  using Traits = ValueTraits<Points>;
+  ValuePtr wire = make_value(Points{{1, 2, 3}});
+  const Hash128 wire_hash = wire->hash();
+  const std::weak_ptr<const Value> watch = wire;
+  std::shared_ptr<const Points> shared = shared_payload<Points>(wire);
+  ASSERT_NE(shared, nullptr);
+  EXPECT_EQ(shared.get(), value_if<Points>(*wire));
+  EXPECT_EQ(shared_payload<double>(wire), nullptr);
+
+  const int hashed = Traits::hashed;
+  std::shared_ptr<const Points> copy = shared;
+  EXPECT_EQ(payload_hash(shared), wire_hash);
+  EXPECT_EQ(payload_hash(copy), wire_hash);
+  EXPECT_EQ(payload_hash(std::shared_ptr<const Points>(copy, copy.get())), wire_hash);
+  EXPECT_EQ(Traits::hashed, hashed);  // not hashed again
+  EXPECT_EQ(payload_hash(std::make_shared<const Points>(Points{{1, 2, 3}})), wire_hash);
+  EXPECT_EQ(Traits::hashed, hashed + 1);  // not a wire value's: hashed here
+  EXPECT_NE(payload_hash(shared_payload<Points>(make_value(Points{{1, 2, 4}}))), wire_hash);
+  // A pointer to a part of the payload hashes as that part.
+  std::shared_ptr<const std::vector<double>> part(shared, &shared->xyz);
+  EXPECT_EQ(payload_hash(part), make_value(std::vector<double>{1, 2, 3})->hash());
+
+  // The payload keeps its wire value alive, and lets it go with its last pointer.
+  wire.reset();
+  shared.reset();
+  copy.reset();
+  EXPECT_FALSE(watch.expired());
+  EXPECT_EQ(part->at(2), 3.0);
+  part.reset();
+  EXPECT_TRUE(watch.expired());
 }
 
 TEST(GraphRegistry, InvalidDeclarationsAreRefusedByName) {
