@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/fresh_memory.hpp"
 #include "core/io/atomic_file.hpp"
+#include "core/io/fast_decimal.hpp"
 #include "core/io/text.hpp"
 
 namespace fg {
@@ -17,18 +18,16 @@ bool is_blank(char c) {
 }
 
 // The vertex index of the face corner at p (v, v/vt, v//vn or v/vt/vn: the number before the
-// first '/'), read in one pass where it is up to 9 plain digits (what writers emit) and by
+// first '/'), read by take_digits where it is up to 9 plain digits (what writers emit) and by
 // parse_int otherwise (a sign, more digits). Returns where the number ends, or null if it is none.
 const char* read_corner(const char* p, const char* end, int& raw) {
   auto ends_number = [&](const char* q) {
     return q == end || *q == '/' || is_blank(*q) || *q == '\n';
   };
-  const char* q = p;
-  int value = 0;
-  for (; q < end && q - p < 9 && static_cast<unsigned>(*q - '0') < 10u; ++q)
-    value = 10 * value + (*q - '0');
-  if (q > p && ends_number(q)) {
-    raw = value;
+  std::uint64_t value = 0;
+  const char* q = take_digits(p, end, value);
+  if (q > p && q - p <= 9 && ends_number(q)) {
+    raw = static_cast<int>(value);
     return q;
   }
   q = p;

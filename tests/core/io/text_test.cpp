@@ -60,9 +60,9 @@ TEST(ParseDouble, EqualsFromCharsBitForBit) {
   }
 }
 
-// 16 to 19 significant digits (past Clinger's 2^53, the extended-precision path) and exponents
-// around its ±27 limit, bit for bit; and decimals exactly halfway between two doubles, which that
-// path hands to from_chars (2^53 + odd, scaled by powers of ten it can still hold exactly).
+// 16 to 19 significant digits (past 2^53) and exponents around the fast path's limits, bit for
+// bit; and decimals exactly halfway between two doubles (2^53 + odd, scaled by powers of ten),
+// which must round to even.
 TEST(ParseDouble, LongSignificandsAndHalfwayCasesEqualFromChars) {
   std::mt19937_64 rng(11);
   std::uniform_int_distribution<std::uint64_t> significand(1, 9999999999999999999ull);
@@ -92,6 +92,31 @@ TEST(ParseDouble, LongSignificandsAndHalfwayCasesEqualFromChars) {
       expect_same_as_from_chars(buf);
     }
   }
+}
+
+// Every significand length from 1 to 20 digits, both signs, spelled with the point anywhere and
+// decimal exponents across the fast path's range [-27, 55] and past it, and the extremes of the
+// doubles (denormals, the largest, overflow and underflow): bit for bit.
+TEST(ParseDouble, EverySignificandLengthAndExponentEqualsFromChars) {
+  std::mt19937_64 rng(13);
+  std::uniform_int_distribution<int> exponent(-40, 70);
+  std::string token;
+  for (int i = 0; i < 400000; ++i) {
+    const int digits = 1 + i % 20;
+    token.clear();
+    if (rng() & 1) token += '-';
+    for (int k = 0; k < digits; ++k) token += static_cast<char>('0' + rng() % 10);
+    const int point = static_cast<int>(rng() % static_cast<std::uint64_t>(digits + 2)) - 1;
+    if (point >= 0) token.insert(token.size() - static_cast<size_t>(point), ".");
+    if (i % 3 != 0) token += (rng() & 1 ? "e" : "E") + std::to_string(exponent(rng));
+    expect_same_as_from_chars(token);
+  }
+  for (const char* token :
+       {"4.9406564584124654e-324", "2.2250738585072009e-308", "2.2250738585072014e-308",
+        "1.7976931348623157e308", "1.7976931348623159e308", "-1e-320", "9999999999999999999e55",
+        "9999999999999999999e-27", "1e-27", "1e55", "1e56", "1e-28", "18446744073709551615",
+        "18446744073709551616", "0.000000000000000000000000000001", "-0e10", "0e-400"})
+    expect_same_as_from_chars(token);
 }
 
 TEST(ParseDouble, EdgeSpellings) {
