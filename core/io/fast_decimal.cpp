@@ -16,44 +16,6 @@ struct Decimal {
   bool negative = false;
 };
 
-}  // namespace
-
-// Eight bytes at a time (SWAR, as fast_float reads eight digits: one load, a few shifts and
-// multiplications), the count of leading digits in each found from where the first non-digit
-// byte is, so no branch depends on how many digits there are; one at a time within 8 bytes of
-// `last`.
-const char* take_digits(const char* p, const char* last, std::uint64_t& m) {
-  static constexpr std::uint64_t kPowers[] = {1,      10,      100,      1000,     10000,
-                                              100000, 1000000, 10000000, 100000000};
-  if constexpr (std::endian::native == std::endian::little) {
-    while (last - p >= 8) {
-      std::uint64_t v = 0;
-      std::memcpy(&v, p, sizeof v);
-      // A byte is a digit iff its high nibble is 3 and adding 6 keeps it 3 (a carry out of a
-      // byte only disturbs the next, after a non-digit already).
-      const std::uint64_t not_digits =
-          ((v & 0xF0F0F0F0F0F0F0F0) ^ 0x3030303030303030) |
-          (((v + 0x0606060606060606) & 0xF0F0F0F0F0F0F0F0) ^ 0x3030303030303030);
-      const int n = not_digits == 0 ? 8 : std::countr_zero(not_digits) / 8;
-      if (n == 0) return p;
-      // The n digits, as the top bytes of a word of eight whose first ones are zeros.
-      v = (v - 0x3030303030303030) << (8 * (8 - n));
-      v = v * 10 + (v >> 8);
-      constexpr std::uint64_t kMask = 0x000000FF000000FF;
-      const std::uint64_t value =
-          ((v & kMask) * 0x000F424000000064 + ((v >> 16) & kMask) * 0x0000271000000001) >> 32;
-      m = m * kPowers[n] + value;
-      p += n;
-      if (n < 8) return p;
-    }
-  }
-  for (; p < last && static_cast<unsigned>(*p - '0') < 10u; ++p)
-    m = 10 * m + static_cast<unsigned>(*p - '0');
-  return p;
-}
-
-namespace {
-
 // Returns the decimal's end, or null when it is not one (too many digits, no digits, an exponent
 // past ±10000, 10000 digits or more with zeros): from_chars decides then.
 const char* scan_decimal(const char* p, const char* last, Decimal& d) {
@@ -94,6 +56,19 @@ const char* scan_decimal(const char* p, const char* last, Decimal& d) {
   }
   if (p < last && (*p == '.' || *p == 'e' || *p == 'E' || digit(*p))) return nullptr;
   return p;
+}
+
+// Clinger's fast path: m ≤ 2^53 and |q| ≤ 22 make m and 10^|q| exact doubles, so one IEEE
+// multiplication or division is the correctly rounded value (the short numbers of most files).
+bool clinger(std::uint64_t m, int q, bool negative, double& value) {
+  static constexpr double kPowers[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                       1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                       1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  if (m > (std::uint64_t{1} << 53) || q < -22 || q > 22) return false;
+  const auto x = static_cast<double>(m);
+  const double magnitude = q >= 0 ? x * kPowers[q] : x / kPowers[-q];
+  value = negative ? -magnitude : magnitude;
+  return true;
 }
 
 #ifdef __SIZEOF_INT128__
@@ -193,7 +168,10 @@ const char* parse_decimal_fast(const char* first, const char* last, double& valu
     value = d.negative ? -0.0 : 0.0;
     return end;
   }
-  return eisel_lemire(d.m, d.exponent, d.negative, value) ? end : nullptr;
+  return clinger(d.m, d.exponent, d.negative, value) ||
+                 eisel_lemire(d.m, d.exponent, d.negative, value)
+             ? end
+             : nullptr;
 }
 
 }  // namespace fg
