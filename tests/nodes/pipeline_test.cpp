@@ -305,33 +305,6 @@ TEST(NodesPipeline, LoadAnimationFramesAndOptional) {
   EXPECT_EQ(run.get<ObjSequence>("Truth.frames").num_frames(), 0);
 }
 
-// The warp and the dense source hash their source animation by Load Animation's wire value
-// (graph::payload_hash): the same hashes their content gives with the frames hashed again, and
-// another source animation changes them and what is keyed by them.
-TEST(NodesPipeline, SourceAnimationEditChangesTheWarpAndDenseHashes) {
-  SampleRun run;
-  graph::Graph& g = *run.graph;
-  auto value = [&](const std::string& plug) {
-    const graph::EvalResult r = run.evaluator.evaluate(g.plug(plug));
-    EXPECT_TRUE(r.ok()) << r.error;
-    return r.value;
-  };
-  const graph::ValuePtr warp = value("Match.warp"), dense = value("Sculpt.dense");
-  ProportionMatch match = *graph::value_if<ProportionMatch>(*warp);
-  match.source = std::make_shared<const Animation>(*match.source);  // no wire value behind it
-  EXPECT_EQ(graph::make_value(std::move(match))->hash(), warp->hash());
-  DenseSource own = *graph::value_if<DenseSource>(*dense);
-  ASSERT_FALSE(own.empty());
-  own.source = std::make_shared<const Animation>(*own.source);
-  EXPECT_EQ(graph::make_value(std::move(own))->hash(), dense->hash());
-
-  g.set_param(g.id("SourceAnimation"), "frames", std::string("1-9"));
-  run.evaluator.reset_counters();
-  EXPECT_NE(value("Match.warp")->hash(), warp->hash());
-  EXPECT_NE(value("Sculpt.dense")->hash(), dense->hash());
-  EXPECT_EQ(run.evaluator.counters().computed, 5u);  // SourceAnimation to Sculpt
-}
-
 // Shell Sculpt's dense source feeds the final solve (the preset's Sculpt.dense wire): the weights
 // are those the solve makes from its own, bit for bit; the wire only saves making it again.
 TEST(NodesPipeline, FinalSolveTakesSculptsDenseSource) {
@@ -376,6 +349,33 @@ TEST(NodesPipeline, DenseSourceProjectsAndFitsAsItsRows) {
   const Eigen::MatrixXd rows = solve_shape_weights(
       B, D, options, resolve_shape_relations(deformed.description, deformed.shape_names));
   EXPECT_LE((solve_dense_weights(dense, deformed, options) - rows).lpNorm<Eigen::Infinity>(), 1e-9);
+}
+
+// The warp and the dense source hash their source animation by Load Animation's wire value
+// (graph::payload_hash): the same hashes their content gives with the frames hashed again, and
+// another source animation changes them and what is keyed by them.
+TEST(NodesPipeline, SourceAnimationEditChangesTheWarpAndDenseHashes) {
+  SampleRun run;
+  graph::Graph& g = *run.graph;
+  auto value = [&](const std::string& plug) {
+    const graph::EvalResult r = run.evaluator.evaluate(g.plug(plug));
+    EXPECT_TRUE(r.ok()) << r.error;
+    return r.value;
+  };
+  const graph::ValuePtr warp = value("Match.warp"), dense = value("Sculpt.dense");
+  ProportionMatch match = *graph::value_if<ProportionMatch>(*warp);
+  match.source = std::make_shared<const Animation>(*match.source);  // no wire value behind it
+  EXPECT_EQ(graph::make_value(std::move(match))->hash(), warp->hash());
+  DenseSource own = *graph::value_if<DenseSource>(*dense);
+  ASSERT_FALSE(own.empty());
+  own.source = std::make_shared<const Animation>(*own.source);
+  EXPECT_EQ(graph::make_value(std::move(own))->hash(), dense->hash());
+
+  g.set_param(g.id("SourceAnimation"), "frames", std::string("1-9"));
+  run.evaluator.reset_counters();
+  EXPECT_NE(value("Match.warp")->hash(), warp->hash());
+  EXPECT_NE(value("Sculpt.dense")->hash(), dense->hash());
+  EXPECT_EQ(run.evaluator.counters().computed, 5u);  // SourceAnimation to Sculpt
 }
 
 // A truth read frame by frame (Open Sequence, the preset's) gives the report a resident one
