@@ -47,13 +47,6 @@ RetargetOptions read_options(const ComputeContext& ctx,
   return o;
 }
 
-// The input `port` as an owning pointer to its payload (shares the wire's value, no copy).
-template <class T>
-std::shared_ptr<const T> shared_input(const ComputeContext& ctx, const char* port) {
-  const T& payload = ctx.input_as<T>(port);
-  return std::shared_ptr<const T>(ctx.input(port), &payload);
-}
-
 // The weights on input `port` in the shape order of `rig` (weights_in_rig_order); a column the
 // rig lacks is an error naming the port.
 Eigen::MatrixXd weights_for_rig(const Weights& w, const Rig& rig, const std::string& port) {
@@ -96,7 +89,7 @@ class TpsMatch final : public graph::Node {
     std::optional<Mesh> neutral;
     if (ctx.has_input(port::source_neutral)) neutral = ctx.input_as<Mesh>(port::source_neutral);
     ProportionMatch match =
-        match_proportions(target, markers.markers, shared_input<Animation>(ctx, port::source),
+        match_proportions(target, markers.markers, ctx.shared_input<Animation>(port::source),
                           std::move(neutral), so, o.tps);
     Rig labelled = with_match_regions(std::move(target), match);
     ctx.output(port::deformed, deform_rig(match, labelled));
@@ -209,7 +202,7 @@ class NnlsSolve final : public graph::Node {
                                                         const ProportionMatch& match,
                                                         const Rig& deformed) {
     if (ctx.has_input(port::dense) && !ctx.input_as<DenseSource>(port::dense).empty()) {
-      auto wired = shared_input<DenseSource>(ctx, port::dense);
+      auto wired = ctx.shared_input<DenseSource>(port::dense);
       if (wired->rows() != 3 * static_cast<Eigen::Index>(deformed.num_vertices()))
         throw graph::PortError(port::dense, "it is for another rig (" +
                                                 std::to_string(wired->rows() / 3) + " vertices)");
@@ -361,8 +354,81 @@ class ErrorReport final : public graph::Node {
       throw graph::PortError(port::truth_frames, "a truth is wired to 'truth' as well");
     if (resident) return resident_truth(ctx.input_as<Animation>(port::truth));
     if (!streamed) return std::nullopt;
-    auto frames = shared_input<ObjSequence>(ctx, port::truth_frames);
+    auto frames = ctx.shared_input<ObjSequence>(port::truth_frames);
     return TruthFrames{frames->num_frames(), [frames](int f) { return frames->read_frame(f); }};
+  }
+};
+
+// A second head stabilisation of TPS Match's marker capture, aware of the target's expression, so
+// that one match feeds both candidates of Choose Retarget.
+class StabiliseHead final : public graph::Node {
+ public:
+  StabiliseHead() {
+    add_input<ProportionMatch>(port::warp, "from TPS Match (stable_markers set)");
+    add_input<Rig>(port::target, "the target rig (TPS Match.target)");
+    add_output<ProportionMatch>(port::warp,
+                                "the same match, the head fitted onto the target's expression "
+                                "(as it came where there is nothing to refit)");
+  }
+  void compute(ComputeContext& ctx) const override {
+    const ProportionMatch& rigid = ctx.input_as<ProportionMatch>(port::warp);
+    if (!can_stabilise_with_expression(rigid))
+      return ctx.set_output(port::warp, ctx.input(port::warp));
+    ctx.output(port::warp, stabilise_match_with_expression(rigid, ctx.input_as<Rig>(port::target)));
+  }
+};
+
+// Of two retargets of one shot, passes on the one whose markers held out of the solve are fitted
+// better (choose_by_held_out_error): rig, weights and report as they came, the report naming the
+// choice. Each candidate is the Error Report of a branch and the rig and weights that report saw.
+class ChooseRetarget final : public graph::Node {
+ public:
+  ChooseRetarget() {
+    declare_candidate("", "");
+    declare_candidate(kAlternative, " of the alternative (unwired: the first is passed on)");
+    add_output<RetargetReport>(port::report, "the kept retarget's report, naming the choice");
+    add_output<Rig>(port::target, "the kept retarget's final target rig");
+    add_output<Weights>(port::weights, "the kept retarget's final weights");
+    add_output<Weights>(port::base_weights, "the kept retarget's base weights");
+    for (ParamSpec& spec : option_params({RetargetStage::Choose})) add_param(std::move(spec));
+    add_param(ParamSpec::text("name", "first").describe("the first retarget's name in the report"));
+    add_param(ParamSpec::text("alternative_name", "alternative")
+                  .describe("the alternative's name in the report"));
+  }
+  void compute(ComputeContext& ctx) const override {
+    const RetargetReport& first = ctx.input_as<RetargetReport>(port::report);
+    const std::string alternative_report = std::string(kAlternative) + port::report;
+    if (!ctx.has_input(alternative_report) ||
+        !read_options(ctx, {RetargetStage::Choose}).choose_stabilisation) {
+      for (const char* port : {port::report, port::target, port::weights, port::base_weights})
+        ctx.set_output(port, ctx.input(port));
+      return;
+    }
+    const RetargetReport& alternative = ctx.input_as<RetargetReport>(alternative_report);
+    CandidateChoice choice;
+    try {
+      choice = choose_by_held_out_error(first.result, ctx.param_as<std::string>("name"),
+                                        alternative.result,
+                                        ctx.param_as<std::string>("alternative_name"));
+    } catch (const InputError& e) {
+      throw graph::PortError(alternative_report, e.what());
+    }
+    const std::string prefix = choice.chosen == 1 ? kAlternative : "";
+    RetargetReport kept = choice.chosen == 1 ? alternative : first;
+    kept.result.choice = std::move(choice);
+    ctx.output(port::report, std::move(kept));
+    for (const char* port : {port::target, port::weights, port::base_weights})
+      ctx.set_output(port, ctx.input(prefix + port));
+  }
+
+ private:
+  static constexpr const char* kAlternative = "alternative_";
+  void declare_candidate(const std::string& prefix, const std::string& of) {
+    add_input<RetargetReport>(prefix + port::report, "Error Report" + of).optional = !of.empty();
+    add_input<Rig>(prefix + port::target, "the final target rig that report saw" + of).optional =
+        !of.empty();
+    add_input<Weights>(prefix + port::weights, "its final weights" + of).optional = !of.empty();
+    add_input<Weights>(prefix + port::base_weights, "its base weights" + of).optional = !of.empty();
   }
 };
 
@@ -391,6 +457,16 @@ void register_retarget_nodes(graph::Registry& registry) {
         type, 1, [](graph::NodeUpgrade& u) { u.params.try_emplace("smoothing_hz", 0.0); });
   registry.register_node<ApplyWeights>(
       {kApplyWeights, "Retarget", 1, "Poses a rig with weights: one target frame per row."});
+  registry.register_node<StabiliseHead>(
+      {kStabiliseHead, "Retarget", 1,
+       "Mocap with stable markers: removes the head motion again, fitting the stable markers onto "
+       "where the target's expression puts them (an eye corner moves in a blink), re-solving in "
+       "turn; TPS Match's expression_stabilisation does the same inside the match."});
+  registry.register_node<ChooseRetarget>(
+      {kChooseRetarget, "Retarget", 1,
+       "Of two retargets of one shot (the mocap preset: rigid and expression-aware head "
+       "stabilisation), keeps the one with the lower mean marker error at markers held out of the "
+       "solve, the only evidence a capture without truth gives."});
   registry.register_node<ErrorReport>(
       {kErrorReport, "Retarget", 1,
        "Marker error before (base weights) and after (final weights) per frame, and the "

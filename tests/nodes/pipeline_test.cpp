@@ -21,7 +21,9 @@
 #include "core/retarget_stages.hpp"
 #include "core/rig_description.hpp"
 #include "nodes/face_values.hpp"
+#include "nodes/option_params.hpp"
 #include "tests/support/gltf_validator.hpp"
+#include "tests/support/marker_capture.hpp"
 #include "tests/support/sample_graph.hpp"
 
 namespace fg {
@@ -72,6 +74,59 @@ TEST(NodesPipeline, GraphReproducesCoreRetarget) {
   }
   EXPECT_TRUE(report.result.has_truth);
   EXPECT_EQ(report.result.added.size(), expected.added.size());
+}
+
+// The sample as a marker capture with head motion (case folder `dir`), and markers on the nose
+// bridge, eye corners and temples to take the head motion out by.
+const char* const kSampleStableMarkers =
+    "nose_bridge,eye_corner_inner_L,eye_corner_inner_R,temple_L,temple_R,forehead_center";
+fs::path write_sample_capture(const fs::path& dir) {
+  write_case(dir, testing::marker_capture(read_case(sample_root() / "out" / "sample")));
+  return dir;
+}
+
+// The mocap preset: one TPS Match feeding a rigid and an expression-aware branch, Choose Retarget
+// keeping the one core's retarget() keeps, bit for bit, and naming it.
+TEST(NodesPipeline, MocapPresetReproducesCoreRetargetsChoice) {
+  const fs::path dir = write_sample_capture(sample_root() / "out" / "capture");
+  const std::unique_ptr<graph::Graph> preset = load_sample_preset("mocap_retarget.json");
+  graph::Graph& g = *preset;
+  graph::Cache cache;
+  graph::Evaluator evaluator(g, cache);
+  g.set_exposed("source_animation", (dir / "source" / "markers.csv").string());
+  g.set_exposed("target_rig", (dir / "target").string());
+  g.set_exposed("markers", (dir / "markers.json").string());
+  g.set_exposed("regions", (dir / "regions.json").string());
+  g.set_exposed("truth", (dir / "truth").string());
+  g.set_exposed("stable_markers", std::string(kSampleStableMarkers));
+  auto get = [&](const std::string& plug) {
+    const graph::EvalResult r = evaluator.evaluate(g.plug(plug));
+    EXPECT_TRUE(r.ok()) << r.error;
+    return r.value;
+  };
+  const auto report = get("Choose.report");
+  const auto weights = get("Choose.weights");
+  const auto& chosen = *graph::value_if<nodes::RetargetReport>(*report);
+
+  RetargetOptions o;
+  o.stable_markers = std::get<std::vector<std::string>>(
+      nodes::to_option_value(std::string(kSampleStableMarkers), OptionKind::Names));
+  const RetargetResult expected = retarget(read_case(dir), o);
+  ASSERT_TRUE(expected.choice.has_value());
+  ASSERT_TRUE(chosen.result.choice.has_value());
+  EXPECT_EQ(chosen.result.choice->held_out, expected.choice->held_out);
+  EXPECT_EQ(chosen.result.choice->chosen_name(), expected.choice->chosen_name());
+  EXPECT_EQ(graph::value_if<Weights>(*weights)->W, expected.weights.W);
+  // The kept branch's own values pass through untouched.
+  const std::string branch = expected.choice->chosen == 1 ? "Expression" : "";
+  EXPECT_EQ(weights.get(), get(branch + "FinalSolve.weights").get());
+
+  // Without stable markers there is nothing to choose: both branches are the same retarget.
+  g.set_exposed("stable_markers", std::string());
+  const auto& same = *graph::value_if<nodes::RetargetReport>(*get("Choose.report"));
+  ASSERT_TRUE(same.result.choice.has_value());
+  EXPECT_EQ(same.result.choice->held_out[0].second, same.result.choice->held_out[1].second);
+  EXPECT_EQ(same.result.choice->chosen, 0);
 }
 
 TEST(NodesPipeline, DenseGraphReproducesCoreRetarget) {
@@ -376,6 +431,30 @@ TEST(NodesPipeline, LoadAnimationFramesAndOptional) {
   EXPECT_EQ(run.get<ObjSequence>("Truth.frames").num_frames(), 0);
 }
 
+// An OBJ sequence with a frame range reads the frames kept only: a damaged file outside the range
+// is never opened (a shot's first frames retarget in a fraction of its time and memory), and the
+// same range of the whole sequence read gives the same frames.
+TEST(NodesPipeline, LoadAnimationReadsOnlyTheKeptFramesOfASequence) {
+  const fs::path frames = sample_root() / "out" / "partial_frames";
+  fs::remove_all(frames);
+  fs::copy(sample_root() / "out" / "sample" / "source" / "frames", frames);
+  write_file_atomically(frames / "frame_0030.obj", std::string("v 1 2\n"));
+  SampleRun run;
+  graph::Graph& g = *run.graph;
+  g.set_param(g.id("SourceAnimation"), "path", frames.string());
+  g.set_param(g.id("SourceAnimation"), "frames", std::string("5-9"));
+  const Animation& kept = run.get<Animation>("SourceAnimation.animation");
+  EXPECT_EQ(kept.frame_numbers, (std::vector<int>{5, 6, 7, 8, 9}));
+  const Animation whole = read_obj_sequence(sample_root() / "out" / "sample" / "source" / "frames");
+  for (int i = 0; i < 5; ++i)
+    EXPECT_EQ(kept.frames[static_cast<size_t>(i)], whole.frames[static_cast<size_t>(4 + i)]);
+  g.set_param(g.id("SourceAnimation"), "frames", std::string());
+  const graph::EvalResult all = run.evaluator.evaluate(g.plug("SourceAnimation.animation"));
+  ASSERT_FALSE(all.ok());
+  EXPECT_NE(all.error.find("frame_0030.obj"), std::string::npos) << all.error;
+  fs::remove_all(frames);
+}
+
 // Shell Sculpt's dense source feeds the final solve (the preset's Sculpt.dense wire): the weights
 // are those the solve makes from its own, bit for bit; the wire only saves making it again.
 TEST(NodesPipeline, FinalSolveTakesSculptsDenseSource) {
@@ -420,6 +499,33 @@ TEST(NodesPipeline, DenseSourceProjectsAndFitsAsItsRows) {
   const Eigen::MatrixXd rows = solve_shape_weights(
       B, D, options, resolve_shape_relations(deformed.description, deformed.shape_names));
   EXPECT_LE((solve_dense_weights(dense, deformed, options) - rows).lpNorm<Eigen::Infinity>(), 1e-9);
+}
+
+// The warp and the dense source hash their source animation by Load Animation's wire value
+// (graph::payload_hash): the same hashes their content gives with the frames hashed again, and
+// another source animation changes them and what is keyed by them.
+TEST(NodesPipeline, SourceAnimationEditChangesTheWarpAndDenseHashes) {
+  SampleRun run;
+  graph::Graph& g = *run.graph;
+  auto value = [&](const std::string& plug) {
+    const graph::EvalResult r = run.evaluator.evaluate(g.plug(plug));
+    EXPECT_TRUE(r.ok()) << r.error;
+    return r.value;
+  };
+  const graph::ValuePtr warp = value("Match.warp"), dense = value("Sculpt.dense");
+  ProportionMatch match = *graph::value_if<ProportionMatch>(*warp);
+  match.source = std::make_shared<const Animation>(*match.source);  // no wire value behind it
+  EXPECT_EQ(graph::make_value(std::move(match))->hash(), warp->hash());
+  DenseSource own = *graph::value_if<DenseSource>(*dense);
+  ASSERT_FALSE(own.empty());
+  own.source = std::make_shared<const Animation>(*own.source);
+  EXPECT_EQ(graph::make_value(std::move(own))->hash(), dense->hash());
+
+  g.set_param(g.id("SourceAnimation"), "frames", std::string("1-9"));
+  run.evaluator.reset_counters();
+  EXPECT_NE(value("Match.warp")->hash(), warp->hash());
+  EXPECT_NE(value("Sculpt.dense")->hash(), dense->hash());
+  EXPECT_EQ(run.evaluator.counters().computed, 5u);  // SourceAnimation to Sculpt
 }
 
 // A truth read frame by frame (Open Sequence, the preset's) gives the report a resident one
