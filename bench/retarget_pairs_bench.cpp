@@ -175,8 +175,8 @@ Row run(const fg::RetargetCase& c, RetargetOptions o, const fg::testing::IctPair
   row.rms = mean_surface(r);
   row.jitter = jitter_ratio(r, *c.truth);
   row.cutoff_hz = r.weights.smoothing_hz;
-  for (const auto& [stage, ms] : r.timings_ms)
-    if (stage == "smoothing_cutoff") row.cutoff_ms = ms;
+  for (const auto& [stage, ms] : r.timings_ms)  // each candidate's, where the head fit was chosen
+    if (stage == "smoothing_cutoff" || stage.ends_with(" smoothing_cutoff")) row.cutoff_ms += ms;
   row.added = r.added.size();
   if (r.choice) row.chosen = r.choice->chosen_name();
   for (const fg::AddedShape& a : r.added)
