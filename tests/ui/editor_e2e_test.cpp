@@ -53,16 +53,18 @@ constexpr int kEvaluationTimeoutMs = 300000;
 
 // The sample in <root>/out/sample and the preset in <root>/samples/, so that the preset's own
 // relative paths (../out/sample/...) find it.
-std::filesystem::path prepare_case(const std::filesystem::path& root) {
+std::filesystem::path prepare_case(const std::filesystem::path& root,
+                                   const std::string& name = "supplemental_retarget.json") {
   QProcess process;
   process.start(FACEGRAPH_BINARY_DIR "/cli/facegraph",
                 {"sample", "--out", QString::fromStdString((root / "out" / "sample").string()),
                  "--frames", QString::number(kFrames)});
   EXPECT_TRUE(process.waitForFinished(120000));
   EXPECT_EQ(process.exitCode(), 0) << process.readAllStandardError().toStdString();
-  const auto preset = root / "samples" / "supplemental_retarget.json";
+  const auto preset = root / "samples" / name;
   std::filesystem::create_directories(preset.parent_path());
-  std::filesystem::copy_file(FACEGRAPH_SOURCE_DIR "/samples/supplemental_retarget.json", preset);
+  std::filesystem::copy_file(std::filesystem::path(FACEGRAPH_SOURCE_DIR) / "samples" / name,
+                             preset);
   return preset;
 }
 
@@ -316,6 +318,32 @@ TEST(EditorEndToEnd, EvaluatesTheSupplementalPresetAndDrawsMeshesAndTheFig4Plot)
 // and the breadcrumb says where, Delete removes a node inside, Esc is back at the root, Ctrl+Z
 // undoes the inner edit there; I dives in, U goes up; inside a nested group a click on the
 // breadcrumb's Root jumps up two levels.
+// The mocap preset opens and evaluates in the editor, and its Choose Retarget shows the kept
+// retarget: the error chart of its report and the target it passes on. (On the sample, a mesh
+// source without stable markers, both branches are the same retarget and the first is kept.)
+TEST(EditorEndToEnd, EvaluatesTheMocapPresetAndShowsTheKeptRetarget) {
+  TempFolder folder;
+  const std::filesystem::path preset = prepare_case(folder.path(), "mocap_retarget.json");
+  ASSERT_FALSE(::testing::Test::HasFailure());
+  MainWindow window;
+  window.resize(1280, 960);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(window.open_preset(QString::fromStdString(preset.string())));
+  QSignalSpy finished(&window, &MainWindow::evaluation_finished);
+  window.evaluate();
+  ASSERT_TRUE(finished.wait(kEvaluationTimeoutMs)) << "evaluation did not finish";
+  ASSERT_TRUE(finished.front().front().toBool()) << "evaluation failed";
+  select_and_wait(window, "Choose");
+  ErrorPlotWidget* errors = window.inspector()->error_plot();
+  ASSERT_TRUE(errors->isVisible());
+  EXPECT_EQ(errors->marker_final_series()->count(), kFrames);
+  ViewportWidget* viewport = window.inspector()->viewport();
+  ASSERT_GE(viewport->num_panes(), 1);
+  window.inspector()->timeline()->set_frame(kFrames / 2);
+  EXPECT_GT(viewport->drawn_positions(viewport->num_panes() - 1).rows(), 0);
+}
+
 TEST(EditorEndToEnd, DivesIntoGroupsWithTheMouseAndKeys) {
   MainWindow window;
   window.resize(1280, 960);
