@@ -1,5 +1,7 @@
 #include "core/retarget.hpp"
 
+#include <tbb/parallel_invoke.h>
+
 #include <chrono>
 
 #include "core/error.hpp"
@@ -190,8 +192,11 @@ RetargetResult retarget(const RetargetCase& c, const RetargetOptions& options) {
   if (!chooses_stabilisation(options, c.source.kind)) return retarget_once(c, options);
   RetargetOptions expression = options;
   expression.expression_stabilisation = true;
-  RetargetResult rigid = retarget_once(c, options);
-  RetargetResult aware = retarget_once(c, expression);
+  // The two candidates side by side: each has serial stretches (the fits, the validations) that
+  // the other's parallel loops fill.
+  RetargetResult rigid, aware;
+  tbb::parallel_invoke([&] { rigid = retarget_once(c, options); },
+                       [&] { aware = retarget_once(c, expression); });
   const CandidateChoice choice = choose_by_held_out_error(rigid, "rigid", aware, "expression");
   RetargetResult& kept = choice.chosen == 0 ? rigid : aware;
   // Both runs' stages, each under its candidate's name: the choice cost them both.
