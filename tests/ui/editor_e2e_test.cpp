@@ -68,6 +68,18 @@ std::filesystem::path prepare_case(const std::filesystem::path& root,
   return preset;
 }
 
+// Shows `window`, opens `preset` and evaluates it to a successful end.
+void show_and_evaluate(MainWindow& window, const std::filesystem::path& preset) {
+  window.resize(1280, 960);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(window.open_preset(QString::fromStdString(preset.string())));
+  QSignalSpy finished(&window, &MainWindow::evaluation_finished);
+  window.evaluate();
+  ASSERT_TRUE(finished.wait(kEvaluationTimeoutMs)) << "evaluation did not finish";
+  ASSERT_TRUE(finished.front().front().toBool()) << "evaluation failed";
+}
+
 void select_and_wait(MainWindow& window, const QString& node) {
   QSignalSpy shown(&window, &MainWindow::inspection_shown);
   window.select_node(node);
@@ -123,15 +135,8 @@ TEST(EditorEndToEnd, EvaluatesTheSupplementalPresetAndDrawsMeshesAndTheFig4Plot)
   ASSERT_FALSE(::testing::Test::HasFailure());
 
   MainWindow window;
-  window.resize(1280, 960);
-  window.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-  ASSERT_TRUE(window.open_preset(QString::fromStdString(preset.string())));
-
-  QSignalSpy finished(&window, &MainWindow::evaluation_finished);
-  window.evaluate();
-  ASSERT_TRUE(finished.wait(kEvaluationTimeoutMs)) << "evaluation did not finish";
-  ASSERT_TRUE(finished.front().front().toBool()) << "evaluation failed";
+  show_and_evaluate(window, preset);
+  ASSERT_FALSE(::testing::Test::HasFatalFailure());
 
   // FinalSolve: the source and the target posed by the final weights, side by side.
   select_and_wait(window, "FinalSolve");
@@ -326,14 +331,8 @@ TEST(EditorEndToEnd, EvaluatesTheMocapPresetAndShowsTheKeptRetarget) {
   const std::filesystem::path preset = prepare_case(folder.path(), "mocap_retarget.json");
   ASSERT_FALSE(::testing::Test::HasFailure());
   MainWindow window;
-  window.resize(1280, 960);
-  window.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-  ASSERT_TRUE(window.open_preset(QString::fromStdString(preset.string())));
-  QSignalSpy finished(&window, &MainWindow::evaluation_finished);
-  window.evaluate();
-  ASSERT_TRUE(finished.wait(kEvaluationTimeoutMs)) << "evaluation did not finish";
-  ASSERT_TRUE(finished.front().front().toBool()) << "evaluation failed";
+  show_and_evaluate(window, preset);
+  ASSERT_FALSE(::testing::Test::HasFatalFailure());
   select_and_wait(window, "Choose");
   ErrorPlotWidget* errors = window.inspector()->error_plot();
   ASSERT_TRUE(errors->isVisible());
