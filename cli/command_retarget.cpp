@@ -10,6 +10,7 @@
 #include <iterator>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <string_view>
 
@@ -86,15 +87,33 @@ RetargetOptions match_and_choice_options(const graph::Graph& g) {
   return o;
 }
 
+// The nodes that feed `node`'s inputs, directly or not: those whose names start with
+// `alternative_` (Choose Retarget's second candidate) when `alternative`, else the others.
+std::set<graph::NodeId> upstream_of(const graph::Graph& g, graph::NodeId node, bool alternative) {
+  const std::vector<graph::Wire> wires = g.wires();
+  std::vector<graph::NodeId> todo;
+  for (const graph::Wire& w : wires)
+    if (w.to.node == node && w.to.port.starts_with("alternative_") == alternative)
+      todo.push_back(w.from.node);
+  std::set<graph::NodeId> seen;
+  while (!todo.empty()) {
+    const graph::NodeId id = todo.back();
+    todo.pop_back();
+    if (!seen.insert(id).second) continue;
+    for (const graph::Wire& w : wires)
+      if (w.to.node == id) todo.push_back(w.from.node);
+  }
+  return seen;
+}
+
 // The mocap preset retargets twice only where there is a choice to make (chooses_stabilisation):
-// else its expression-aware branch goes, and Choose Retarget passes the rigid one on.
+// else what only its alternative branch needs goes, and Choose Retarget passes the first on.
 void drop_alternative_without_choice(graph::Graph& g) {
   if (chooses_stabilisation(match_and_choice_options(g), Animation::Kind::MarkersOnly)) return;
-  std::vector<graph::NodeId> branch;
-  for (graph::NodeId id : g.nodes())
-    if (g.type(id) == nodes::kStabiliseHead || g.name(id).starts_with("Expression"))
-      branch.push_back(id);
-  for (graph::NodeId id : branch) g.remove_node(id);
+  const graph::NodeId choose = g.id("Choose");
+  const std::set<graph::NodeId> first = upstream_of(g, choose, false);
+  for (graph::NodeId id : upstream_of(g, choose, true))
+    if (!first.contains(id)) g.remove_node(id);
 }
 
 // The case folder's files (core/io/retarget_case.hpp) as the preset's exposed paths.

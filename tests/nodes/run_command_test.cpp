@@ -237,8 +237,7 @@ TEST_F(RunCommand, RetargetOfAMarkerCaptureKeepsTheBetterHeadStabilisation) {
     const Outcome o = run("retarget " + c.string() + stable + options + " --frames 1-20 --out " +
                           (out_ / name).string());
     EXPECT_EQ(o.code, 0) << o.output;
-    return std::make_pair(o.output,
-                          nlohmann::json::parse(read_file(out_ / name / "report.json")));
+    return std::make_pair(o.output, nlohmann::json::parse(read_file(out_ / name / "report.json")));
   };
   const auto [printed, report] = retarget("chosen", "");
   ASSERT_TRUE(report.contains("choice")) << report.dump(2);
@@ -258,6 +257,14 @@ TEST_F(RunCommand, RetargetOfAMarkerCaptureKeepsTheBetterHeadStabilisation) {
   const auto [aware_printed, outright] = retarget("aware", " --expression-stabilisation true");
   EXPECT_FALSE(rigid.contains("choice"));
   EXPECT_FALSE(outright.contains("choice"));
+  // Without a choice the second branch is not run at all (the report times every node it ran).
+  EXPECT_TRUE(report["timings_ms"].contains("ExpressionReport")) << report["timings_ms"].dump();
+  EXPECT_TRUE(report["timings_ms"].contains("StabiliseHead"));
+  for (const auto* one : {&rigid, &outright}) {
+    EXPECT_FALSE((*one)["timings_ms"].contains("ExpressionReport")) << (*one)["timings_ms"].dump();
+    EXPECT_FALSE((*one)["timings_ms"].contains("StabiliseHead"));
+    EXPECT_TRUE((*one)["timings_ms"].contains("Match"));
+  }
   EXPECT_EQ(read_file(out_ / "chosen" / "weights.csv"),
             read_file(out_ / (aware ? "aware" : "rigid") / "weights.csv"));
   EXPECT_NE(read_file(out_ / "rigid" / "weights.csv"), read_file(out_ / "aware" / "weights.csv"));
