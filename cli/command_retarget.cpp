@@ -70,10 +70,11 @@ void set_on_type(graph::Graph& g, const std::string& type, const std::string& pa
     if (g.type(id) == type) g.set_param(id, param, value);
 }
 
-// A case without source/neutral.obj is marker-only mocap: its neutral is a frame of the capture
-// (or --neutral-capture), and it runs the mocap preset.
-bool has_source_neutral(const fs::path& dir) {
-  return fs::exists(dir / "source" / "neutral.obj");
+// A case whose source is a marker capture (source/markers.csv or .trc, as the case reader finds
+// it) runs the mocap preset; a mesh animation, with or without its neutral, the supplemental one.
+bool is_marker_capture(const fs::path& dir) {
+  const std::string ext = case_source_animation(dir).extension().string();
+  return ext == ".csv" || ext == ".trc";
 }
 
 // The options of TPS Match and Choose Retarget as the graph `g` has them (one node each).
@@ -119,8 +120,10 @@ void drop_alternative_without_choice(graph::Graph& g) {
 // The case folder's files (core/io/retarget_case.hpp) as the preset's exposed paths.
 void point_at_case(graph::Graph& g, const fs::path& dir) {
   g.set_exposed("source_animation", case_source_animation(dir).string());
-  if (has_source_neutral(dir))
+  if (fs::exists(dir / "source" / "neutral.obj"))
     g.set_exposed("source_neutral", (dir / "source" / "neutral.obj").string());
+  else if (const graph::NodeId neutral = g.find("SourceNeutral"); neutral != graph::kNoNode)
+    g.remove_node(neutral);  // the neutral is a frame of the source (or --neutral-capture)
   g.set_exposed("target_rig", (dir / "target").string());
   g.set_exposed("markers", (dir / "markers.json").string());
   g.set_exposed("regions", fs::exists(dir / "regions.json") ? (dir / "regions.json").string() : "");
@@ -134,7 +137,7 @@ void point_at_case(graph::Graph& g, const fs::path& dir) {
 int run_retarget(RetargetArgs& a) {
   std::unique_ptr<graph::Graph> g;
   try {
-    const bool mesh = has_source_neutral(a.case_dir);
+    const bool mesh = !is_marker_capture(a.case_dir);
     a.run.graph_file = mesh ? kSupplementalPreset : kMocapPreset;
     g = graph::load_preset(face_registry(), mesh ? supplemental_preset_text() : mocap_preset_text(),
                            a.run.graph_file);
